@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because FindHDF5 probes the C compiler.
+project(cosim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(COSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(COSIM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(COSIM_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(COSIM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(fcl REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+if(NOT CLI11_FOUND)
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
+endif()
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsShiftSolver.h REQUIRED)
+
+# One library per top-level module; dependencies point one way:
+# fe (Eigen) <- coupling (fe + rigid + FCL) <- src (everything + HDF5, YAML, CLI).
+add_subdirectory(fe)
+add_subdirectory(rigid)
+add_subdirectory(coupling)
+add_subdirectory(src)
+
+if(COSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

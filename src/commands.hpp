@@ -1,0 +1,13 @@
+#pragma once
+// Each `cosim` subcommand lives in its own src/cmd_<name>.cpp and registers itself
+// on the application here. Commands print JSON only on stdout when --json is given,
+// and report errors by throwing (main turns them into one line and exit code 1).
+#include <CLI/CLI.hpp>
+
+namespace cosim::app {
+
+void register_timestep_command(CLI::App& app);
+void register_modal_command(CLI::App& app);
+void register_impulse_command(CLI::App& app);
+
+}  // namespace cosim::app
