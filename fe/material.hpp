@@ -1,0 +1,93 @@
+#pragma once
+// Constitutive models, evaluated at one integration point from the deformation
+// gradient F. The model is chosen once per element block (a template parameter of
+// the element loop), never by a virtual call per point.
+//
+// Parameters are given as E, nu (as the paper does) and converted to Lame constants:
+// mu = E / (2 (1 + nu)), lambda = E nu / ((1 + nu)(1 - 2 nu)), kappa = lambda + 2 mu / 3.
+#include <Eigen/Core>
+#include <string>
+
+namespace cosim::fe {
+
+using Mat3 = Eigen::Matrix3d;
+
+enum class MaterialModel {
+  LinearElastic,  // small-strain Hooke's law; verification only (not objective)
+  NeoHookean,     // compressible, decoupled Neo-Hookean (large deformation)
+};
+const char* to_string(MaterialModel model);
+MaterialModel parse_material_model(const std::string& name);  // "linear-elastic" | "neo-hookean"
+
+struct MaterialParameters {
+  MaterialModel model = MaterialModel::NeoHookean;
+  double youngs_modulus = 6.1e6;  // E (Pa), paper Table 8 rubber
+  double poisson_ratio = 0.49;    // nu (-)
+  double density = 1000.0;        // rho (kg/m^3)
+
+  // Throws InvalidParameter naming `prefix`.E / .nu / .rho unless E > 0,
+  // -1 < nu < 0.5 and rho > 0 (and all finite).
+  void validate(const std::string& prefix = "material") const;
+
+  double shear_modulus() const { return youngs_modulus / (2.0 * (1.0 + poisson_ratio)); }
+  double lame_lambda() const {
+    return youngs_modulus * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio));
+  }
+  double bulk_modulus() const { return youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio)); }
+  // lambda + 2 mu, the P-wave (constrained) modulus.
+  double p_wave_modulus() const { return lame_lambda() + 2.0 * shear_modulus(); }
+};
+
+// Stress at one point. The Kirchhoff stress tau = J sigma is returned because the
+// total-Lagrangian element force is V0 tau F^-T grad0(N): no division by J needed.
+struct PointStress {
+  Mat3 kirchhoff;             // tau (Pa)
+  double energy_density = 0;  // stored energy per reference volume W (J/m^3)
+};
+
+// Small-strain Hooke's law: eps = sym(F) - I, sigma = lambda tr(eps) I + 2 mu eps,
+// W = sigma:eps / 2. Returned as tau = sigma (no distinction at small strain).
+inline PointStress linear_elastic_stress(const Mat3& F, double mu, double lambda) {
+  const Mat3 eps = 0.5 * (F + F.transpose()) - Mat3::Identity();
+  const double tr = eps.trace();
+  PointStress out;
+  out.kirchhoff = lambda * tr * Mat3::Identity() + 2.0 * mu * eps;
+  out.energy_density = 0.5 * (out.kirchhoff.cwiseProduct(eps)).sum();
+  return out;
+}
+
+// Decoupled compressible Neo-Hookean (Abaqus/CalculiX *HYPERELASTIC, NEO HOOKE;
+// Simo & Hughes, Computational Inelasticity, 1998, eq. 9.2.7):
+//   W = mu/2 (I1_bar - 3) + kappa/2 (J - 1)^2,  I1_bar = J^(-2/3) tr(F F^T)
+//   tau = mu dev(B_bar) + kappa J (J - 1) I,     B_bar = J^(-2/3) F F^T
+// Its small-strain limit is Hooke's law with the same mu and kappa, so E and nu keep
+// their meaning. Requires J > 0 (checked by the caller).
+inline PointStress neo_hookean_stress(const Mat3& F, double J, double mu, double kappa) {
+  const Mat3 B = F * F.transpose();
+  const double j23 = std::cbrt(1.0 / (J * J));  // J^(-2/3)
+  const double i1_bar = j23 * B.trace();
+  PointStress out;
+  out.kirchhoff = mu * j23 * B;
+  out.kirchhoff.diagonal().array() += -mu * i1_bar / 3.0 + kappa * J * (J - 1.0);
+  out.energy_density = 0.5 * mu * (i1_bar - 3.0) + 0.5 * kappa * (J - 1.0) * (J - 1.0);
+  return out;
+}
+
+// The deviatoric (isochoric) part of the Neo-Hookean law alone, for elements that
+// take the pressure from elsewhere (nodal-averaged pressure tetrahedra).
+inline PointStress neo_hookean_deviatoric_stress(const Mat3& F, double J, double mu) {
+  const Mat3 B = F * F.transpose();
+  const double j23 = std::cbrt(1.0 / (J * J));
+  const double i1_bar = j23 * B.trace();
+  PointStress out;
+  out.kirchhoff = mu * j23 * B;
+  out.kirchhoff.diagonal().array() -= mu * i1_bar / 3.0;
+  out.energy_density = 0.5 * mu * (i1_bar - 3.0);
+  return out;
+}
+
+// Volumetric Neo-Hookean energy U(J) = kappa/2 (J - 1)^2 and pressure p = U'(J).
+inline double neo_hookean_volumetric_energy(double J, double kappa) { return 0.5 * kappa * (J - 1) * (J - 1); }
+inline double neo_hookean_pressure(double J, double kappa) { return kappa * (J - 1.0); }
+
+}  // namespace cosim::fe

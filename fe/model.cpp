@@ -1,0 +1,522 @@
+#include "fe/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <omp.h>
+
+#include "fe/error.hpp"
+#include "fe/geometry.hpp"
+
+namespace cosim::fe {
+
+const char* to_string(TetFormulation formulation) {
+  return formulation == TetFormulation::ConstantStrain ? "constant-strain" : "nodal-pressure";
+}
+
+TetFormulation parse_tet_formulation(const std::string& name) {
+  if (name == "constant-strain") return TetFormulation::ConstantStrain;
+  if (name == "nodal-pressure") return TetFormulation::NodalPressure;
+  throw InvalidParameter("tet_formulation",
+                         "unknown formulation '" + name + "' (expected constant-strain or nodal-pressure)");
+}
+
+namespace {
+
+void require(bool ok, const std::string& parameter, const std::string& reason) {
+  if (!ok) throw InvalidParameter(parameter, reason);
+}
+
+}  // namespace
+
+Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
+    : mesh_(std::move(mesh)), blocks_(std::move(blocks)), options_(options) {
+  mesh_.validate();
+  require(!mesh_.blocks.empty() && mesh_.num_elements() > 0, "mesh", "has no elements");
+  if (blocks_.size() == 1 && mesh_.blocks.size() > 1) blocks_.resize(mesh_.blocks.size(), blocks_[0]);
+  require(blocks_.size() == mesh_.blocks.size(), "blocks",
+          "got " + std::to_string(blocks_.size()) + " block settings for " +
+              std::to_string(mesh_.blocks.size()) + " mesh blocks");
+  require(options_.time_step_scale > 0.0 && options_.time_step_scale <= 1.0, "time_step_scale",
+          "must be in (0, 1], got " + std::to_string(options_.time_step_scale));
+  require(options_.bulk_viscosity.linear >= 0.0 && options_.bulk_viscosity.quadratic >= 0.0,
+          "bulk_viscosity", "coefficients must be >= 0");
+  require(options_.rayleigh.alpha >= 0.0 && std::isfinite(options_.rayleigh.alpha), "damping.alpha",
+          "must be >= 0 1/s, got " + std::to_string(options_.rayleigh.alpha));
+  require(options_.rayleigh.beta >= 0.0 && std::isfinite(options_.rayleigh.beta), "damping.beta",
+          "must be >= 0 s, got " + std::to_string(options_.rayleigh.beta));
+  require(options_.mass_scaling_target_step >= 0.0, "mass_scaling.target_dt", "must be >= 0 s");
+  require(options_.threads >= 1, "threads", "must be >= 1, got " + std::to_string(options_.threads));
+  require(options_.gravity.allFinite(), "gravity", "must be finite");
+
+  const Index n = mesh_.num_nodes();
+  for (int c = 0; c < 3; ++c) {
+    x_[c].assign(n, 0.0);
+    v_[c].assign(n, 0.0);
+    f_int_[c].assign(n, 0.0);
+    f_applied_[c].assign(n, 0.0);
+    f_coupling_[c].assign(n, 0.0);
+  }
+  x_[0] = mesh_.x;
+  x_[1] = mesh_.y;
+  x_[2] = mesh_.z;
+  mass_.assign(n, 0.0);
+  point_mass_.assign(n, 0.0);
+  fixed_mask_.assign(n, 0);
+  prescribed_index_.assign(n, -1);
+
+  Index first = 0;
+  for (std::size_t b = 0; b < mesh_.blocks.size(); ++b) {
+    const ElementBlock& mb = mesh_.blocks[b];
+    const BlockSettings& settings = blocks_[b];
+    const std::string prefix = "blocks." + (mb.name.empty() ? std::to_string(b) : mb.name);
+    settings.material.validate(prefix + ".material");
+    require(settings.hourglass.stiffness >= 0.0 && settings.hourglass.viscous >= 0.0,
+            prefix + ".hourglass", "coefficients must be >= 0");
+    if (mb.type == ElementType::Tet4 && settings.tet_formulation == TetFormulation::NodalPressure)
+      require(settings.material.model == MaterialModel::NeoHookean, prefix + ".tet_formulation",
+              "nodal-pressure tets need the neo-hookean material (use constant-strain for linear-elastic)");
+
+    BlockData data;
+    data.type = mb.type;
+    data.model = settings.material.model;
+    data.tet_formulation = settings.tet_formulation;
+    data.first_element = first;
+    const Index ne = mb.num_elements();
+    const int npe = nodes_per_element(mb.type);
+    data.constants.resize(ne);
+    if (mb.type == ElementType::Hex8) data.hex.resize(ne); else data.tet.resize(ne);
+    const MaterialParameters& m = settings.material;
+    for (Index e = 0; e < ne; ++e) {
+      double X[8][3];
+      const Index* nodes = mb.element_nodes(e);
+      for (int a = 0; a < npe; ++a) {
+        X[a][0] = mesh_.x[nodes[a]];
+        X[a][1] = mesh_.y[nodes[a]];
+        X[a][2] = mesh_.z[nodes[a]];
+      }
+      double volume, sum_grad_sq = 0.0;
+      if (mb.type == ElementType::Hex8) {
+        data.hex[e] = make_hex8_reference(X);
+        volume = data.hex[e].volume;
+        sum_grad_sq = data.hex[e].sum_grad_sq;
+      } else {
+        data.tet[e] = make_tet4_reference(X);
+        volume = data.tet[e].volume;
+      }
+      require(volume > 0.0, "mesh", "element " + std::to_string(first + e) + " has non-positive volume");
+      SolidElementConstants& k = data.constants[e];
+      k.shear_modulus = m.shear_modulus();
+      k.lame_lambda = m.lame_lambda();
+      k.bulk_modulus = m.bulk_modulus();
+      k.density = m.density;
+      k.wave_speed = dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
+      k.beta = options_.rayleigh.beta;
+      k.bulk = options_.bulk_viscosity;
+      k.hourglass_stiffness = settings.hourglass.stiffness * m.youngs_modulus * volume * sum_grad_sq / 72.0;
+      k.hourglass_damping = 0.0;  // set in initialize() once the density is final
+    }
+    first += ne;
+    block_data_.push_back(std::move(data));
+  }
+  elem_von_mises_.assign(mesh_.num_elements(), 0.0);
+  elem_stable_step_.assign(mesh_.num_elements(), 0.0);
+}
+
+void Model::fix_nodes(const std::vector<Index>& nodes, unsigned component_mask) {
+  for (Index i : nodes) {
+    require(i >= 0 && i < num_nodes(), "fix_nodes", "node " + std::to_string(i) + " out of range");
+    fixed_mask_[i] |= static_cast<unsigned char>(component_mask & 7u);
+  }
+}
+
+void Model::prescribe_motion(const std::vector<Index>& nodes, PoseFunction pose) {
+  require(static_cast<bool>(pose), "prescribe_motion", "empty pose function");
+  const int index = static_cast<int>(prescribed_.size());
+  for (Index i : nodes) {
+    require(i >= 0 && i < num_nodes(), "prescribe_motion", "node " + std::to_string(i) + " out of range");
+    require(prescribed_index_[i] < 0, "prescribe_motion",
+            "node " + std::to_string(i) + " is already driven by another motion");
+    prescribed_index_[i] = index;
+  }
+  prescribed_.push_back({nodes, std::move(pose)});
+}
+
+void Model::add_point_mass(Index node, double mass) {
+  require(node >= 0 && node < num_nodes(), "point_mass", "node " + std::to_string(node) + " out of range");
+  require(mass >= 0.0 && std::isfinite(mass), "point_mass", "mass must be >= 0 kg");
+  point_mass_[node] += mass;
+}
+
+void Model::set_initial_velocity(Index node, const Vec3& velocity) {
+  require(node >= 0 && node < num_nodes(), "initial_velocity", "node out of range");
+  for (int c = 0; c < 3; ++c) v_[c][node] = velocity[c];
+}
+
+Vec3 Model::displacement(Index node) const {
+  return {x_[0][node] - mesh_.x[node], x_[1][node] - mesh_.y[node], x_[2][node] - mesh_.z[node]};
+}
+
+double Model::total_mass() const {
+  double m = 0.0;
+  for (double mi : mass_) m += mi;
+  return m;
+}
+
+double Model::max_von_mises() const {
+  double m = 0.0;
+  for (double s : elem_von_mises_) m = std::max(m, s);
+  return m;
+}
+
+void Model::initialize() {
+  const double a = options_.time_step_scale;
+  const double target = options_.mass_scaling_target_step;
+  std::fill(mass_.begin(), mass_.end(), 0.0);
+  physical_mass_ = 0.0;
+  double added = 0.0;
+  for (std::size_t b = 0; b < block_data_.size(); ++b) {
+    BlockData& block = block_data_[b];
+    const ElementBlock& mb = mesh_.blocks[b];
+    const MaterialParameters& m = blocks_[b].material;
+    const int npe = nodes_per_element(block.type);
+    const Index ne = mb.num_elements();
+    for (Index e = 0; e < ne; ++e) {
+      SolidElementConstants& k = block.constants[e];
+      const Index* nodes = mb.element_nodes(e);
+      double X[8][3];
+      for (int i = 0; i < npe; ++i) {
+        X[i][0] = mesh_.x[nodes[i]];
+        X[i][1] = mesh_.y[nodes[i]];
+        X[i][2] = mesh_.z[nodes[i]];
+      }
+      const double volume = block.type == ElementType::Hex8 ? block.hex[e].volume : block.tet[e].volume;
+      const double Le = block.type == ElementType::Hex8 ? volume / hex8_max_face_area(X)
+                                                        : 3.0 * volume / tet4_max_face_area(X);
+      k.density = m.density;
+      k.wave_speed = dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
+      physical_mass_ += m.density * volume;
+      if (target > 0.0) {
+        const double dt_now = detail::damped_solid_step(Le, 0.0, k);
+        if (a * dt_now < target) {
+          // Needed undamped critical step dt_c such that dt_c (sqrt(1 + xi^2) - xi) =
+          // target / a with xi = beta / dt_c: dt_c = sqrt(t^2 + 2 t beta).
+          const double t = target / a;
+          const double dt_c_needed = std::sqrt(t * t + 2.0 * t * k.beta);
+          const double dt_c_now = Le / k.wave_speed;
+          const double scale = (dt_c_needed / dt_c_now) * (dt_c_needed / dt_c_now);
+          added += (scale - 1.0) * m.density * volume;
+          k.density = m.density * scale;
+          k.wave_speed = dilatational_wave_speed(m.youngs_modulus, k.density, m.poisson_ratio);
+        }
+      }
+      k.hourglass_damping = blocks_[b].hourglass.viscous * k.density * k.wave_speed *
+                            std::cbrt(volume * volume) / 32.0;
+      const double nodal = k.density * volume / npe;  // row-sum lumped mass
+      for (int i = 0; i < npe; ++i) mass_[nodes[i]] += nodal;
+    }
+    if (block.type == ElementType::Tet4 && block.tet_formulation == TetFormulation::NodalPressure) {
+      nodal_volume0_.assign(num_nodes(), 0.0);
+      nodal_volume_.assign(num_nodes(), 0.0);
+      nodal_pressure_.assign(num_nodes(), 0.0);
+    }
+  }
+  added_mass_fraction_ = physical_mass_ > 0.0 ? added / physical_mass_ : 0.0;
+  for (Index i = 0; i < num_nodes(); ++i) {
+    mass_[i] += point_mass_[i];
+    require(mass_[i] > 0.0, "mesh", "node " + std::to_string(i) + " belongs to no element and has no mass");
+  }
+
+  // Multi-threaded loops write per-corner forces and gather them per node in
+  // element order, so the sum order, and hence the result, equals the serial one.
+  if (options_.threads > 1) {
+    Index corners = 0;
+    for (const auto& mb : mesh_.blocks) corners += static_cast<Index>(mb.connectivity.size());
+    corner_force_.assign(static_cast<std::size_t>(corners) * 3, 0.0);
+    node_corner_offsets_.assign(num_nodes() + 1, 0);
+    for (const auto& mb : mesh_.blocks)
+      for (Index node : mb.connectivity) ++node_corner_offsets_[node + 1];
+    for (Index i = 0; i < num_nodes(); ++i) node_corner_offsets_[i + 1] += node_corner_offsets_[i];
+    node_corners_.assign(corners, 0);
+    std::vector<Index> fill(node_corner_offsets_.begin(), node_corner_offsets_.end() - 1);
+    Index corner = 0;
+    for (const auto& mb : mesh_.blocks)
+      for (Index node : mb.connectivity) node_corners_[fill[node]++] = corner++;
+  }
+
+  apply_prescribed(0.0);
+  time_ = 0.0;
+  step_count_ = 0;
+  previous_dt_ = 0.0;
+  work_external_ = work_damping_ = work_hourglass_ = 0.0;
+  initialized_ = true;
+  compute_internal_forces();
+
+  double kinetic = 0.0;
+  for (Index i = 0; i < num_nodes(); ++i)
+    for (int c = 0; c < 3; ++c) kinetic += 0.5 * mass_[i] * v_[c][i] * v_[c][i];
+  energies_ = EnergyReport{};
+  energies_.kinetic = kinetic;
+  energies_.internal = elastic_energy_ + nodal_volumetric_energy_;
+  energies_.hourglass = hourglass_stored_;
+  energies_.initial_total = kinetic + energies_.internal + energies_.hourglass;
+  energies_.peak = std::max({std::abs(kinetic), std::abs(energies_.internal), std::abs(energies_.hourglass)});
+}
+
+void Model::apply_prescribed(double time) {
+  for (const Prescribed& p : prescribed_) {
+    const RigidPose pose = p.pose(time);
+    for (Index i : p.nodes) {
+      const Vec3 X(mesh_.x[i], mesh_.y[i], mesh_.z[i]);
+      const Vec3 target = pose.rotation * X + pose.translation;
+      for (int c = 0; c < 3; ++c) x_[c][i] = target[c];
+    }
+  }
+}
+
+template <typename Kernel>
+void Model::element_loop(BlockData& block, const Kernel& kernel) {
+  const std::size_t b = static_cast<std::size_t>(&block - block_data_.data());
+  const ElementBlock& mb = mesh_.blocks[b];
+  const int npe = nodes_per_element(block.type);
+  const Index ne = mb.num_elements();
+  Index failed = std::numeric_limits<Index>::max();
+  double failed_jacobian = 0.0;
+  double min_step = std::numeric_limits<double>::infinity();
+
+  auto evaluate = [&](Index e, SolidElementResult& r) {
+    const Index* nodes = mb.element_nodes(e);
+    double x[8][3], v[8][3];
+    for (int a = 0; a < npe; ++a)
+      for (int c = 0; c < 3; ++c) {
+        x[a][c] = x_[c][nodes[a]];
+        v[a][c] = v_[c][nodes[a]];
+      }
+    return kernel(e, x, v, r);
+  };
+
+  if (options_.threads == 1) {
+    for (Index e = 0; e < ne; ++e) {
+      SolidElementResult r;
+      if (!evaluate(e, r)) {
+        failed = std::min(failed, e);
+        failed_jacobian = r.jacobian;
+        break;
+      }
+      const Index* nodes = mb.element_nodes(e);
+      for (int a = 0; a < npe; ++a)
+        for (int c = 0; c < 3; ++c) f_int_[c][nodes[a]] += r.force[a][c];
+      elastic_energy_ += r.elastic_energy;
+      hourglass_stored_ += r.hourglass_energy;
+      viscous_power_ += r.viscous_power;
+      hourglass_power_ += r.hourglass_power;
+      elem_von_mises_[block.first_element + e] = r.von_mises;
+      elem_stable_step_[block.first_element + e] = r.stable_step;
+      min_step = std::min(min_step, r.stable_step);
+    }
+  } else {
+    // Corner offset of this block's first element.
+    std::size_t corner0 = 0;
+    for (std::size_t i = 0; i < b; ++i) corner0 += mesh_.blocks[i].connectivity.size();
+    std::vector<double>& scalars = element_scalars_;
+    scalars.resize(static_cast<std::size_t>(ne) * 4);
+#pragma omp parallel for schedule(static) num_threads(options_.threads) reduction(min : min_step, failed)
+    for (Index e = 0; e < ne; ++e) {
+      SolidElementResult r;
+      if (!evaluate(e, r)) {
+        failed = std::min(failed, e);
+        continue;
+      }
+      double* out = corner_force_.data() + (corner0 + static_cast<std::size_t>(e) * npe) * 3;
+      for (int a = 0; a < npe; ++a)
+        for (int c = 0; c < 3; ++c) out[a * 3 + c] = r.force[a][c];
+      double* s = scalars.data() + static_cast<std::size_t>(e) * 4;
+      s[0] = r.elastic_energy;
+      s[1] = r.hourglass_energy;
+      s[2] = r.viscous_power;
+      s[3] = r.hourglass_power;
+      elem_von_mises_[block.first_element + e] = r.von_mises;
+      elem_stable_step_[block.first_element + e] = r.stable_step;
+      min_step = std::min(min_step, r.stable_step);
+    }
+    if (failed == std::numeric_limits<Index>::max()) {
+      for (Index e = 0; e < ne; ++e) {  // serial, element order: same sums as threads == 1
+        const double* s = scalars.data() + static_cast<std::size_t>(e) * 4;
+        elastic_energy_ += s[0];
+        hourglass_stored_ += s[1];
+        viscous_power_ += s[2];
+        hourglass_power_ += s[3];
+      }
+    } else {
+      SolidElementResult r;
+      evaluate(failed, r);
+      failed_jacobian = r.jacobian;
+    }
+  }
+  if (failed != std::numeric_limits<Index>::max())
+    throw InvertedElementError(block.first_element + failed, step_count_, time_, failed_jacobian);
+  stable_step_ = std::min(stable_step_, min_step);
+}
+
+void Model::compute_internal_forces() {
+  require(initialized_, "model", "initialize() must be called before computing forces");
+  for (int c = 0; c < 3; ++c) std::fill(f_int_[c].begin(), f_int_[c].end(), 0.0);
+  elastic_energy_ = hourglass_stored_ = viscous_power_ = hourglass_power_ = 0.0;
+  nodal_volumetric_energy_ = 0.0;
+  stable_step_ = std::numeric_limits<double>::infinity();
+
+  for (std::size_t b = 0; b < block_data_.size(); ++b) {
+    BlockData& block = block_data_[b];
+    const ElementBlock& mb = mesh_.blocks[b];
+    if (block.type == ElementType::Hex8) {
+      if (block.model == MaterialModel::NeoHookean)
+        element_loop(block, [&](Index e, const double (*x)[3], const double (*v)[3], SolidElementResult& r) {
+          return hex8_internal_force<MaterialModel::NeoHookean>(block.hex[e], x, v, block.constants[e], r);
+        });
+      else
+        element_loop(block, [&](Index e, const double (*x)[3], const double (*v)[3], SolidElementResult& r) {
+          return hex8_internal_force<MaterialModel::LinearElastic>(block.hex[e], x, v, block.constants[e], r);
+        });
+    } else if (block.tet_formulation == TetFormulation::NodalPressure) {
+      // Pass 1: nodal volumes V_n = sum_e V_e / 4 over this block's elements (serial,
+      // element order), J_n = V_n / V0_n, p_n = kappa (J_n - 1), U = sum V0_n U(J_n).
+      const Index ne = mb.num_elements();
+      std::fill(nodal_volume_.begin(), nodal_volume_.end(), 0.0);
+      std::fill(nodal_volume0_.begin(), nodal_volume0_.end(), 0.0);
+      for (Index e = 0; e < ne; ++e) {
+        const Index* nodes = mb.element_nodes(e);
+        double x[4][3];
+        for (int a = 0; a < 4; ++a)
+          for (int c = 0; c < 3; ++c) x[a][c] = x_[c][nodes[a]];
+        const double J = tet4_jacobian(block.tet[e], x);
+        if (!(J > 0.0)) throw InvertedElementError(block.first_element + e, step_count_, time_, J);
+        for (int a = 0; a < 4; ++a) {
+          nodal_volume_[nodes[a]] += 0.25 * J * block.tet[e].volume;
+          nodal_volume0_[nodes[a]] += 0.25 * block.tet[e].volume;
+        }
+      }
+      const double kappa = block.constants[0].bulk_modulus;  // one material per block
+      for (Index i = 0; i < num_nodes(); ++i) {
+        if (nodal_volume0_[i] <= 0.0) continue;
+        const double J = nodal_volume_[i] / nodal_volume0_[i];
+        nodal_pressure_[i] = neo_hookean_pressure(J, kappa);
+        nodal_volumetric_energy_ += nodal_volume0_[i] * neo_hookean_volumetric_energy(J, kappa);
+      }
+      element_loop(block, [&](Index e, const double (*x)[3], const double (*v)[3], SolidElementResult& r) {
+        const Index* nodes = mb.element_nodes(e);
+        const double p = 0.25 * (nodal_pressure_[nodes[0]] + nodal_pressure_[nodes[1]] +
+                                 nodal_pressure_[nodes[2]] + nodal_pressure_[nodes[3]]);
+        return tet4_nodal_pressure_force(block.tet[e], x, v, p, block.constants[e], r);
+      });
+    } else {
+      if (block.model == MaterialModel::NeoHookean)
+        element_loop(block, [&](Index e, const double (*x)[3], const double (*v)[3], SolidElementResult& r) {
+          return tet4_internal_force<MaterialModel::NeoHookean>(block.tet[e], x, v, block.constants[e], r);
+        });
+      else
+        element_loop(block, [&](Index e, const double (*x)[3], const double (*v)[3], SolidElementResult& r) {
+          return tet4_internal_force<MaterialModel::LinearElastic>(block.tet[e], x, v, block.constants[e], r);
+        });
+    }
+  }
+  if (options_.threads > 1) {
+    const Index n = num_nodes();
+#pragma omp parallel for schedule(static) num_threads(options_.threads)
+    for (Index i = 0; i < n; ++i) {
+      double f[3] = {0, 0, 0};
+      for (Index k = node_corner_offsets_[i]; k < node_corner_offsets_[i + 1]; ++k)
+        for (int c = 0; c < 3; ++c) f[c] += corner_force_[static_cast<std::size_t>(node_corners_[k]) * 3 + c];
+      for (int c = 0; c < 3; ++c) f_int_[c][i] = f[c];
+    }
+  }
+  stable_step_ *= options_.time_step_scale;
+}
+
+void Model::step(double dt) {
+  require(initialized_, "model", "initialize() must be called before step()");
+  require(dt > 0.0 && std::isfinite(dt), "dt", "time step must be > 0 s, got " + std::to_string(dt));
+  const double dt_avg = 0.5 * (previous_dt_ + dt);
+  const double alpha = options_.rayleigh.alpha;
+  const double damp_minus = 1.0 - 0.5 * alpha * dt_avg, damp_plus = 1.0 + 0.5 * alpha * dt_avg;
+  const Index n = num_nodes();
+  const double t_next = time_ + dt;
+
+  std::vector<RigidPose>& poses = pose_scratch_;
+  poses.resize(prescribed_.size());
+  for (std::size_t k = 0; k < prescribed_.size(); ++k) poses[k] = prescribed_[k].pose(t_next);
+
+  // Work of step n uses the mid-velocity (v_{n-1/2} + v_{n+1/2}) / 2 over dt_avg: with
+  // it, 1/2 m (v_{n+1/2}^2 - v_{n-1/2}^2) = (f - alpha m v_mid) . v_mid dt_avg holds
+  // exactly, so only the elastic energy's quadrature error shows in the balance.
+  double kinetic = 0.0, external = 0.0, alpha_work = 0.0, finite_probe = 0.0;
+  for (Index i = 0; i < n; ++i) {
+    const double m = mass_[i];
+    const int pi = prescribed_index_[i];
+    Vec3 target;
+    if (pi >= 0) target = poses[pi].rotation * Vec3(mesh_.x[i], mesh_.y[i], mesh_.z[i]) + poses[pi].translation;
+    for (int c = 0; c < 3; ++c) {
+      const double v_old = v_[c][i];
+      const double f_ext = f_applied_[c][i] + f_coupling_[c][i] + m * options_.gravity[c];
+      double v_new;
+      if (pi < 0 && !(fixed_mask_[i] >> c & 1u)) {
+        v_new = (damp_minus * v_old + dt_avg * (f_ext - f_int_[c][i]) / m) / damp_plus;
+        const double v_mid = 0.5 * (v_old + v_new);
+        external += f_ext * v_mid * dt_avg;
+        alpha_work += alpha * m * v_mid * v_mid * dt_avg;
+        x_[c][i] += dt * v_new;
+      } else {
+        // Constraint: v_{n+1/2} from the prescribed position (0 when fixed). Its
+        // reaction r = m (v_new - v_old) / dt_avg - f_ext + f_int is external work.
+        v_new = pi >= 0 ? (target[c] - x_[c][i]) / dt : 0.0;
+        const double v_mid = 0.5 * (v_old + v_new);
+        external += (m * (v_new - v_old) / dt_avg + f_int_[c][i]) * v_mid * dt_avg;
+        if (pi >= 0) x_[c][i] = target[c];
+      }
+      v_[c][i] = v_new;
+      kinetic += 0.5 * m * v_old * v_new;
+      finite_probe += v_new;
+    }
+  }
+  if (!std::isfinite(finite_probe)) check_finite();
+
+  // Report energies at t_n: stored energies at x_n (from the last force evaluation),
+  // works accumulated through step n-1 plus half of step n.
+  const double damping_n = alpha_work + viscous_power_ * dt_avg;
+  const double hourglass_n = hourglass_power_ * dt_avg;
+  const double half = step_count_ == 0 ? 0.0 : 0.5;  // KE_0 is exact: no work yet
+  EnergyReport& E = energies_;
+  E.time = time_;
+  E.kinetic = step_count_ == 0 ? E.kinetic : kinetic;
+  E.internal = elastic_energy_ + nodal_volumetric_energy_;
+  E.hourglass = hourglass_stored_ + work_hourglass_ + half * hourglass_n;
+  E.damping = work_damping_ + half * damping_n;
+  E.external_work = work_external_ + half * external;
+  E.peak = std::max({E.peak, std::abs(E.kinetic), std::abs(E.internal), std::abs(E.hourglass),
+                     std::abs(E.damping), std::abs(E.external_work)});
+  work_external_ += external;
+  work_damping_ += damping_n;
+  work_hourglass_ += hourglass_n;
+
+  previous_dt_ = dt;
+  time_ = t_next;
+  ++step_count_;
+  for (int c = 0; c < 3; ++c) std::fill(f_coupling_[c].begin(), f_coupling_[c].end(), 0.0);
+  compute_internal_forces();
+}
+
+void Model::check_finite() const {
+  for (Index i = 0; i < num_nodes(); ++i)
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(v_[c][i]) || !std::isfinite(x_[c][i]))
+        throw NonFiniteStateError(i, step_count_, time_ + previous_dt_, "velocity or position");
+  throw NonFiniteStateError(-1, step_count_, time_, "state");
+}
+
+void Model::run_until(double end_time) {
+  while (time_ < end_time * (1.0 - 1e-12)) {
+    const double dt = std::min(stable_step_, end_time - time_);
+    step(dt);
+  }
+}
+
+}  // namespace cosim::fe

@@ -1,0 +1,224 @@
+#pragma once
+// An explicit finite-element body: mesh, per-block material and element settings,
+// nodal state as structure of arrays, constraints, loads, and the central-difference
+// step (Belytschko, Liu & Moran, Nonlinear Finite Elements, 2000, Box 6.1):
+//   a_n       = M^-1 (f_ext(t_n) - f_int(x_n, v_{n-1/2}))
+//   v_{n+1/2} = v_{n-1/2} + dt_avg a_n            (dt_avg = (dt_{n-1/2} + dt_{n+1/2}) / 2)
+//   x_{n+1}   = x_n + dt_{n+1/2} v_{n+1/2}
+// Mass-proportional Rayleigh damping alpha M is integrated with the velocity at the
+// middle of the velocity update (LS-DYNA *DAMPING_GLOBAL form), which is
+// unconditionally stable for the alpha term:
+//   v_{n+1/2} = ((1 - alpha dt_avg / 2) v_{n-1/2} + dt_avg a_n) / (1 + alpha dt_avg / 2).
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fe/material.hpp"
+#include "fe/mesh.hpp"
+#include "fe/solid_elements.hpp"
+#include "fe/stable_time_step.hpp"
+
+namespace cosim::fe {
+
+using Vec3 = Eigen::Vector3d;
+
+enum class TetFormulation {
+  ConstantStrain,   // plain linear tet: locks in bending/incompressibility at nu -> 0.5
+  NodalPressure,    // Bonet & Burton average nodal pressure (Neo-Hookean only)
+};
+const char* to_string(TetFormulation formulation);
+TetFormulation parse_tet_formulation(const std::string& name);  // "constant-strain" | "nodal-pressure"
+
+// Flanagan-Belytschko hourglass control of the one-point hexahedron. Per mode and
+// direction, stiffness k = stiffness * E V0 sum_a|b_a|^2 / 72 and damping
+// d = viscous * rho c V0^(2/3) / 32 (c dilatational). The stiffness scale is chosen so
+// that stiffness = 1 gives a cube exactly the Euler-Bernoulli energy of pure bending
+// (E h q^2 / 96 per mode amplitude q = sum_a gamma_a u_a); the viscous scale so that
+// viscous = 1 is about LS-DYNA's QH = 1 with rho c V^(2/3) / 4 and |gamma|^2 = 8.
+struct HourglassControl {
+  double stiffness = 1.0;  // stiffness form coefficient (-), >= 0
+  double viscous = 0.0;    // viscous form coefficient (-), >= 0
+};
+
+// Settings of one element block (indexed like Mesh::blocks).
+struct BlockSettings {
+  MaterialParameters material;
+  TetFormulation tet_formulation = TetFormulation::NodalPressure;
+  HourglassControl hourglass;
+};
+
+// Rayleigh damping C = alpha M + beta K (paper eq. 5); SDOF damping ratio
+// zeta = (alpha / w + beta w) / 2 (paper eq. 6b).
+struct RayleighDamping {
+  double alpha = 0.0;  // mass-proportional (1/s)
+  double beta = 0.0;   // stiffness-proportional (s)
+};
+
+struct ModelOptions {
+  double time_step_scale = 0.9;  // a in dt = a min dt_i (paper eq. 4)
+  BulkViscosity bulk_viscosity;
+  RayleighDamping rayleigh;
+  // Mass scaling: when > 0, elements whose scaled stable step a dt_e is below this
+  // target get their density raised so that a dt_e = target (at the reference state).
+  double mass_scaling_target_step = 0.0;  // (s)
+  Vec3 gravity = Vec3::Zero();            // (m/s^2)
+  int threads = 1;                        // OpenMP threads for element loops
+};
+
+// Energy bookkeeping at time t_n, like an explicit code's global statistics.
+// Balance: kinetic + internal + hourglass + damping - external_work = initial_total.
+struct EnergyReport {
+  double time = 0.0;
+  double kinetic = 0.0;        // 1/2 sum m v_{n-1/2} . v_{n+1/2} (J)
+  double internal = 0.0;       // stored elastic energy (J)
+  double hourglass = 0.0;      // stored hourglass + hourglass viscous work (J)
+  double damping = 0.0;        // Rayleigh alpha and beta, bulk viscosity work (J)
+  double external_work = 0.0;  // loads, gravity, contact, prescribed motion (J)
+  double initial_total = 0.0;  // kinetic + internal at t = 0 (J)
+  double peak = 0.0;           // largest |energy| of any kind seen so far (J)
+
+  double balance_error() const {
+    return kinetic + internal + hourglass + damping - external_work - initial_total;
+  }
+  // |balance error| over the largest energy seen (-).
+  double relative_balance_error() const { return peak > 0.0 ? std::abs(balance_error()) / peak : 0.0; }
+};
+
+// x(t) = R(t) X + T(t) for the reference position X of a node.
+struct RigidPose {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Vec3 translation = Vec3::Zero();
+};
+using PoseFunction = std::function<RigidPose(double time)>;
+
+class Model {
+ public:
+  // `blocks` holds one BlockSettings per mesh block, or a single entry used for all.
+  // Validates the mesh, the material parameters and the options (InvalidParameter).
+  Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options = {});
+
+  const Mesh& mesh() const { return mesh_; }
+  const ModelOptions& options() const { return options_; }
+  const std::vector<BlockSettings>& block_settings() const { return blocks_; }
+  Index num_nodes() const { return mesh_.num_nodes(); }
+  Index num_elements() const { return mesh_.num_elements(); }
+
+  // --- set-up (before initialize) --------------------------------------------
+  // Fixes the selected displacement components (bit 0 = x, 1 = y, 2 = z).
+  void fix_nodes(const std::vector<Index>& nodes, unsigned component_mask = 7u);
+  // Drives nodes rigidly: x(t) = R(t) X + T(t), for nodes attached to rigid parts.
+  void prescribe_motion(const std::vector<Index>& nodes, PoseFunction pose);
+  // Adds a concentrated mass (kg), e.g. a tip magnet; gravity acts on it too.
+  void add_point_mass(Index node, double mass);
+  void set_initial_velocity(Index node, const Vec3& velocity);
+  // Computes lumped masses, mass scaling, and the forces and stable step at t = 0.
+  void initialize();
+
+  // --- stepping ------------------------------------------------------------------
+  // Stable step for the next step, a * min over elements, from the current geometry.
+  double stable_time_step() const { return stable_step_; }
+  // Advances by dt (must be > 0; callers normally pass stable_time_step() or the
+  // global minimum over several bodies). Throws InvertedElementError or
+  // NonFiniteStateError with element/node, step and time.
+  void step(double dt);
+  // Steps until `end_time` with the stable step (last step shortened to land on it).
+  void run_until(double end_time);
+
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_count_; }
+  const EnergyReport& energies() const { return energies_; }
+
+  // --- state (structure of arrays) ----------------------------------------------
+  const std::array<std::vector<double>, 3>& positions() const { return x_; }
+  // Velocities at t_{n-1/2} relative to the current positions' t_n (after step()).
+  const std::array<std::vector<double>, 3>& velocities() const { return v_; }
+  const std::vector<double>& nodal_mass() const { return mass_; }
+  const std::array<std::vector<double>, 3>& internal_forces() const { return f_int_; }
+  Vec3 position(Index node) const { return {x_[0][node], x_[1][node], x_[2][node]}; }
+  Vec3 displacement(Index node) const;
+  Vec3 velocity(Index node) const { return {v_[0][node], v_[1][node], v_[2][node]}; }
+  // Applied nodal loads (N), held until changed; gravity is added separately.
+  std::array<std::vector<double>, 3>& applied_forces() { return f_applied_; }
+  // Loads that a coupling layer sets before each step (contact); cleared by step().
+  std::array<std::vector<double>, 3>& coupling_forces() { return f_coupling_; }
+
+  // Per-element results of the last force evaluation (global element order).
+  const std::vector<double>& element_von_mises() const { return elem_von_mises_; }
+  const std::vector<double>& element_stable_steps() const { return elem_stable_step_; }
+  double max_von_mises() const;
+
+  // Mass scaling report: added mass over the physical mass (-), 0 when off.
+  double added_mass_fraction() const { return added_mass_fraction_; }
+  double physical_mass() const { return physical_mass_; }
+  double total_mass() const;
+
+  // Evaluates internal forces at the current state (also updates stable step and
+  // per-element results). Public for tests and for assembling checks.
+  void compute_internal_forces();
+
+  // Element constants (per element, mass-scaled) and reference data, for the tangent
+  // stiffness assembly.
+  struct BlockData {
+    ElementType type;
+    MaterialModel model;
+    TetFormulation tet_formulation;
+    Index first_element;  // global id of the block's first element
+    std::vector<Hex8Reference> hex;
+    std::vector<Tet4Reference> tet;
+    std::vector<SolidElementConstants> constants;
+  };
+  const std::vector<BlockData>& block_data() const { return block_data_; }
+  const std::vector<unsigned char>& fixed_mask() const { return fixed_mask_; }
+  // True for nodes driven by prescribe_motion.
+  bool is_prescribed(Index node) const { return prescribed_index_[node] >= 0; }
+
+ private:
+  template <typename Kernel>
+  void element_loop(BlockData& block, const Kernel& kernel);
+  void apply_prescribed(double time);  // sets prescribed nodes to their pose
+  void check_finite() const;
+
+  Mesh mesh_;
+  std::vector<BlockSettings> blocks_;
+  ModelOptions options_;
+  std::vector<BlockData> block_data_;
+
+  std::array<std::vector<double>, 3> x_, v_, f_int_, f_applied_, f_coupling_;
+  std::vector<double> mass_, point_mass_;
+  std::vector<unsigned char> fixed_mask_;
+  struct Prescribed {
+    std::vector<Index> nodes;
+    PoseFunction pose;
+  };
+  std::vector<Prescribed> prescribed_;
+  std::vector<int> prescribed_index_;  // -1 or index into prescribed_
+
+  // Nodal-pressure tets: nodal reference volume and current volume scratch.
+  std::vector<double> nodal_volume0_, nodal_volume_, nodal_pressure_;
+  double nodal_volumetric_energy_ = 0.0;
+
+  std::vector<double> elem_von_mises_, elem_stable_step_;
+  // Scratch for multi-threaded element loops: per-corner forces and element scalars.
+  std::vector<double> corner_force_, element_scalars_;
+  std::vector<RigidPose> pose_scratch_;
+  std::vector<Index> node_corner_offsets_, node_corners_;
+
+  double stable_step_ = 0.0;
+  double elastic_energy_ = 0.0, hourglass_stored_ = 0.0;
+  double viscous_power_ = 0.0, hourglass_power_ = 0.0;
+  double previous_dt_ = 0.0;
+  double time_ = 0.0;
+  std::int64_t step_count_ = 0;
+  bool initialized_ = false;
+
+  // Accumulated works through the previous step (the current step's half is added
+  // in the report, see EnergyReport).
+  double work_external_ = 0.0, work_damping_ = 0.0, work_hourglass_ = 0.0;
+  EnergyReport energies_;
+  double added_mass_fraction_ = 0.0, physical_mass_ = 0.0;
+};
+
+}  // namespace cosim::fe
