@@ -91,3 +91,73 @@ std::array<double, 6> Mesh::bounding_box() const {
 }
 
 }  // namespace cosim::fe
+
+namespace cosim::fe {
+
+namespace {
+// A face keyed by its sorted node tuple; triangles pad the fourth slot with -1 so that
+// a triangle never compares equal to a quad.
+struct FaceRecord {
+  std::array<Index, 4> key;
+  BoundaryFace face;
+};
+}  // namespace
+
+BoundarySurface extract_boundary(const Mesh& mesh) {
+  // Collect every element face in (element, local face) order, so that the output,
+  // which keeps this order, is deterministic.
+  std::vector<FaceRecord> records;
+  std::size_t total_faces = 0;
+  for (const auto& block : mesh.blocks)
+    total_faces += static_cast<std::size_t>(block.num_elements()) * (block.type == ElementType::Hex8 ? 6 : 4);
+  records.reserve(total_faces);
+
+  Index global = 0;
+  for (const auto& block : mesh.blocks) {
+    for (Index e = 0; e < block.num_elements(); ++e, ++global) {
+      const Index* nodes = block.element_nodes(e);
+      auto add = [&](const int* local, int count) {
+        FaceRecord record{};
+        record.face.num_nodes = count;
+        record.face.element = global;
+        record.key = {-1, -1, -1, -1};
+        for (int a = 0; a < count; ++a) record.face.nodes[a] = record.key[a] = nodes[local[a]];
+        if (count == 3) record.face.nodes[3] = -1;
+        std::sort(record.key.begin(), record.key.begin() + count);
+        records.push_back(record);
+      };
+      if (block.type == ElementType::Hex8)
+        for (const auto& f : kHexFaces) add(f, 4);
+      else
+        for (const auto& f : kTetFaces) add(f, 3);
+    }
+  }
+
+  // Sort face indices by key (O(F log F)); equal keys are adjacent, and a face whose key
+  // occurs exactly once belongs to one element only, i.e. lies on the boundary.
+  std::vector<std::size_t> order(records.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return records[a].key != records[b].key ? records[a].key < records[b].key : a < b;
+  });
+  std::vector<char> on_boundary(records.size(), 0);
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i + 1;
+    while (j < order.size() && records[order[j]].key == records[order[i]].key) ++j;
+    if (j - i == 1) on_boundary[order[i]] = 1;
+    i = j;
+  }
+
+  BoundarySurface surface;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    if (!on_boundary[i]) continue;
+    const BoundaryFace& face = records[i].face;
+    surface.faces.push_back(face);
+    for (int a = 0; a < face.num_nodes; ++a) surface.nodes.push_back(face.nodes[a]);
+  }
+  std::sort(surface.nodes.begin(), surface.nodes.end());
+  surface.nodes.erase(std::unique(surface.nodes.begin(), surface.nodes.end()), surface.nodes.end());
+  return surface;
+}
+
+}  // namespace cosim::fe

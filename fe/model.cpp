@@ -113,7 +113,8 @@ Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
       k.wave_speed = dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
       k.beta = options_.rayleigh.beta;
       k.bulk = options_.bulk_viscosity;
-      k.hourglass_stiffness = settings.hourglass.stiffness * m.youngs_modulus * volume * sum_grad_sq / 72.0;
+      k.hourglass_stiffness = settings.hourglass.stiffness * m.youngs_modulus * volume * sum_grad_sq /
+                              (72.0 * (1.0 + m.poisson_ratio * m.poisson_ratio));
       k.hourglass_damping = 0.0;  // set in initialize() once the density is final
     }
     first += ne;
@@ -250,6 +251,14 @@ void Model::initialize() {
   previous_dt_ = 0.0;
   work_external_ = work_damping_ = work_hourglass_ = 0.0;
   initialized_ = true;
+  stability_factor_ = 1.0;
+  max_frequency_ = 0.0;
+  if (options_.global_step_estimate) {
+    compute_internal_forces();
+    const double element_minimum = stable_step_ / options_.time_step_scale;
+    max_frequency_ = estimate_max_frequency();
+    if (max_frequency_ > 0.0) stability_factor_ = std::min(1.0, 2.0 / max_frequency_ / element_minimum);
+  }
   compute_internal_forces();
 
   double kinetic = 0.0;
@@ -429,7 +438,64 @@ void Model::compute_internal_forces() {
       for (int c = 0; c < 3; ++c) f_int_[c][i] = f[c];
     }
   }
-  stable_step_ *= options_.time_step_scale;
+  stable_step_ *= options_.time_step_scale * stability_factor_;
+}
+
+double Model::estimate_max_frequency() {
+  // Power iteration on M^-1 K, K applied matrix-free as the central difference of
+  // the internal force about the current state (with zero velocity, so the viscous
+  // terms drop out). Constrained components are excluded. The Rayleigh quotient
+  // converges from below; iterate until it changes by < 1e-4 over 10 iterations.
+  const Index n = num_nodes();
+  const auto x0 = x_;
+  const auto v0 = v_;
+  for (int c = 0; c < 3; ++c) std::fill(v_[c].begin(), v_[c].end(), 0.0);
+  const auto box = mesh_.bounding_box();
+  const double size = std::max({box[3] - box[0], box[4] - box[1], box[5] - box[2]});
+  const double eps = 1e-7 * size;
+  auto free_component = [&](Index i, int c) { return prescribed_index_[i] < 0 && !(fixed_mask_[i] >> c & 1u); };
+
+  std::vector<double> u(static_cast<std::size_t>(n) * 3), w(u.size()), f_plus(u.size());
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;  // fixed seed: deterministic estimate
+  for (Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      u[3 * i + c] = free_component(i, c) ? static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5 : 0.0;
+    }
+  double quotient = 0.0, quotient_10_ago = 0.0;
+  for (int it = 0; it < 600; ++it) {
+    double norm = 0.0;  // mass-weighted norm: the iteration is on the symmetric M^-1/2 K M^-1/2
+    for (Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) norm += mass_[i] * u[3 * i + c] * u[3 * i + c];
+    norm = std::sqrt(norm);
+    if (!(norm > 0.0)) break;
+    for (double& ui : u) ui /= norm;
+    for (int sign : {1, -1}) {
+      for (Index i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) x_[c][i] = x0[c][i] + sign * eps * u[3 * i + c];
+      compute_internal_forces();
+      for (Index i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+          if (sign > 0) f_plus[3 * i + c] = f_int_[c][i];
+          else w[3 * i + c] = (f_plus[3 * i + c] - f_int_[c][i]) / (2 * eps);
+        }
+    }
+    quotient = 0.0;  // u^T K u with u^T M u = 1
+    for (Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        if (!free_component(i, c)) w[3 * i + c] = 0.0;
+        quotient += u[3 * i + c] * w[3 * i + c];
+        w[3 * i + c] /= mass_[i];
+      }
+    u.swap(w);
+    if (it % 10 == 9) {
+      if (std::abs(quotient - quotient_10_ago) < 1e-4 * std::abs(quotient)) break;
+      quotient_10_ago = quotient;
+    }
+  }
+  x_ = x0;
+  v_ = v0;
+  return quotient > 0.0 ? std::sqrt(quotient) : 0.0;
 }
 
 void Model::step(double dt) {

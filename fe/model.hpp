@@ -33,11 +33,15 @@ const char* to_string(TetFormulation formulation);
 TetFormulation parse_tet_formulation(const std::string& name);  // "constant-strain" | "nodal-pressure"
 
 // Flanagan-Belytschko hourglass control of the one-point hexahedron. Per mode and
-// direction, stiffness k = stiffness * E V0 sum_a|b_a|^2 / 72 and damping
+// direction, stiffness k = stiffness * E V0 sum_a|b_a|^2 / (72 (1 + nu^2)) and damping
 // d = viscous * rho c V0^(2/3) / 32 (c dilatational). The stiffness scale is chosen so
-// that stiffness = 1 gives a cube exactly the Euler-Bernoulli energy of pure bending
-// (E h q^2 / 96 per mode amplitude q = sum_a gamma_a u_a); the viscous scale so that
-// viscous = 1 is about LS-DYNA's QH = 1 with rho c V^(2/3) / 4 and |gamma|^2 = 8.
+// that stiffness = 1 gives a cube exactly the Euler-Bernoulli energy of pure bending:
+// the bending mode (amplitude q = sum_a gamma_a u_a, energy E h q^2 / 96) and the
+// anticlastic Poisson mode it drags along (amplitude nu q), which the isotropic FB
+// stiffness also charges, hence the 1 / (1 + nu^2). Measured: a 4 x 4-section rubber
+// cantilever (nu = 0.49) deflects within 1.7% (L/h = 10) and 1.0% (L/h = 20) of
+// P L^3 / 3EI. The viscous scale makes viscous = 1 about LS-DYNA's QH = 1
+// (rho c V^(2/3) / 4 with FB's normalised vectors; ours have |Gamma|^2 = 8).
 struct HourglassControl {
   double stiffness = 1.0;  // stiffness form coefficient (-), >= 0
   double viscous = 0.0;    // viscous form coefficient (-), >= 0
@@ -65,6 +69,14 @@ struct ModelOptions {
   // target get their density raised so that a dt_e = target (at the reference state).
   double mass_scaling_target_step = 0.0;  // (s)
   Vec3 gravity = Vec3::Zero();            // (m/s^2)
+  // Table 1's element estimate Le / c is not a bound for the one-point hex near
+  // incompressibility: at nu = 0.49 the assembled mesh's highest frequency exceeds
+  // 2 / dt_Table1 by up to ~20% on thin sections (boundary-localised breathing
+  // modes), so a = 0.9 alone is unstable there. With `global_step_estimate` on, the
+  // highest frequency of M^-1 K is found once at t = 0 by power iteration (the
+  // global estimator of Abaqus/Explicit), and every step's element minimum is
+  // multiplied by stability_factor = min(1, (2 / omega_max) / min_e dt_e).
+  bool global_step_estimate = true;
   int threads = 1;                        // OpenMP threads for element loops
 };
 
@@ -150,6 +162,11 @@ class Model {
   const std::vector<double>& element_stable_steps() const { return elem_stable_step_; }
   double max_von_mises() const;
 
+  // Factor (<= 1) applied to the Table 1 element minimum, see ModelOptions.
+  double stability_factor() const { return stability_factor_; }
+  // Highest angular frequency of M^-1 K at t = 0 (rad/s), 0 when not estimated.
+  double max_frequency_estimate() const { return max_frequency_; }
+
   // Mass scaling report: added mass over the physical mass (-), 0 when off.
   double added_mass_fraction() const { return added_mass_fraction_; }
   double physical_mass() const { return physical_mass_; }
@@ -180,6 +197,7 @@ class Model {
   void element_loop(BlockData& block, const Kernel& kernel);
   void apply_prescribed(double time);  // sets prescribed nodes to their pose
   void check_finite() const;
+  double estimate_max_frequency();
 
   Mesh mesh_;
   std::vector<BlockSettings> blocks_;
@@ -207,6 +225,7 @@ class Model {
   std::vector<Index> node_corner_offsets_, node_corners_;
 
   double stable_step_ = 0.0;
+  double stability_factor_ = 1.0, max_frequency_ = 0.0;
   double elastic_energy_ = 0.0, hourglass_stored_ = 0.0;
   double viscous_power_ = 0.0, hourglass_power_ = 0.0;
   double previous_dt_ = 0.0;
