@@ -36,7 +36,8 @@ struct FingerMeshSpec {
   // rib_count: each raises the +y half of the section by rib_height at its centre over
   // an axial width rib_width (flat top of rib_width / 2, cosine flanks of rib_width / 4
   // each side). A mesh mapping only: the topology stays (n + 1)^2 (m + 1) nodes, so
-  // rib_width must be at least one axial element length to be resolved.
+  // rib_width must be at least two axial elements (2 length / divisions_length) for the
+  // flat top to hold a node; narrower ribs throw InvalidParameter("rib_width", ...).
   int rib_count = 0;
   double rib_height = 0;  // m
   double rib_width = 0;   // m

@@ -741,7 +741,12 @@ struct InpReader {
                           std::to_string(npe) + " nodes for " + type_name + ")");
             record.push_back(integer(field, record.empty() ? "element label" : "node label"));
           }
-          if (record.size() < static_cast<std::size_t>(npe + 1)) continue;  // continuation line
+          if (record.size() < static_cast<std::size_t>(npe + 1)) {
+            // Abaqus continues a data line only after a trailing comma (Keywords
+            // Reference, *ELEMENT data lines); anything else is a short record.
+            if (!line.ends_with(',')) break;
+            continue;
+          }
           InpBlock& block = blocks[b];
           const std::int64_t label = record[0];
           const auto [it, inserted] = element_of.emplace(label, std::pair{b, static_cast<Index>(block.element_labels.size())});
@@ -754,7 +759,8 @@ struct InpReader {
         }
         if (!record.empty())
           throw error("element record ends after " + std::to_string(record.size()) + " of " +
-                          std::to_string(npe + 1) + " values",
+                          std::to_string(npe + 1) + " values (label + " + std::to_string(npe) +
+                          " nodes for " + type_name + "; continue a record by ending its line with a comma)",
                       record_line);
         continue;
       }

@@ -15,7 +15,9 @@ namespace cosim::fe {
 
 // Reads a mesh by extension: ".msh" (Gmsh 4.1 ASCII) or ".inp" (Abaqus / CalculiX),
 // case-insensitive; any other extension throws InvalidParameter("--mesh", ...), an
-// unreadable file MeshFileError(path, 0, ...). The result passes Mesh::validate().
+// unreadable file MeshFileError(path, 0, ...). Both readers drop nodes that no volume
+// element references (they would carry no mass; node sets follow the renumbering), and
+// the result passes Mesh::validate().
 Mesh read_mesh(const std::string& path);
 
 // Gmsh MSH 4.1 ASCII. Volume elements: type 5 (hex8) and 4 (tet4), one block per
@@ -30,19 +32,23 @@ Mesh read_gmsh_msh(const std::string& path);
 Mesh read_gmsh_msh(std::istream& in, const std::string& name);
 
 // Abaqus / CalculiX input: *NODE, *ELEMENT (TYPE = C3D8, C3D8R, C3D8I -> hex8, C3D4 ->
-// tet4; ELSET= names the block, blocks of the same name and type merge, otherwise
-// "<TYPE>_<n>"), *NSET / *ELSET (labels, set names, or GENERATE first, last[, step]),
-// `**` comments, case-insensitive keywords, element records continued over lines
-// ending in a comma; other keywords and their data are skipped. Labels map to dense
-// 0-based indices in order of definition; node and element sets come out sorted unique.
+// tet4; ELSET= names the block, else the type name, e.g. "C3D8R"; *ELEMENT keywords of
+// the same block name and type append to one block; ELSET= of *ELEMENT can be used in
+// later *ELSET data but is not copied into Mesh::element_sets, the block carries it),
+// *NSET / *ELSET (labels, set names, or GENERATE first, last[, step]), `**` comments,
+// case-insensitive keywords, element records continued over lines ending in a comma.
+// Other keywords and their data are skipped, except *INCLUDE / INPUT= and *NODE,
+// SYSTEM=C|S, which are errors (the mesh would be incomplete or wrong). Labels map to
+// dense 0-based indices in order of definition; sets come out sorted unique.
 Mesh read_abaqus_inp(const std::string& path);
 Mesh read_abaqus_inp(std::istream& in, const std::string& name);
 
 // Writes *NODE, one *ELEMENT per block (hexes as `element_type`, one of C3D8, C3D8R,
 // C3D8I; tets as C3D4; ELSET = block name), *NSET per node set and *ELSET per element
 // set, labels 1-based (node i -> i + 1, global element e -> e + 1), at most 16 per line.
-// Coordinates are written with 17 significant digits, so read_abaqus_inp gives back
-// the same doubles.
+// Coordinates are written in the shortest form that round-trips (std::to_chars), so
+// read_mesh gives back the same doubles, connectivity, blocks and sets. Names with
+// blanks, commas, quotes, '*' or '=' throw InvalidParameter("mesh", ...).
 void write_inp(const Mesh& mesh, const std::string& path, const std::string& element_type = "C3D8R");
 
 // Writes a VTK XML UnstructuredGrid (raw appended binary, 64-bit headers) with the

@@ -167,7 +167,13 @@ double Model::total_mass() const {
 double Model::max_von_mises() const {
   double m = 0.0;
   for (double s : elem_von_mises_) m = std::max(m, s);
-  return m;
+  return std::sqrt(m);
+}
+
+std::vector<double> Model::element_von_mises() const {
+  std::vector<double> out(elem_von_mises_.size());
+  for (std::size_t e = 0; e < out.size(); ++e) out[e] = std::sqrt(elem_von_mises_[e]);
+  return out;
 }
 
 void Model::initialize() {
@@ -319,7 +325,7 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
       hourglass_stored_ += r.hourglass_energy;
       viscous_power_ += r.viscous_power;
       hourglass_power_ += r.hourglass_power;
-      elem_von_mises_[block.first_element + e] = r.von_mises;
+      elem_von_mises_[block.first_element + e] = r.von_mises_squared;
       elem_stable_step_[block.first_element + e] = r.stable_step;
       min_step = std::min(min_step, r.stable_step);
     }
@@ -344,7 +350,7 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
       s[1] = r.hourglass_energy;
       s[2] = r.viscous_power;
       s[3] = r.hourglass_power;
-      elem_von_mises_[block.first_element + e] = r.von_mises;
+      elem_von_mises_[block.first_element + e] = r.von_mises_squared;
       elem_stable_step_[block.first_element + e] = r.stable_step;
       min_step = std::min(min_step, r.stable_step);
     }

@@ -158,7 +158,7 @@ class Model {
   std::array<std::vector<double>, 3>& coupling_forces() { return f_coupling_; }
 
   // Per-element results of the last force evaluation (global element order).
-  const std::vector<double>& element_von_mises() const { return elem_von_mises_; }
+  std::vector<double> element_von_mises() const;  // equivalent Cauchy stress (Pa)
   const std::vector<double>& element_stable_steps() const { return elem_stable_step_; }
   double max_von_mises() const;
 
@@ -218,7 +218,8 @@ class Model {
   std::vector<double> nodal_volume0_, nodal_volume_, nodal_pressure_;
   double nodal_volumetric_energy_ = 0.0;
 
-  std::vector<double> elem_von_mises_, elem_stable_step_;
+  std::vector<double> elem_von_mises_;  // squared (Pa^2); see element_von_mises()
+  std::vector<double> elem_stable_step_;
   // Scratch for multi-threaded element loops: per-corner forces and element scalars.
   std::vector<double> corner_force_, element_scalars_;
   std::vector<RigidPose> pose_scratch_;

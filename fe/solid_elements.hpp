@@ -73,7 +73,7 @@ struct SolidElementResult {
   double hourglass_power = 0;   // viscous hourglass dissipation (W), >= 0
   double stable_step = 0;       // critical step of Table 1 at the current geometry (s)
   double jacobian = 0;          // J = det F
-  double von_mises = 0;         // equivalent Cauchy stress (Pa)
+  double von_mises_squared = 0; // squared equivalent Cauchy stress (Pa^2)
   double pressure = 0;          // -tr(sigma)/3 (Pa)
 };
 
@@ -110,16 +110,19 @@ inline Mat3 viscous_cauchy_stress(const Mat3& D, double Le, const SolidElementCo
 // Nonlinear Finite Elements, 2000, eq. 6.2.29 with omega_max = 2 / dt_c).
 inline double damped_solid_step(double Le, double trD, const SolidElementConstants& k) {
   const double q = bulk_viscosity_speed(Le, k.wave_speed, trD, k.bulk);
-  const double dt = solid_critical_time_step(Le, k.wave_speed, q);
+  // Q = 0 (no compression) is the common case: dt = Le / c without the square root.
+  const double dt = q == 0.0 ? Le / k.wave_speed : solid_critical_time_step(Le, k.wave_speed, q);
+  if (k.beta == 0.0) return dt;
   const double xi = k.beta / dt;
   return dt * (std::sqrt(1.0 + xi * xi) - xi);
 }
 
+// Stores the squared von Mises stress (the square root is taken only when read).
 inline void finish_stress_measures(const Mat3& tau, double J, SolidElementResult& out) {
   const Mat3 sigma = tau / J;
   const double p = sigma.trace() / 3.0;
   const Mat3 s = sigma - p * Mat3::Identity();
-  out.von_mises = std::sqrt(1.5 * s.cwiseProduct(s).sum());
+  out.von_mises_squared = 1.5 * s.cwiseProduct(s).sum();
   out.pressure = -p;
 }
 

@@ -326,6 +326,10 @@ TEST(MeshIo, MalformedInpReportsFileAndLine) {
   // Truncated element record (file ends after 3 of 5 values).
   const std::string truncated = inp_error(nodes + "*ELEMENT, TYPE=C3D4\n1, 1, 2,\n");
   EXPECT_NE(truncated.find("bad.inp:7:"), std::string::npos) << truncated;
+  // Short record without a continuation comma.
+  const std::string short_record = inp_error(nodes + "*ELEMENT, TYPE=C3D4\n1, 1, 2, 3\n2, 1, 2, 3, 4\n");
+  EXPECT_NE(short_record.find("bad.inp:7:"), std::string::npos) << short_record;
+  EXPECT_NE(short_record.find("4 of 5 values"), std::string::npos) << short_record;
   // Too many values.
   EXPECT_NE(inp_error(nodes + "*ELEMENT, TYPE=C3D4\n1, 1, 2, 3, 4, 5\n").find("bad.inp:7:"), std::string::npos);
   // Inverted tet.

@@ -1,0 +1,113 @@
+// Throughput of the explicit FE core: the hex8 Neo-Hookean internal-force kernel
+// alone, the whole force evaluation of a model, and one full explicit step of the
+// 725-element SM-A finger (5 x 5 x 29 hexes), reported as element-updates per second.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "fe/mesh_generators.hpp"
+#include "fe/model.hpp"
+
+using namespace cosim::fe;
+
+namespace {
+
+Mesh sm_a_finger() {
+  FingerMeshSpec spec;
+  spec.length = 0.1143;  // 4.5 in
+  spec.semi_axis_y = 0.0076;
+  spec.semi_axis_z = 0.012;
+  spec.divisions_section = 5;
+  spec.divisions_length = 29;
+  return make_finger_mesh(spec);
+}
+
+Model finger_model(int threads) {
+  ModelOptions options;
+  options.threads = threads;
+  options.rayleigh.alpha = 180.0;
+  options.gravity = Vec3(0, -9.81, 0);
+  Model model(sm_a_finger(), {BlockSettings{}}, options);
+  std::vector<Index> root = model.mesh().node_sets.at("root");
+  model.fix_nodes(root);
+  model.initialize();
+  // Deform it a little so the kernel works on a realistic non-trivial state.
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  for (Index i = 0; i < model.num_nodes(); ++i) model.set_initial_velocity(i, Vec3(u(rng), u(rng), u(rng)));
+  for (int s = 0; s < 20; ++s) model.step(model.stable_time_step());
+  return model;
+}
+
+}  // namespace
+
+// The kernel alone on gathered element data (no mesh access): upper bound of speed.
+static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
+  const Mesh mesh = sm_a_finger();
+  const ElementBlock& block = mesh.blocks[0];
+  const Index ne = block.num_elements();
+  std::vector<Hex8Reference> refs(ne);
+  std::vector<std::array<double, 24>> xs(ne), vs(ne);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> jitter(-1e-4, 1e-4);
+  for (Index e = 0; e < ne; ++e) {
+    double X[8][3];
+    for (int a = 0; a < 8; ++a) {
+      const Index n = block.element_nodes(e)[a];
+      X[a][0] = mesh.x[n];
+      X[a][1] = mesh.y[n];
+      X[a][2] = mesh.z[n];
+      for (int c = 0; c < 3; ++c) {
+        xs[e][a * 3 + c] = X[a][c] + jitter(rng);
+        vs[e][a * 3 + c] = 1e3 * jitter(rng);
+      }
+    }
+    refs[e] = make_hex8_reference(X);
+  }
+  MaterialParameters m;
+  SolidElementConstants k{m.shear_modulus(), m.lame_lambda(), m.bulk_modulus(),
+                          dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio),
+                          m.density, 0.0, BulkViscosity{}, 10.0, 0.0};
+  double sink = 0;
+  for (auto _ : state) {
+    for (Index e = 0; e < ne; ++e) {
+      SolidElementResult r{};
+      hex8_internal_force<MaterialModel::NeoHookean>(
+          refs[e], reinterpret_cast<const double(*)[3]>(xs[e].data()),
+          reinterpret_cast<const double(*)[3]>(vs[e].data()), k, r);
+      sink += r.force[3][1];
+    }
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["element_updates_per_s"] =
+      benchmark::Counter(static_cast<double>(ne) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["ns_per_element"] = benchmark::Counter(
+      static_cast<double>(ne) * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_element"] = state.counters["ns_per_element"].value * 1e9;
+}
+BENCHMARK(BM_Hex8NeoHookeanKernel)->Unit(benchmark::kMicrosecond);
+
+// Gather -> kernel -> scatter over the whole finger (internal forces only).
+static void BM_FingerInternalForces(benchmark::State& state) {
+  Model model = finger_model(static_cast<int>(state.range(0)));
+  for (auto _ : state) model.compute_internal_forces();
+  state.counters["element_updates_per_s"] = benchmark::Counter(
+      static_cast<double>(model.num_elements()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FingerInternalForces)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// One full explicit step: forces, Rayleigh damping, gravity, constraints, energies,
+// stable step, NaN check.
+static void BM_FingerExplicitStep(benchmark::State& state) {
+  Model model = finger_model(static_cast<int>(state.range(0)));
+  const double dt = model.stable_time_step();
+  for (auto _ : state) model.step(dt);
+  state.counters["element_updates_per_s"] = benchmark::Counter(
+      static_cast<double>(model.num_elements()) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["ns_per_element_step"] = benchmark::Counter(
+      static_cast<double>(model.num_elements()) * state.iterations(),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FingerExplicitStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();
