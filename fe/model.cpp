@@ -154,6 +154,12 @@ void Model::set_initial_velocity(Index node, const Vec3& velocity) {
   for (int c = 0; c < 3; ++c) v_[c][node] = velocity[c];
 }
 
+void Model::set_position(Index node, const Vec3& position) {
+  require(node >= 0 && node < num_nodes(), "set_position", "node " + std::to_string(node) + " out of range");
+  require(position.allFinite(), "set_position", "position must be finite");
+  for (int c = 0; c < 3; ++c) x_[c][node] = position[c];
+}
+
 Vec3 Model::displacement(Index node) const {
   return {x_[0][node] - mesh_.x[node], x_[1][node] - mesh_.y[node], x_[2][node] - mesh_.z[node]};
 }

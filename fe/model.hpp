@@ -175,6 +175,10 @@ class Model {
   // Evaluates internal forces at the current state (also updates stable step and
   // per-element results). Public for tests and for assembling checks.
   void compute_internal_forces();
+  // Moves one node to `position` (m) without stepping, e.g. to check the tangent
+  // stiffness against finite differences of compute_internal_forces(). Velocities,
+  // energies and constraints are left as they are.
+  void set_position(Index node, const Vec3& position);
 
   // Element constants (per element, mass-scaled) and reference data, for the tangent
   // stiffness assembly.

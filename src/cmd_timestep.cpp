@@ -8,8 +8,6 @@
 // fe/stable_time_step.hpp, i.e. the paper's Table 1 after Hallquist, LS-DYNA Theory
 // Manual, sec. 19. This file only validates input, picks the reference geometry and
 // writes the results.
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -29,8 +27,8 @@
 #include "fe/stable_time_step.hpp"
 #include "src/commands.hpp"
 #include "src/json.hpp"
+#include "src/output_files.hpp"
 
-extern char** environ;
 
 namespace cosim::app {
 namespace {
@@ -119,41 +117,6 @@ void check_material(StableStepElement element, double E, double rho, double nu) 
 }
 
 // ---------------------------------------------------------------- files
-
-// Creates DIR (and parents) if missing and checks that it is a writable directory.
-fs::path prepare_out_dir(const std::string& dir) {
-  if (dir.empty()) throw InvalidParameter("--out", "empty directory name");
-  const fs::path path(dir);
-  std::error_code ec;
-  if (fs::exists(path, ec) && !fs::is_directory(path, ec))
-    throw InvalidParameter("--out", "'" + dir + "' exists and is not a directory");
-  fs::create_directories(path, ec);
-  if (ec) throw InvalidParameter("--out", "cannot create directory '" + dir + "': " + ec.message());
-  if (::access(path.c_str(), W_OK | X_OK) != 0)
-    throw InvalidParameter("--out", "directory '" + dir + "' is not writable: " + std::strerror(errno));
-  return path;
-}
-
-// Writes `content` to a temporary file beside `path` and renames it into place, so a
-// reader never sees a half-written file and a failure leaves nothing behind.
-void write_file_atomically(const fs::path& path, const std::string& content) {
-  const fs::path tmp =
-      path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
-  auto fail = [&](const std::string& what) {
-    const int err = errno;
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw InvalidParameter("--out", "cannot " + what + " '" + path.string() + "': " +
-                                        (err ? std::strerror(err) : "I/O error"));
-  };
-  errno = 0;
-  std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-  if (!f) fail("create");
-  f << content;
-  f.close();
-  if (!f) fail("write");
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("rename into");
-}
 
 // ---------------------------------------------------------------- single element
 
@@ -287,40 +250,6 @@ Json run_table2(const fs::path& dir, bool json) {
   return out;
 }
 
-// Runs /usr/bin/python3 tools/plot_timestep_study.py DIR with its stdout sent to our
-// stderr (stdout may carry JSON). Returns an empty string on success, else why the
-// plots were skipped; throws when the script itself fails.
-std::string run_plot_script(const fs::path& dir) {
-  const char* python = "/usr/bin/python3";
-  const fs::path script = fs::path(COSIM_SOURCE_DIR) / "tools" / "plot_timestep_study.py";
-  if (::access(python, X_OK) != 0) return std::string(python) + " not found";
-  std::error_code ec;
-  if (!fs::is_regular_file(script, ec)) return "plot script " + script.string() + " not found";
-
-  std::fflush(stdout);
-  std::fflush(stderr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
-  const std::string script_s = script.string(), dir_s = dir.string();
-  std::vector<char*> argv = {const_cast<char*>(python), const_cast<char*>(script_s.c_str()),
-                             const_cast<char*>(dir_s.c_str()), nullptr};
-  pid_t pid = 0;
-  const int err = posix_spawn(&pid, python, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (err != 0) return std::string("cannot start ") + python + ": " + std::strerror(err);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw fe::Error(std::string("waiting for the plot script: ") + std::strerror(errno));
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
-  // Exit code 3 is the script's "numpy/matplotlib not installed".
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 3) return "numpy/matplotlib not available to " + std::string(python);
-  throw fe::Error("plot script " + script.string() + " failed (" +
-                  (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
-                                     : "signal " + std::to_string(WTERMSIG(status))) +
-                  "); the CSV files in " + dir.string() + " are complete");
-}
-
 Json run_table3(const fs::path& dir, bool json) {
   // Compute everything first, then write: a failure never leaves a partial set.
   std::vector<std::pair<fs::path, std::string>> files;
@@ -348,7 +277,7 @@ Json run_table3(const fs::path& dir, bool json) {
     names.emplace_back(path.string());
     if (!json) std::printf("wrote %s\n", path.c_str());
   }
-  const std::string skipped = run_plot_script(dir);
+  const std::string skipped = run_plot_script("plot_timestep_study.py", dir);
   Json::Array plots;
   if (skipped.empty()) {
     const fs::path png = dir / "fig2_timestep_study.png";
