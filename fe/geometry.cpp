@@ -30,19 +30,6 @@ double hex8_volume(const double p[8][3]) {
   return volume;
 }
 
-double hex8_max_face_area(const double p[8][3]) {
-  // Compare squared areas (|d1 x d2|^2 / 4) and take one square root at the end.
-  double largest = 0.0;
-  for (const auto& f : kHexFaces) {
-    double d1[3], d2[3], n[3];
-    sub3(p[f[2]], p[f[0]], d1);
-    sub3(p[f[3]], p[f[1]], d2);
-    cross3(d1, d2, n);
-    largest = std::max(largest, dot3(n, n));
-  }
-  return 0.5 * std::sqrt(largest);
-}
-
 double tet4_max_face_area(const double p[4][3]) {
   double largest = 0.0;
   for (const auto& f : kTetFaces) largest = std::max(largest, triangle_area(p[f[0]], p[f[1]], p[f[2]]));

@@ -55,8 +55,20 @@ inline constexpr int kTetFaces[4][3] = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 
 // degree <= 2 in each parent coordinate, so 2x2x2 Gauss quadrature is exact.
 double hex8_volume(const double p[8][3]);
 
-// Largest face area of a hex (C3D8 order).
-double hex8_max_face_area(const double p[8][3]);
+// Largest face area of a hex (C3D8 order). Inline: it is on the hot path of the
+// stable time step. Compares squared areas (|d1 x d2|^2 / 4), one square root.
+inline double hex8_max_face_area(const double p[8][3]) {
+  double largest = 0.0;
+  for (const auto& f : kHexFaces) {
+    double d1[3], d2[3], n[3];
+    sub3(p[f[2]], p[f[0]], d1);
+    sub3(p[f[3]], p[f[1]], d2);
+    cross3(d1, d2, n);
+    const double a2 = dot3(n, n);
+    largest = a2 > largest ? a2 : largest;
+  }
+  return 0.5 * std::sqrt(largest);
+}
 // Largest face area of a tet.
 double tet4_max_face_area(const double p[4][3]);
 

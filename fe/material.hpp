@@ -62,7 +62,7 @@ inline PointStress linear_elastic_stress(const Mat3& F, double mu, double lambda
 //   tau = mu dev(B_bar) + kappa J (J - 1) I,     B_bar = J^(-2/3) F F^T
 // Its small-strain limit is Hooke's law with the same mu and kappa, so E and nu keep
 // their meaning. Requires J > 0 (checked by the caller).
-inline PointStress neo_hookean_stress(const Mat3& F, double J, double mu, double kappa) {
+[[gnu::always_inline]] inline PointStress neo_hookean_stress(const Mat3& F, double J, double mu, double kappa) {
   const Mat3 B = F * F.transpose();
   const double j23 = std::cbrt(1.0 / (J * J));  // J^(-2/3)
   const double i1_bar = j23 * B.trace();

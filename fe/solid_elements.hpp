@@ -118,7 +118,7 @@ inline double damped_solid_step(double Le, double trD, const SolidElementConstan
 }
 
 // Stores the squared von Mises stress (the square root is taken only when read).
-inline void finish_stress_measures(const Mat3& tau, double J, SolidElementResult& out) {
+[[gnu::always_inline]] inline void finish_stress_measures(const Mat3& tau, double J, SolidElementResult& out) {
   const Mat3 sigma = tau / J;
   const double p = sigma.trace() / 3.0;
   const Mat3 s = sigma - p * Mat3::Identity();
@@ -129,7 +129,7 @@ inline void finish_stress_measures(const Mat3& tau, double J, SolidElementResult
 // Common part of both element types: from F and Fdot, the first Piola stress P
 // (elastic + viscous) and the stress measures. Returns P.
 template <MaterialModel Model>
-inline Mat3 first_piola(const Mat3& F, const Mat3& Fdot, double J, double Le_of_volume_area_ratio,
+[[gnu::always_inline]] inline Mat3 first_piola(const Mat3& F, const Mat3& Fdot, double J, double Le_of_volume_area_ratio,
                         const SolidElementConstants& k, SolidElementResult& out, double volume0,
                         const PointStress& elastic) {
   Mat3 P;

@@ -4,7 +4,7 @@ include(GoogleTest)
 # One executable per module; each test file is tests/<module>/test_<unit>.cpp.
 # Tests whose name ends in "Long" are verification runs labelled `long` and kept out
 # of the default suite (run them with tools/verify.sh).
-foreach(module fe src)
+foreach(module fe rigid coupling src)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
   if(NOT sources)
     continue()
