@@ -72,4 +72,34 @@ inline double hex8_max_face_area(const double p[8][3]) {
 // Largest face area of a tet.
 double tet4_max_face_area(const double p[4][3]);
 
+// Component-major variants (x[c][a], component c of node a) for the element kernels.
+inline double hex8_max_face_area(const double x[3][8]) {
+  double largest = 0.0;
+  for (const auto& f : kHexFaces) {
+    double d1[3], d2[3], n[3];
+    for (int c = 0; c < 3; ++c) {
+      d1[c] = x[c][f[2]] - x[c][f[0]];
+      d2[c] = x[c][f[3]] - x[c][f[1]];
+    }
+    cross3(d1, d2, n);
+    const double a2 = dot3(n, n);
+    largest = a2 > largest ? a2 : largest;
+  }
+  return 0.5 * std::sqrt(largest);
+}
+inline double tet4_max_face_area(const double x[3][4]) {
+  double largest = 0.0;
+  for (const auto& f : kTetFaces) {
+    double e1[3], e2[3], n[3];
+    for (int c = 0; c < 3; ++c) {
+      e1[c] = x[c][f[1]] - x[c][f[0]];
+      e2[c] = x[c][f[2]] - x[c][f[0]];
+    }
+    cross3(e1, e2, n);
+    const double a2 = dot3(n, n);
+    largest = a2 > largest ? a2 : largest;
+  }
+  return 0.5 * std::sqrt(largest);
+}
+
 }  // namespace cosim::fe

@@ -295,11 +295,11 @@ void Model::apply_prescribed(double time) {
   }
 }
 
-template <typename Kernel>
+template <int NPE, typename Kernel>
 void Model::element_loop(BlockData& block, const Kernel& kernel) {
   const std::size_t b = static_cast<std::size_t>(&block - block_data_.data());
   const ElementBlock& mb = mesh_.blocks[b];
-  const int npe = nodes_per_element(block.type);
+  constexpr int npe = NPE;
   const Index ne = mb.num_elements();
   Index failed = std::numeric_limits<Index>::max();
   double failed_jacobian = 0.0;
@@ -307,11 +307,11 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
 
   auto evaluate = [&](Index e, SolidElementResult& r) {
     const Index* nodes = mb.element_nodes(e);
-    double x[8][3], v[8][3];
-    for (int a = 0; a < npe; ++a)
-      for (int c = 0; c < 3; ++c) {
-        x[a][c] = x_[c][nodes[a]];
-        v[a][c] = v_[c][nodes[a]];
+    alignas(32) double x[3][NPE], v[3][NPE];  // component-major gather from SoA
+    for (int c = 0; c < 3; ++c)
+      for (int a = 0; a < npe; ++a) {
+        x[c][a] = x_[c][nodes[a]];
+        v[c][a] = v_[c][nodes[a]];
       }
     return kernel(e, x, v, r);
   };
@@ -326,7 +326,7 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
       }
       const Index* nodes = mb.element_nodes(e);
       for (int a = 0; a < npe; ++a)
-        for (int c = 0; c < 3; ++c) f_int_[c][nodes[a]] += r.force[a][c];
+        for (int c = 0; c < 3; ++c) f_int_[c][nodes[a]] += r.force[c][a];
       elastic_energy_ += r.elastic_energy;
       hourglass_stored_ += r.hourglass_energy;
       viscous_power_ += r.viscous_power;
@@ -350,7 +350,7 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
       }
       double* out = corner_force_.data() + (corner0 + static_cast<std::size_t>(e) * npe) * 3;
       for (int a = 0; a < npe; ++a)
-        for (int c = 0; c < 3; ++c) out[a * 3 + c] = r.force[a][c];
+        for (int c = 0; c < 3; ++c) out[a * 3 + c] = r.force[c][a];
       double* s = scalars.data() + static_cast<std::size_t>(e) * 4;
       s[0] = r.elastic_energy;
       s[1] = r.hourglass_energy;
@@ -391,11 +391,11 @@ void Model::compute_internal_forces() {
     const ElementBlock& mb = mesh_.blocks[b];
     if (block.type == ElementType::Hex8) {
       if (block.model == MaterialModel::NeoHookean)
-        element_loop(block, [&](Index e, const double (*x)[3], const double (*v)[3], SolidElementResult& r) {
+        element_loop<8>(block, [&](Index e, const double (*x)[8], const double (*v)[8], SolidElementResult& r) {
           return hex8_internal_force<MaterialModel::NeoHookean>(block.hex[e], x, v, block.constants[e], r);
         });
       else
-        element_loop(block, [&](Index e, const double (*x)[3], const double (*v)[3], SolidElementResult& r) {
+        element_loop<8>(block, [&](Index e, const double (*x)[8], const double (*v)[8], SolidElementResult& r) {
           return hex8_internal_force<MaterialModel::LinearElastic>(block.hex[e], x, v, block.constants[e], r);
         });
     } else if (block.tet_formulation == TetFormulation::NodalPressure) {
@@ -406,9 +406,9 @@ void Model::compute_internal_forces() {
       std::fill(nodal_volume0_.begin(), nodal_volume0_.end(), 0.0);
       for (Index e = 0; e < ne; ++e) {
         const Index* nodes = mb.element_nodes(e);
-        double x[4][3];
+        double x[3][4];
         for (int a = 0; a < 4; ++a)
-          for (int c = 0; c < 3; ++c) x[a][c] = x_[c][nodes[a]];
+          for (int c = 0; c < 3; ++c) x[c][a] = x_[c][nodes[a]];
         const double J = tet4_jacobian(block.tet[e], x);
         if (!(J > 0.0)) throw InvertedElementError(block.first_element + e, step_count_, time_, J);
         for (int a = 0; a < 4; ++a) {
@@ -423,7 +423,7 @@ void Model::compute_internal_forces() {
         nodal_pressure_[i] = neo_hookean_pressure(J, kappa);
         nodal_volumetric_energy_ += nodal_volume0_[i] * neo_hookean_volumetric_energy(J, kappa);
       }
-      element_loop(block, [&](Index e, const double (*x)[3], const double (*v)[3], SolidElementResult& r) {
+      element_loop<4>(block, [&](Index e, const double (*x)[4], const double (*v)[4], SolidElementResult& r) {
         const Index* nodes = mb.element_nodes(e);
         const double p = 0.25 * (nodal_pressure_[nodes[0]] + nodal_pressure_[nodes[1]] +
                                  nodal_pressure_[nodes[2]] + nodal_pressure_[nodes[3]]);
@@ -431,11 +431,11 @@ void Model::compute_internal_forces() {
       });
     } else {
       if (block.model == MaterialModel::NeoHookean)
-        element_loop(block, [&](Index e, const double (*x)[3], const double (*v)[3], SolidElementResult& r) {
+        element_loop<4>(block, [&](Index e, const double (*x)[4], const double (*v)[4], SolidElementResult& r) {
           return tet4_internal_force<MaterialModel::NeoHookean>(block.tet[e], x, v, block.constants[e], r);
         });
       else
-        element_loop(block, [&](Index e, const double (*x)[3], const double (*v)[3], SolidElementResult& r) {
+        element_loop<4>(block, [&](Index e, const double (*x)[4], const double (*v)[4], SolidElementResult& r) {
           return tet4_internal_force<MaterialModel::LinearElastic>(block.tet[e], x, v, block.constants[e], r);
         });
     }

@@ -197,7 +197,7 @@ class Model {
   bool is_prescribed(Index node) const { return prescribed_index_[node] >= 0; }
 
  private:
-  template <typename Kernel>
+  template <int NodesPerElement, typename Kernel>
   void element_loop(BlockData& block, const Kernel& kernel);
   void apply_prescribed(double time);  // sets prescribed nodes to their pose
   void check_finite() const;

@@ -37,6 +37,7 @@ Hex8Reference make_hex8_reference(const double X[8][3]) {
   for (int a = 0; a < 8; ++a)
     for (int j = 0; j < 3; ++j) {
       ref.grad[a][j] /= ref.volume;
+      ref.grad_t[j][a] = ref.grad[a][j];
       ref.sum_grad_sq += ref.grad[a][j] * ref.grad[a][j];
     }
   // FB hourglass vectors: gamma_a = Gamma_a - (sum_b Gamma_b X_b) . b_a.
@@ -47,6 +48,11 @@ Hex8Reference make_hex8_reference(const double X[8][3]) {
     for (int a = 0; a < 8; ++a)
       ref.gamma[m][a] = kHourglassBase[m][a] - (h[0] * ref.grad[a][0] + h[1] * ref.grad[a][1] +
                                                 h[2] * ref.grad[a][2]);
+  }
+  for (int a = 0; a < 8; ++a) {
+    for (int j = 0; j < 3; ++j) ref.grad4[a][j] = ref.grad[a][j];
+    ref.grad4[a][3] = 0.0;
+    for (int m = 0; m < 4; ++m) ref.gamma_t[a][m] = ref.gamma[m][a];
   }
   return ref;
 }
@@ -63,6 +69,7 @@ Tet4Reference make_tet4_reference(const double X[4][3]) {
   for (int j = 0; j < 3; ++j) {
     ref.grad[0][j] = -(inv(0, j) + inv(1, j) + inv(2, j));
     for (int a = 1; a < 4; ++a) ref.grad[a][j] = inv(a - 1, j);
+    for (int a = 0; a < 4; ++a) ref.grad_t[j][a] = ref.grad[a][j];
   }
   return ref;
 }

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <cmath>
+#include <cstring>
 
 #include "fe/geometry.hpp"
 #include "fe/material.hpp"
@@ -38,12 +39,17 @@ inline constexpr double kHourglassBase[4][8] = {{1, -1, 1, -1, 1, -1, 1, -1},
 // Per-element data computed once from the reference configuration.
 struct Hex8Reference {
   double grad[8][3];      // b_a (1/m)
+  double grad_t[3][8];    // the same, component-major: the kernel's layout
   double gamma[4][8];     // FB hourglass vectors (-)
+  // Padded copies for 4-wide inner loops: grad4[a] = (b_a, 0), gamma_t[a][m] = gamma^m_a.
+  alignas(32) double grad4[8][4];
+  alignas(32) double gamma_t[8][4];
   double volume;          // V0 (m^3)
   double sum_grad_sq;     // sum_a b_a . b_a (1/m^2), scales the hourglass coefficients
 };
 struct Tet4Reference {
-  double grad[4][3];  // grad0 N_a (1/m)
+  double grad[4][3];    // grad0 N_a (1/m)
+  double grad_t[3][4];  // the same, component-major: the kernel's layout
   double volume;      // V0 (m^3)
 };
 
@@ -65,8 +71,11 @@ struct SolidElementConstants {
   double hourglass_damping;    // d (N s/m), per mode and direction
 };
 
+// Nodal arrays in the kernels are component-major, x[c][a] for component c of node
+// a, which is how structure-of-arrays node data gathers, and lets the small matrix
+// products below run on contiguous rows.
 struct SolidElementResult {
-  double force[8][3];        // internal force f_int (N); M a = f_ext - f_int
+  double force[3][8];        // internal force f_int[c][a] (N); M a = f_ext - f_int
   double elastic_energy = 0;    // V0 W(F) (J)
   double hourglass_energy = 0;  // 1/2 k sum |q|^2 (J)
   double viscous_power = 0;     // bulk viscosity + Rayleigh beta dissipation (W), >= 0
@@ -157,18 +166,34 @@ template <MaterialModel Model>
 }  // namespace detail
 
 // One-point hex8 with FB hourglass control. x, v: current nodal positions and
-// velocities (v at t - dt/2). Returns false (out.jacobian <= 0) for an inverted
-// element without computing forces.
+// velocities (v at t - dt/2), component-major. Returns false (out.jacobian <= 0) for
+// an inverted element without computing forces.
 template <MaterialModel Model>
-inline bool hex8_internal_force(const Hex8Reference& ref, const double x[8][3], const double v[8][3],
-                                const SolidElementConstants& k, SolidElementResult& out) {
-  Mat3 F = Mat3::Zero(), Fdot = Mat3::Zero();
+inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restrict x)[8],
+                                const double (*__restrict v)[8], const SolidElementConstants& k,
+                                SolidElementResult& out) {
+  // F = sum_a x_a (x) b_a and Fdot likewise, with the node loop outermost: nine
+  // independent accumulators the compiler keeps in registers. The force is built in
+  // a local array (no aliasing with the inputs) and copied out once.
+  // Rows of F (and Fdot, and the hourglass amplitudes) accumulate 4-wide over the
+  // padded reference arrays: vector multiply-adds without reductions.
+  alignas(32) double Fr[3][4] = {}, Fdr[3][4] = {}, q[3][4] = {}, qd[3][4] = {};
   for (int a = 0; a < 8; ++a)
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        F(i, j) += x[a][i] * ref.grad[a][j];
-        Fdot(i, j) += v[a][i] * ref.grad[a][j];
+    for (int i = 0; i < 3; ++i) {
+      const double xa = x[i][a], va = v[i][a];
+      for (int j = 0; j < 4; ++j) {
+        Fr[i][j] += xa * ref.grad4[a][j];
+        Fdr[i][j] += va * ref.grad4[a][j];
+        q[i][j] += xa * ref.gamma_t[a][j];
+        qd[i][j] += va * ref.gamma_t[a][j];
       }
+    }
+  Mat3 F, Fdot;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      F(i, j) = Fr[i][j];
+      Fdot(i, j) = Fdr[i][j];
+    }
   const double J = F.determinant();
   out.jacobian = J;
   if (!(J > 0.0)) return false;
@@ -177,51 +202,46 @@ inline bool hex8_internal_force(const Hex8Reference& ref, const double x[8][3], 
   const double Le = J * ref.volume / hex8_max_face_area(x);
   const PointStress elastic = detail::elastic_stress<Model>(F, J, k);
   out.elastic_energy = ref.volume * elastic.energy_density;
-  const Mat3 P = detail::first_piola<Model>(F, Fdot, J, Le, k, out, ref.volume, elastic);
+  const Mat3 P = ref.volume * detail::first_piola<Model>(F, Fdot, J, Le, k, out, ref.volume, elastic);
 
-  for (int a = 0; a < 8; ++a)
-    for (int i = 0; i < 3; ++i)
-      out.force[a][i] = ref.volume * (P(i, 0) * ref.grad[a][0] + P(i, 1) * ref.grad[a][1] +
-                                      P(i, 2) * ref.grad[a][2]);
+  // f_a = V0 P b_a; rows of the component-major output are contiguous over nodes.
+  alignas(32) double f[3][8];
+  for (int i = 0; i < 3; ++i) {
+    const double p0 = P(i, 0), p1 = P(i, 1), p2 = P(i, 2);
+    for (int a = 0; a < 8; ++a) f[i][a] = p0 * ref.grad_t[0][a] + p1 * ref.grad_t[1][a] + p2 * ref.grad_t[2][a];
+  }
 
   // Hourglass: q^alpha = sum_a gamma^alpha_a x_a (the reference part vanishes since
   // gamma is orthogonal to X), qdot likewise from v. Force gamma_a (k q + d' qdot).
-  double stored = 0.0, hourglass_power = 0.0, beta_power = 0.0;
   const double d_total = k.hourglass_damping + k.beta * k.hourglass_stiffness;
-  for (int m = 0; m < 4; ++m) {
-    double q[3] = {0, 0, 0}, qdot[3] = {0, 0, 0};
-    for (int a = 0; a < 8; ++a)
-      for (int i = 0; i < 3; ++i) {
-        q[i] += ref.gamma[m][a] * x[a][i];
-        qdot[i] += ref.gamma[m][a] * v[a][i];
-      }
-    double resultant[3];
-    for (int i = 0; i < 3; ++i) {
-      resultant[i] = k.hourglass_stiffness * q[i] + d_total * qdot[i];
-      stored += q[i] * q[i];
-      const double qdot2 = qdot[i] * qdot[i];
-      hourglass_power += k.hourglass_damping * qdot2;
-      beta_power += k.beta * k.hourglass_stiffness * qdot2;
+  double stored = 0.0, qdot2 = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    double r[4];
+    for (int m = 0; m < 4; ++m) {
+      stored += q[i][m] * q[i][m];
+      qdot2 += qd[i][m] * qd[i][m];
+      r[m] = k.hourglass_stiffness * q[i][m] + d_total * qd[i][m];
     }
     for (int a = 0; a < 8; ++a)
-      for (int i = 0; i < 3; ++i) out.force[a][i] += ref.gamma[m][a] * resultant[i];
+      f[i][a] += ref.gamma[0][a] * r[0] + ref.gamma[1][a] * r[1] + ref.gamma[2][a] * r[2] + ref.gamma[3][a] * r[3];
   }
+  std::memcpy(out.force, f, sizeof f);
   out.hourglass_energy = 0.5 * k.hourglass_stiffness * stored;
-  out.hourglass_power = hourglass_power;
-  out.viscous_power += beta_power;
+  out.hourglass_power = k.hourglass_damping * qdot2;
+  out.viscous_power += k.beta * k.hourglass_stiffness * qdot2;
   return true;
 }
 
 // Constant-strain tet4. With `nodal_pressure` >= 0 ... see tet4_internal_force_anp.
 template <MaterialModel Model>
-inline bool tet4_internal_force(const Tet4Reference& ref, const double x[4][3], const double v[4][3],
+inline bool tet4_internal_force(const Tet4Reference& ref, const double x[3][4], const double v[3][4],
                                 const SolidElementConstants& k, SolidElementResult& out) {
   Mat3 F = Mat3::Zero(), Fdot = Mat3::Zero();
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
-        F(i, j) += x[a][i] * ref.grad[a][j];
-        Fdot(i, j) += v[a][i] * ref.grad[a][j];
+        F(i, j) += x[i][a] * ref.grad[a][j];
+        Fdot(i, j) += v[i][a] * ref.grad[a][j];
       }
   const double J = F.determinant();
   out.jacobian = J;
@@ -233,7 +253,7 @@ inline bool tet4_internal_force(const Tet4Reference& ref, const double x[4][3], 
   const Mat3 P = detail::first_piola<Model>(F, Fdot, J, Le, k, out, ref.volume, elastic);
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i)
-      out.force[a][i] = ref.volume * (P(i, 0) * ref.grad[a][0] + P(i, 1) * ref.grad[a][1] +
+      out.force[i][a] = ref.volume * (P(i, 0) * ref.grad[a][0] + P(i, 1) * ref.grad[a][1] +
                                       P(i, 2) * ref.grad[a][2]);
   out.hourglass_energy = 0.0;
   out.hourglass_power = 0.0;
@@ -242,11 +262,11 @@ inline bool tet4_internal_force(const Tet4Reference& ref, const double x[4][3], 
 
 // Volume ratio J of a tet4 at the current positions (first pass of the nodal
 // pressure tet).
-inline double tet4_jacobian(const Tet4Reference& ref, const double x[4][3]) {
+inline double tet4_jacobian(const Tet4Reference& ref, const double x[3][4]) {
   Mat3 F = Mat3::Zero();
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) F(i, j) += x[a][i] * ref.grad[a][j];
+      for (int j = 0; j < 3; ++j) F(i, j) += x[i][a] * ref.grad[a][j];
   return F.determinant();
 }
 
@@ -255,15 +275,15 @@ inline double tet4_jacobian(const Tet4Reference& ref, const double x[4][3]) {
 // nodal pressures p_n = kappa (J_n - 1), J_n = V_n / V0_n over the nodal patches.
 // The volumetric energy is stored per node by the caller, so elastic_energy holds
 // the deviatoric part only. The force is the exact gradient of that total energy.
-inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[4][3],
-                                      const double v[4][3], double element_pressure,
+inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[3][4],
+                                      const double v[3][4], double element_pressure,
                                       const SolidElementConstants& k, SolidElementResult& out) {
   Mat3 F = Mat3::Zero(), Fdot = Mat3::Zero();
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
-        F(i, j) += x[a][i] * ref.grad[a][j];
-        Fdot(i, j) += v[a][i] * ref.grad[a][j];
+        F(i, j) += x[i][a] * ref.grad[a][j];
+        Fdot(i, j) += v[i][a] * ref.grad[a][j];
       }
   const double J = F.determinant();
   out.jacobian = J;
@@ -275,7 +295,7 @@ inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[4
   const Mat3 P = detail::first_piola<MaterialModel::NeoHookean>(F, Fdot, J, Le, k, out, ref.volume, elastic);
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i)
-      out.force[a][i] = ref.volume * (P(i, 0) * ref.grad[a][0] + P(i, 1) * ref.grad[a][1] +
+      out.force[i][a] = ref.volume * (P(i, 0) * ref.grad[a][0] + P(i, 1) * ref.grad[a][1] +
                                       P(i, 2) * ref.grad[a][2]);
   out.hourglass_energy = 0.0;
   out.hourglass_power = 0.0;

@@ -10,7 +10,13 @@ foreach(module fe rigid coupling src)
     continue()
   endif()
   add_executable(test_${module} ${sources})
-  target_link_libraries(test_${module} PRIVATE cosim_app GTest::gtest GTest::gtest_main)
+  # Each suite links only its own module, which keeps the dependency direction honest.
+  if(module STREQUAL "src")
+    set(module_library cosim_app)
+  else()
+    set(module_library cosim_${module})
+  endif()
+  target_link_libraries(test_${module} PRIVATE ${module_library} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${module} PRIVATE
     COSIM_BINARY="${PROJECT_BINARY_DIR}/cosim"
     COSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

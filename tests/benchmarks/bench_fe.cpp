@@ -58,8 +58,8 @@ static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
       X[a][1] = mesh.y[n];
       X[a][2] = mesh.z[n];
       for (int c = 0; c < 3; ++c) {
-        xs[e][a * 3 + c] = X[a][c] + jitter(rng);
-        vs[e][a * 3 + c] = 1e3 * jitter(rng);
+        xs[e][c * 8 + a] = X[a][c] + jitter(rng);  // component-major, as the kernel takes
+        vs[e][c * 8 + a] = 1e3 * jitter(rng);
       }
     }
     refs[e] = make_hex8_reference(X);
@@ -73,9 +73,9 @@ static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
     for (Index e = 0; e < ne; ++e) {
       SolidElementResult r{};
       hex8_internal_force<MaterialModel::NeoHookean>(
-          refs[e], reinterpret_cast<const double(*)[3]>(xs[e].data()),
-          reinterpret_cast<const double(*)[3]>(vs[e].data()), k, r);
-      sink += r.force[3][1];
+          refs[e], reinterpret_cast<const double(*)[8]>(xs[e].data()),
+          reinterpret_cast<const double(*)[8]>(vs[e].data()), k, r);
+      sink += r.force[1][3];
     }
     benchmark::DoNotOptimize(sink);
   }

@@ -36,6 +36,18 @@ void distorted_tet(double X[4][3]) {
     for (int i = 0; i < 3; ++i) X[a][i] = 0.01 * base[a][i];
 }
 
+// The kernels take component-major arrays x[c][a].
+template <int N>
+struct ComponentMajor {
+  double v[3][N];
+  explicit ComponentMajor(const double rows[N][3]) {
+    for (int a = 0; a < N; ++a)
+      for (int c = 0; c < 3; ++c) v[c][a] = rows[a][c];
+  }
+};
+using Cm8 = ComponentMajor<8>;
+using Cm4 = ComponentMajor<4>;
+
 Mat3 deformation_gradient_hex(const Hex8Reference& ref, const double x[8][3]) {
   Mat3 F = Mat3::Zero();
   for (int a = 0; a < 8; ++a)
@@ -70,10 +82,10 @@ TEST(Hex8, PatchTestLinearFieldGivesConstantStrain) {
   // Equilibrium of the constant stress: the nodal forces sum to zero.
   const auto k = rubber_constants(1e3);
   SolidElementResult r;
-  ASSERT_TRUE(hex8_internal_force<MaterialModel::LinearElastic>(ref, x, v, k, r));
+  ASSERT_TRUE(hex8_internal_force<MaterialModel::LinearElastic>(ref, Cm8(x).v, Cm8(v).v, k, r));
   for (int i = 0; i < 3; ++i) {
     double sum = 0;
-    for (int a = 0; a < 8; ++a) sum += r.force[a][i];
+    for (int a = 0; a < 8; ++a) sum += r.force[i][a];
     EXPECT_NEAR(sum, 0.0, 1e-9);
   }
   const Mat3 eps = 0.5 * (A + A.transpose()) - Mat3::Identity();
@@ -82,7 +94,7 @@ TEST(Hex8, PatchTestLinearFieldGivesConstantStrain) {
     for (int i = 0; i < 3; ++i) {
       double expected = 0;
       for (int j = 0; j < 3; ++j) expected += ref.volume * sigma(i, j) * ref.grad[a][j];
-      EXPECT_NEAR(r.force[a][i], expected, 1e-9 * std::abs(sigma.norm() * ref.volume * 100));
+      EXPECT_NEAR(r.force[i][a], expected, 1e-9 * std::abs(sigma.norm() * ref.volume * 100));
     }
 }
 
@@ -119,10 +131,10 @@ TEST(Hex8, RigidRotationGivesZeroForce) {
   }
   const auto k = rubber_constants(50.0);
   SolidElementResult r;
-  ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, x, v, k, r));
+  ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, r));
   // Force scale: E * element area ~ 6.1e6 * 1e-4 = 610 N per unit strain.
   for (int a = 0; a < 8; ++a)
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.force[a][i], 0.0, 610 * 1e-10);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.force[i][a], 0.0, 610 * 1e-10);
   EXPECT_NEAR(r.elastic_energy, 0.0, 1e-12);
   EXPECT_NEAR(r.hourglass_energy, 0.0, 1e-12);
 }
@@ -138,13 +150,13 @@ TEST(Tet4, RigidRotationGivesZeroForce) {
   }
   const auto k = rubber_constants();
   SolidElementResult r;
-  ASSERT_TRUE(tet4_internal_force<MaterialModel::NeoHookean>(ref, x, v, k, r));
+  ASSERT_TRUE(tet4_internal_force<MaterialModel::NeoHookean>(ref, Cm4(x).v, Cm4(v).v, k, r));
   for (int a = 0; a < 4; ++a)
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.force[a][i], 0.0, 610 * 1e-10);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.force[i][a], 0.0, 610 * 1e-10);
   // Nodal-pressure variant with J_n = 1 (p = 0) at the rotated state.
-  ASSERT_TRUE(tet4_nodal_pressure_force(ref, x, v, 0.0, k, r));
+  ASSERT_TRUE(tet4_nodal_pressure_force(ref, Cm4(x).v, Cm4(v).v, 0.0, k, r));
   for (int a = 0; a < 4; ++a)
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.force[a][i], 0.0, 610 * 1e-10);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.force[i][a], 0.0, 610 * 1e-10);
 }
 
 // The internal force is the gradient of the stored energy (elastic + hourglass),
@@ -159,22 +171,22 @@ TEST(Hex8, ForceIsGradientOfStoredEnergy) {
     for (int i = 0; i < 3; ++i) x[a][i] = X[a][i] * (1.0 + jitter(rng)) + 0.001 * jitter(rng);
   const auto k = rubber_constants(200.0);
   SolidElementResult r;
-  ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, x, v, k, r));
+  ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, r));
   const double h = 1e-8;
   double scale = 0;
   for (int a = 0; a < 8; ++a)
-    for (int i = 0; i < 3; ++i) scale = std::max(scale, std::abs(r.force[a][i]));
+    for (int i = 0; i < 3; ++i) scale = std::max(scale, std::abs(r.force[i][a]));
   for (int a = 0; a < 8; ++a)
     for (int i = 0; i < 3; ++i) {
       SolidElementResult rp, rm;
       const double keep = x[a][i];
       x[a][i] = keep + h;
-      hex8_internal_force<MaterialModel::NeoHookean>(ref, x, v, k, rp);
+      hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, rp);
       x[a][i] = keep - h;
-      hex8_internal_force<MaterialModel::NeoHookean>(ref, x, v, k, rm);
+      hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, rm);
       x[a][i] = keep;
       const double dE = ((rp.elastic_energy + rp.hourglass_energy) - (rm.elastic_energy + rm.hourglass_energy)) / (2 * h);
-      EXPECT_NEAR(r.force[a][i], dE, 1e-6 * scale) << "node " << a << " dir " << i;
+      EXPECT_NEAR(r.force[i][a], dE, 1e-6 * scale) << "node " << a << " dir " << i;
     }
 }
 
@@ -188,21 +200,21 @@ TEST(Tet4, ForceIsGradientOfStoredEnergy) {
     for (int i = 0; i < 3; ++i) x[a][i] = X[a][i] * (1.0 + jitter(rng));
   const auto k = rubber_constants();
   SolidElementResult r;
-  ASSERT_TRUE(tet4_internal_force<MaterialModel::NeoHookean>(ref, x, v, k, r));
+  ASSERT_TRUE(tet4_internal_force<MaterialModel::NeoHookean>(ref, Cm4(x).v, Cm4(v).v, k, r));
   double scale = 0;
   for (int a = 0; a < 4; ++a)
-    for (int i = 0; i < 3; ++i) scale = std::max(scale, std::abs(r.force[a][i]));
+    for (int i = 0; i < 3; ++i) scale = std::max(scale, std::abs(r.force[i][a]));
   const double h = 1e-8;
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i) {
       SolidElementResult rp, rm;
       const double keep = x[a][i];
       x[a][i] = keep + h;
-      tet4_internal_force<MaterialModel::NeoHookean>(ref, x, v, k, rp);
+      tet4_internal_force<MaterialModel::NeoHookean>(ref, Cm4(x).v, Cm4(v).v, k, rp);
       x[a][i] = keep - h;
-      tet4_internal_force<MaterialModel::NeoHookean>(ref, x, v, k, rm);
+      tet4_internal_force<MaterialModel::NeoHookean>(ref, Cm4(x).v, Cm4(v).v, k, rm);
       x[a][i] = keep;
-      EXPECT_NEAR(r.force[a][i], (rp.elastic_energy - rm.elastic_energy) / (2 * h), 1e-6 * scale);
+      EXPECT_NEAR(r.force[i][a], (rp.elastic_energy - rm.elastic_energy) / (2 * h), 1e-6 * scale);
     }
 }
 
@@ -214,7 +226,7 @@ TEST(Hex8, InvertedElementIsDetected) {
   for (int a = 0; a < 8; ++a)
     for (int i = 0; i < 3; ++i) x[a][i] = i == 2 ? -X[a][i] : X[a][i];  // mirror: J < 0
   SolidElementResult r;
-  EXPECT_FALSE(hex8_internal_force<MaterialModel::NeoHookean>(ref, x, v, rubber_constants(), r));
+  EXPECT_FALSE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, rubber_constants(), r));
   EXPECT_LT(r.jacobian, 0.0);
 }
 
@@ -228,7 +240,7 @@ TEST(Hex8, StableStepMatchesTable1AtRest) {
   auto k = rubber_constants();
   k.bulk = BulkViscosity{};
   SolidElementResult r;
-  ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, X, v, k, r));
+  ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(X).v, Cm8(v).v, k, r));
   const double Le = 0.004 * 0.003 * 0.005 / (0.004 * 0.005);
   EXPECT_NEAR(r.stable_step, Le / k.wave_speed, 1e-15);
 }
