@@ -174,7 +174,7 @@ void run_impulse(const ImpulseOptions& o) {
     }
     previous_uy = uy;
     const fe::EnergyReport& E = model.energies();
-    worst_energy_error = std::max(worst_energy_error, E.relative_balance_error());
+    worst_energy_error = std::max(worst_energy_error, std::abs(E.balance_error()));
     peak_hourglass = std::max(peak_hourglass, E.hourglass);
     peak_internal = std::max(peak_internal, E.internal);
     max_stress = std::max(max_stress, model.max_von_mises());
@@ -194,6 +194,10 @@ void run_impulse(const ImpulseOptions& o) {
   written.keep = true;
 
   const double steps = static_cast<double>(model.step_count());
+  // Largest balance error over the run, relative to the largest energy of the run
+  // (early in the run every energy is ~0 and a ratio there means nothing).
+  const double peak_energy = model.energies().peak;
+  worst_energy_error = peak_energy > 0.0 ? worst_energy_error / peak_energy : 0.0;
   Json summary = Json::object();
   summary.set("model", to_string(model_kind))
       .set("length_m", geometry.length)

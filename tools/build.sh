@@ -25,5 +25,5 @@ step() {
   fi
 }
 
-step configure cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
+step configure cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DCOSIM_NATIVE=ON
 step build cmake --build "$build_dir" -j "$(nproc)"

@@ -326,3 +326,58 @@ TEST(ExplicitModel, TetsNeedMoreStepsThanHexesAtEqualEdgeLength) {
   EXPECT_NEAR(ratio, mean_tet_edge / h_tet * std::sqrt(2.0), 1e-9);
   EXPECT_GT(ratio_global, 1.5);
 }
+
+// Patch test on a mesh of distorted elements (interior nodes moved randomly): a
+// linear displacement field gives every element the same F = A to 1e-10, and the
+// interior nodes, loaded by neighbouring elements only, are in equilibrium.
+TEST(ExplicitModel, PatchTestOnDistortedMeshes) {
+  BoxMeshSpec spec;
+  spec.lx = spec.ly = spec.lz = 0.03;
+  spec.nx = spec.ny = spec.nz = 3;
+  Mesh hexes = make_box_mesh(spec);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.002, 0.002);
+  auto interior = [&](Index i) {
+    auto inside = [](double c) { return c > 1e-9 && c < 0.03 - 1e-9; };
+    return inside(hexes.x[i]) && inside(hexes.y[i]) && inside(hexes.z[i]);
+  };
+  for (Index i = 0; i < hexes.num_nodes(); ++i)
+    if (interior(i)) {
+      hexes.x[i] += jitter(rng);
+      hexes.y[i] += jitter(rng);
+      hexes.z[i] += jitter(rng);
+    }
+  Mat3 A;
+  A << 1.003, 0.002, -0.001, 0.001, 0.998, 0.002, -0.002, 0.001, 1.004;
+  for (const Mesh& mesh : {hexes, split_hex_to_tets(hexes)}) {
+    MaterialParameters m = linear_material(0.3);
+    BlockSettings settings{m, TetFormulation::ConstantStrain, {}};
+    Model model(mesh, {settings});
+    model.initialize();
+    for (Index i = 0; i < mesh.num_nodes(); ++i)
+      model.set_position(i, A * Vec3(mesh.x[i], mesh.y[i], mesh.z[i]) + Vec3(0.01, -0.02, 0.005));
+    model.compute_internal_forces();
+    const auto& block = model.block_data()[0];
+    const ElementBlock& mb = mesh.blocks[0];
+    const int npe = nodes_per_element(mb.type);
+    double worst = 0.0;
+    for (Index e = 0; e < mb.num_elements(); ++e) {
+      Mat3 F = Mat3::Zero();
+      for (int a = 0; a < npe; ++a) {
+        const Vec3 x = model.position(mb.element_nodes(e)[a]);
+        const double* g = mb.type == ElementType::Hex8 ? block.hex[e].grad[a] : block.tet[e].grad[a];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) F(i, j) += x[i] * g[j];
+      }
+      worst = std::max(worst, (F - A).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LT(worst, 1e-10) << to_string(mb.type);
+    // Interior node forces vanish relative to the element force scale E eps h^2.
+    const double scale = m.youngs_modulus * 0.004 * 1e-4;
+    for (Index i = 0; i < mesh.num_nodes(); ++i) {
+      if (!interior(i)) continue;
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(model.internal_forces()[c][i], 0.0, 1e-9 * scale) << to_string(mb.type) << " node " << i;
+    }
+  }
+}
