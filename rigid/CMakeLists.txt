@@ -1,9 +1,8 @@
 # Rigid multibody world on Bullet (double precision). Knows nothing about FE.
 file(GLOB COSIM_RIGID_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(COSIM_RIGID_SOURCES)
-  add_library(cosim_rigid STATIC ${COSIM_RIGID_SOURCES})
-else()
-  add_library(cosim_rigid INTERFACE)
-endif()
-target_include_directories(cosim_rigid INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(cosim_rigid INTERFACE PkgConfig::BULLET Eigen3::Eigen)
+add_library(cosim_rigid STATIC ${COSIM_RIGID_SOURCES})
+target_include_directories(cosim_rigid PUBLIC ${PROJECT_SOURCE_DIR})
+# PkgConfig::BULLET is an imported target: its include directory is a SYSTEM one for
+# consumers, so Bullet's own header warnings do not show up under -Wall -Wextra. It
+# also carries -DBT_USE_DOUBLE_PRECISION, which every user of Bullet types must share.
+target_link_libraries(cosim_rigid PUBLIC PkgConfig::BULLET Eigen3::Eigen)
