@@ -16,7 +16,9 @@ option(COSIM_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(COSIM_NATIVE)
-  add_compile_options(-march=native)
+  # AVX-512 off: Eigen 3.4 + GCC 12 warn falsely in its AVX-512 paths, and 256-bit
+  # vectors are as fast here for 3x3 and 8-node kernels.
+  add_compile_options(-march=native -mno-avx512f)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

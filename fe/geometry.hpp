@@ -73,7 +73,7 @@ inline double hex8_max_face_area(const double p[8][3]) {
 double tet4_max_face_area(const double p[4][3]);
 
 // Component-major variants (x[c][a], component c of node a) for the element kernels.
-inline double hex8_max_face_area(const double x[3][8]) {
+[[gnu::always_inline]] inline double hex8_max_face_area(const double x[3][8]) {
   double largest = 0.0;
   for (const auto& f : kHexFaces) {
     double d1[3], d2[3], n[3];

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <omp.h>
+#include <type_traits>
 
 #include "fe/error.hpp"
 #include "fe/geometry.hpp"
@@ -23,6 +24,14 @@ TetFormulation parse_tet_formulation(const std::string& name) {
 
 namespace {
 
+// Messages are built only on failure: the reason is a callable or a literal, so hot
+// paths (step, force evaluation) never allocate for a check that passes.
+template <typename Reason>
+void require(bool ok, const char* parameter, const Reason& reason) {
+  if (ok) return;
+  if constexpr (std::is_invocable_v<Reason>) throw InvalidParameter(parameter, reason());
+  else throw InvalidParameter(parameter, std::string(reason));
+}
 void require(bool ok, const std::string& parameter, const std::string& reason) {
   if (!ok) throw InvalidParameter(parameter, reason);
 }
@@ -512,7 +521,7 @@ double Model::estimate_max_frequency() {
 
 void Model::step(double dt) {
   require(initialized_, "model", "initialize() must be called before step()");
-  require(dt > 0.0 && std::isfinite(dt), "dt", "time step must be > 0 s, got " + std::to_string(dt));
+  require(dt > 0.0 && std::isfinite(dt), "dt", [dt] { return "time step must be > 0 s, got " + std::to_string(dt); });
   const double dt_avg = 0.5 * (previous_dt_ + dt);
   const double alpha = options_.rayleigh.alpha;
   const double damp_minus = 1.0 - 0.5 * alpha * dt_avg, damp_plus = 1.0 + 0.5 * alpha * dt_avg;
