@@ -37,7 +37,6 @@ Hex8Reference make_hex8_reference(const double X[8][3]) {
   for (int a = 0; a < 8; ++a)
     for (int j = 0; j < 3; ++j) {
       ref.grad[a][j] /= ref.volume;
-      ref.grad_t[j][a] = ref.grad[a][j];
       ref.sum_grad_sq += ref.grad[a][j] * ref.grad[a][j];
     }
   // FB hourglass vectors: gamma_a = Gamma_a - (sum_b Gamma_b X_b) . b_a.

@@ -38,14 +38,15 @@ inline constexpr double kHourglassBase[4][8] = {{1, -1, 1, -1, 1, -1, 1, -1},
 
 // Per-element data computed once from the reference configuration.
 struct Hex8Reference {
-  double grad[8][3];      // b_a (1/m)
-  double grad_t[3][8];    // the same, component-major: the kernel's layout
-  double gamma[4][8];     // FB hourglass vectors (-)
-  // Padded copies for 4-wide inner loops: grad4[a] = (b_a, 0), gamma_t[a][m] = gamma^m_a.
-  alignas(32) double grad4[8][4];
-  alignas(32) double gamma_t[8][4];
+  // Hot data first: the kernel reads only these (8 cache lines per element).
   double volume;          // V0 (m^3)
   double sum_grad_sq;     // sum_a b_a . b_a (1/m^2), scales the hourglass coefficients
+  // grad4[a] = (b_a, 0) and gamma_t[a][m] = gamma^m_a, padded for 4-wide loops.
+  alignas(32) double grad4[8][4];
+  alignas(32) double gamma_t[8][4];
+  // The same data in natural layouts, for assembly, tests and output (not the kernel).
+  double grad[8][3];      // b_a (1/m)
+  double gamma[4][8];     // FB hourglass vectors (-)
 };
 struct Tet4Reference {
   double grad[4][3];    // grad0 N_a (1/m)
@@ -208,7 +209,7 @@ inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restr
   alignas(32) double f[3][8];
   for (int i = 0; i < 3; ++i) {
     const double p0 = P(i, 0), p1 = P(i, 1), p2 = P(i, 2);
-    for (int a = 0; a < 8; ++a) f[i][a] = p0 * ref.grad_t[0][a] + p1 * ref.grad_t[1][a] + p2 * ref.grad_t[2][a];
+    for (int a = 0; a < 8; ++a) f[i][a] = p0 * ref.grad4[a][0] + p1 * ref.grad4[a][1] + p2 * ref.grad4[a][2];
   }
 
   // Hourglass: q^alpha = sum_a gamma^alpha_a x_a (the reference part vanishes since
@@ -223,7 +224,7 @@ inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restr
       r[m] = k.hourglass_stiffness * q[i][m] + d_total * qd[i][m];
     }
     for (int a = 0; a < 8; ++a)
-      f[i][a] += ref.gamma[0][a] * r[0] + ref.gamma[1][a] * r[1] + ref.gamma[2][a] * r[2] + ref.gamma[3][a] * r[3];
+      f[i][a] += ref.gamma_t[a][0] * r[0] + ref.gamma_t[a][1] * r[1] + ref.gamma_t[a][2] * r[2] + ref.gamma_t[a][3] * r[3];
   }
   std::memcpy(out.force, f, sizeof f);
   out.hourglass_energy = 0.5 * k.hourglass_stiffness * stored;

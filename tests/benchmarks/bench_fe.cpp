@@ -68,22 +68,17 @@ static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
   SolidElementConstants k{m.shear_modulus(), m.lame_lambda(), m.bulk_modulus(),
                           dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio),
                           m.density, 0.0, BulkViscosity{}, 10.0, 0.0};
-  double sink = 0;
+  std::vector<SolidElementResult> results(ne);  // every output kept: nothing is dead code
   for (auto _ : state) {
-    for (Index e = 0; e < ne; ++e) {
-      SolidElementResult r{};
+    for (Index e = 0; e < ne; ++e)
       hex8_internal_force<MaterialModel::NeoHookean>(
           refs[e], reinterpret_cast<const double(*)[8]>(xs[e].data()),
-          reinterpret_cast<const double(*)[8]>(vs[e].data()), k, r);
-      sink += r.force[1][3];
-    }
-    benchmark::DoNotOptimize(sink);
+          reinterpret_cast<const double(*)[8]>(vs[e].data()), k, results[e]);
+    benchmark::DoNotOptimize(results.data());
+    benchmark::ClobberMemory();
   }
   state.counters["element_updates_per_s"] =
       benchmark::Counter(static_cast<double>(ne) * state.iterations(), benchmark::Counter::kIsRate);
-  state.counters["ns_per_element"] = benchmark::Counter(
-      static_cast<double>(ne) * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["ns_per_element"] = state.counters["ns_per_element"].value * 1e9;
 }
 BENCHMARK(BM_Hex8NeoHookeanKernel)->Unit(benchmark::kMicrosecond);
 

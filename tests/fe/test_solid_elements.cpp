@@ -244,3 +244,11 @@ TEST(Hex8, StableStepMatchesTable1AtRest) {
   const double Le = 0.004 * 0.003 * 0.005 / (0.004 * 0.005);
   EXPECT_NEAR(r.stable_step, Le / k.wave_speed, 1e-15);
 }
+
+// The fast J^(-2/3) of the Neo-Hookean law agrees with cbrt to round-off everywhere.
+TEST(NeoHookean, InverseTwoThirdsPowerMatchesCbrt) {
+  for (double J = 0.05; J < 3.0; J *= 1.0007) {
+    const double exact = std::cbrt(1.0 / (J * J));
+    EXPECT_NEAR(inverse_two_thirds_power(J), exact, 1e-15 * exact) << "J = " << J;
+  }
+}
