@@ -47,17 +47,12 @@ void Mesh::validate() const {
                                          std::to_string(npe));
     for (Index e = 0; e < block.num_elements(); ++e, ++global) {
       const Index* nodes = block.element_nodes(e);
-      double p[8][3];
-      for (int a = 0; a < npe; ++a) {
+      for (int a = 0; a < npe; ++a)
         if (nodes[a] < 0 || nodes[a] >= n)
           throw InvalidParameter("mesh", "element " + std::to_string(global) + " refers to node " +
                                              std::to_string(nodes[a]) + " outside 0.." +
                                              std::to_string(n - 1));
-        p[a][0] = x[nodes[a]];
-        p[a][1] = y[nodes[a]];
-        p[a][2] = z[nodes[a]];
-      }
-      const double volume = block.type == ElementType::Hex8 ? hex8_volume(p) : tet4_volume(p);
+      const double volume = element_volume(*this, block, e);
       if (!(volume > 0.0))
         throw InvalidParameter("mesh", "element " + std::to_string(global) +
                                            " has non-positive volume " + std::to_string(volume) +
@@ -74,6 +69,24 @@ void Mesh::validate() const {
       if (i < 0 || i >= ne)
         throw InvalidParameter("mesh",
                                "element set '" + name + "' refers to element " + std::to_string(i));
+}
+
+double element_volume(const Mesh& mesh, const ElementBlock& block, Index e) {
+  const Index* nodes = block.element_nodes(e);
+  double p[8][3];
+  for (int a = 0; a < nodes_per_element(block.type); ++a) {
+    p[a][0] = mesh.x[nodes[a]];
+    p[a][1] = mesh.y[nodes[a]];
+    p[a][2] = mesh.z[nodes[a]];
+  }
+  return block.type == ElementType::Hex8 ? hex8_volume(p) : tet4_volume(p);
+}
+
+double mesh_volume(const Mesh& mesh) {
+  double total = 0.0;
+  for (const auto& block : mesh.blocks)
+    for (Index e = 0; e < block.num_elements(); ++e) total += element_volume(mesh, block, e);
+  return total;
 }
 
 std::array<double, 6> Mesh::bounding_box() const {

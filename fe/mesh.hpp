@@ -59,6 +59,11 @@ struct Mesh {
   std::array<double, 6> bounding_box() const;
 };
 
+// Reference volume of element `e` of `block` (exact for trilinear hexes).
+double element_volume(const Mesh& mesh, const ElementBlock& block, Index e);
+// Sum of all element volumes.
+double mesh_volume(const Mesh& mesh);
+
 // One boundary face: 3 (triangle) or 4 (quad) node indices, ordered so that the
 // right-hand normal points out of the body; `element` is the global element id it
 // belongs to.

@@ -233,17 +233,34 @@ inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restr
   return true;
 }
 
-// Constant-strain tet4. With `nodal_pressure` >= 0 ... see tet4_internal_force_anp.
-template <MaterialModel Model>
-inline bool tet4_internal_force(const Tet4Reference& ref, const double x[3][4], const double v[3][4],
-                                const SolidElementConstants& k, SolidElementResult& out) {
-  Mat3 F = Mat3::Zero(), Fdot = Mat3::Zero();
+namespace detail {
+// F = sum_a x_a (x) grad0 N_a and Fdot likewise, for the constant-strain tet.
+inline void tet4_gradients(const Tet4Reference& ref, const double x[3][4], const double v[3][4], Mat3& F,
+                           Mat3& Fdot) {
+  F.setZero();
+  Fdot.setZero();
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
         F(i, j) += x[i][a] * ref.grad[a][j];
         Fdot(i, j) += v[i][a] * ref.grad[a][j];
       }
+}
+// f_a = V0 P grad0 N_a.
+inline void tet4_nodal_forces(const Tet4Reference& ref, const Mat3& P, SolidElementResult& out) {
+  for (int a = 0; a < 4; ++a)
+    for (int i = 0; i < 3; ++i)
+      out.force[i][a] = ref.volume * (P(i, 0) * ref.grad[a][0] + P(i, 1) * ref.grad[a][1] +
+                                      P(i, 2) * ref.grad[a][2]);
+}
+}  // namespace detail
+
+// Constant-strain tet4. With `nodal_pressure` >= 0 ... see tet4_internal_force_anp.
+template <MaterialModel Model>
+inline bool tet4_internal_force(const Tet4Reference& ref, const double x[3][4], const double v[3][4],
+                                const SolidElementConstants& k, SolidElementResult& out) {
+  Mat3 F, Fdot;
+  detail::tet4_gradients(ref, x, v, F, Fdot);
   const double J = F.determinant();
   out.jacobian = J;
   if (!(J > 0.0)) return false;
@@ -252,10 +269,7 @@ inline bool tet4_internal_force(const Tet4Reference& ref, const double x[3][4], 
   const PointStress elastic = detail::elastic_stress<Model>(F, J, k);
   out.elastic_energy = ref.volume * elastic.energy_density;
   const Mat3 P = detail::first_piola<Model>(F, Fdot, J, Le, k, out, ref.volume, elastic);
-  for (int a = 0; a < 4; ++a)
-    for (int i = 0; i < 3; ++i)
-      out.force[i][a] = ref.volume * (P(i, 0) * ref.grad[a][0] + P(i, 1) * ref.grad[a][1] +
-                                      P(i, 2) * ref.grad[a][2]);
+  detail::tet4_nodal_forces(ref, P, out);
   out.hourglass_energy = 0.0;
   out.hourglass_power = 0.0;
   return true;
@@ -279,13 +293,8 @@ inline double tet4_jacobian(const Tet4Reference& ref, const double x[3][4]) {
 inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[3][4],
                                       const double v[3][4], double element_pressure,
                                       const SolidElementConstants& k, SolidElementResult& out) {
-  Mat3 F = Mat3::Zero(), Fdot = Mat3::Zero();
-  for (int a = 0; a < 4; ++a)
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        F(i, j) += x[i][a] * ref.grad[a][j];
-        Fdot(i, j) += v[i][a] * ref.grad[a][j];
-      }
+  Mat3 F, Fdot;
+  detail::tet4_gradients(ref, x, v, F, Fdot);
   const double J = F.determinant();
   out.jacobian = J;
   if (!(J > 0.0)) return false;
@@ -294,10 +303,7 @@ inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[3
   out.elastic_energy = ref.volume * elastic.energy_density;
   elastic.kirchhoff.diagonal().array() += J * element_pressure;  // tau_vol = J p I
   const Mat3 P = detail::first_piola<MaterialModel::NeoHookean>(F, Fdot, J, Le, k, out, ref.volume, elastic);
-  for (int a = 0; a < 4; ++a)
-    for (int i = 0; i < 3; ++i)
-      out.force[i][a] = ref.volume * (P(i, 0) * ref.grad[a][0] + P(i, 1) * ref.grad[a][1] +
-                                      P(i, 2) * ref.grad[a][2]);
+  detail::tet4_nodal_forces(ref, P, out);
   out.hourglass_energy = 0.0;
   out.hourglass_power = 0.0;
   return true;

@@ -52,24 +52,6 @@ double enclosed_volume(const Mesh& mesh, const BoundarySurface& surface) {
   return volume;
 }
 
-double mesh_volume(const Mesh& mesh) {
-  double volume = 0.0;
-  for (const auto& block : mesh.blocks)
-    for (Index e = 0; e < block.num_elements(); ++e) {
-      double p[8][3];
-      const Index* nodes = block.element_nodes(e);
-      for (int a = 0; a < nodes_per_element(block.type); ++a) point(mesh, nodes[a], p[a]);
-      if (block.type == ElementType::Hex8) {
-        volume += hex8_volume(p);
-      } else {
-        double q[4][3];
-        for (int a = 0; a < 4; ++a)
-          for (int c = 0; c < 3; ++c) q[a][c] = p[a][c];
-        volume += tet4_volume(q);
-      }
-    }
-  return volume;
-}
 
 }  // namespace
 

@@ -17,31 +17,10 @@ namespace {
 std::vector<double> element_volumes(const Mesh& mesh) {
   std::vector<double> volumes;
   for (const auto& block : mesh.blocks)
-    for (Index e = 0; e < block.num_elements(); ++e) {
-      const Index* nodes = block.element_nodes(e);
-      double p[8][3];
-      for (int a = 0; a < nodes_per_element(block.type); ++a) {
-        p[a][0] = mesh.x[nodes[a]];
-        p[a][1] = mesh.y[nodes[a]];
-        p[a][2] = mesh.z[nodes[a]];
-      }
-      if (block.type == ElementType::Hex8) {
-        volumes.push_back(hex8_volume(p));
-      } else {
-        double q[4][3];
-        for (int a = 0; a < 4; ++a)
-          for (int c = 0; c < 3; ++c) q[a][c] = p[a][c];
-        volumes.push_back(tet4_volume(q));
-      }
-    }
+    for (Index e = 0; e < block.num_elements(); ++e) volumes.push_back(element_volume(mesh, block, e));
   return volumes;
 }
 
-double mesh_volume(const Mesh& mesh) {
-  double total = 0.0;
-  for (double v : element_volumes(mesh)) total += v;
-  return total;
-}
 
 void expect_all_positive(const Mesh& mesh) {
   EXPECT_NO_THROW(mesh.validate());

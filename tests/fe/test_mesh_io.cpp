@@ -57,28 +57,6 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
-double mesh_volume(const Mesh& mesh) {
-  double total = 0.0;
-  for (const auto& block : mesh.blocks)
-    for (Index e = 0; e < block.num_elements(); ++e) {
-      const Index* nodes = block.element_nodes(e);
-      double p[8][3];
-      for (int a = 0; a < nodes_per_element(block.type); ++a) {
-        p[a][0] = mesh.x[nodes[a]];
-        p[a][1] = mesh.y[nodes[a]];
-        p[a][2] = mesh.z[nodes[a]];
-      }
-      if (block.type == ElementType::Hex8) {
-        total += hex8_volume(p);
-      } else {
-        double q[4][3];
-        for (int a = 0; a < 4; ++a)
-          for (int c = 0; c < 3; ++c) q[a][c] = p[a][c];
-        total += tet4_volume(q);
-      }
-    }
-  return total;
-}
 
 void expect_same_mesh(const Mesh& a, const Mesh& b) {
   EXPECT_EQ(a.x, b.x);  // bit-identical: the writer uses shortest round-trip digits
