@@ -20,10 +20,10 @@ foreach(module fe rigid coupling src)
   target_compile_definitions(test_${module} PRIVATE
     COSIM_BINARY="${PROJECT_BINARY_DIR}/cosim"
     COSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(test_${module} TEST_FILTER "-*Long*" PROPERTIES LABELS "quick;${module}"
+  gtest_discover_tests(test_${module} TEST_FILTER "-*Long*" PROPERTIES LABELS quick
                        DISCOVERY_TIMEOUT 60)
   gtest_discover_tests(test_${module} TEST_FILTER "*Long*" TEST_SUFFIX ".long"
-                       PROPERTIES LABELS "long;${module}" DISCOVERY_TIMEOUT 60)
+                       PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
 endforeach()
 
 if(COSIM_BUILD_BENCHMARKS)

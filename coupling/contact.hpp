@@ -1,0 +1,342 @@
+#pragma once
+// Narrow phase and penalty contact with Coulomb static/dynamic friction, after
+// LS-DYNA's node-to-segment penalty contact (the paper's "built-in penalty method",
+// Sec. I and App. A; LS-DYNA Theory Manual, "Contact-Impact Algorithm",
+// *CONTACT_AUTOMATIC_SURFACE_TO_SURFACE / _NODES_TO_SURFACE, SOFT = 0).
+//
+// Geometry (slave node s, master surface M, outward unit normal n of M):
+//   FE vs rigid: gap g = d_M(x_s) - t_s, d_M the rigid shape's signed distance
+//                (negative inside), t_s the slave surface's contact thickness.
+//   FE vs FE:    node-to-segment both ways (two-pass, symmetric): each boundary node
+//                of A against the boundary faces of B in candidate patches and then B's
+//                nodes against A's faces. Faces are triangles, quads split into
+//                (0,1,2) and (0,2,3); the closest point c on each triangle (Ericson,
+//                Real-Time Collision Detection, 2005, sec. 5.1.5) with barycentric
+//                weights w; among the triangles that face the node (n_tri . n_s < 0,
+//                n_s the node's area-weighted boundary normal: a node on an edge is
+//                otherwise closest, at distance zero, to a coplanar side face of
+//                the other body and falls through it) the nearest wins (ties:
+//                lowest face, triangle);
+//                g = (x_s - c) . n_tri - t_s - t_M, in contact when g < 0,
+//                |x_s - c| <= search depth = search_depth_factor min(h_M, h_S)
+//                (h_M = V / A, the master element's thickness normal to the face,
+//                h_S the largest such thickness on the slave surface: LS-DYNA's
+//                PENMAX likewise bounds penetration by a fraction of the element
+//                thickness; a deeper node has gone through) and
+//                the node projects onto the master surface (lateral offset
+//                <= 10% of sqrt(A_face,0)); per step each candidate triangle's box,
+//                unit normal and plane distance reject most node-triangle tests
+//                before the closest point is computed.
+// Penalty (LS-DYNA SOFT = 0, solids): a segment's stiffness k = f_s K A^2 / V (K bulk
+// modulus of the segment's element, A the face area, V the element volume, f_s the
+// penalty scale, LS-DYNA's SLSFAC default 0.1). A slave node takes the stiffness of
+// its boundary faces in proportion to the area it carries towards the contact:
+//   k_s = f_s sum_f w_f K_f A_f^2 / (n_f V_f),  w_f = max(0, -n_f . n),
+// n_f the current outward normal of face f and n_f its node count, i.e. the
+// projected tributary area times the pressure stiffness f_s K / h (h = V / A). On a
+// flat surface this is exactly LS-DYNA's segment value per node, and a node on a
+// symmetry plane or an edge correctly takes the share of the faces that face the
+// contact only. FE vs FE: k = min(k_s, A_s,proj f_s K_M A_M / V_M) (the softer of the
+// two sides' pressure stiffness times the slave node's projected area).
+// Normal force N = k (-g) + c max(0, -v_n), v_n = (v_s - v_M) . n, with contact
+// damping c = zeta_c 2 sqrt(k m_eff) acting on approach only (no sticky tension),
+// m_eff = m_s (rigid master) or m_s m_M / (m_s + m_M), m_M = sum_i w_i m_i (FE).
+// Stable step of each active contact: dt_c = 2 / sqrt(k / m_eff) (undamped
+// two-mass spring, Belytschko et al. 2000, eq. 6.2.9).
+// Friction: see coulomb_friction_update below. The tangential history (stick spring
+// force and stick/slip state) is kept per pair (slave body, slave node, master
+// body) in a vector sorted by that key, merged with the new step's sorted contacts
+// (deterministic, no hashing). The master face is deliberately not part of the key:
+// a node sliding from one master face to the next keeps its spring, rotated into
+// the new tangent plane. A pair that opens drops its history; the spring energy it
+// held is booked as dissipated.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "coupling/broad_phase.hpp"
+#include "coupling/rigid_interface.hpp"
+#include "fe/model.hpp"
+
+namespace cosim::coupling {
+
+class ContactError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+// An invalid contact set-up value, naming the parameter.
+class InvalidContactParameter : public ContactError {
+ public:
+  InvalidContactParameter(std::string parameter, const std::string& reason)
+      : ContactError(parameter + ": " + reason), parameter_(std::move(parameter)) {}
+  const std::string& parameter() const { return parameter_; }
+
+ private:
+  std::string parameter_;
+};
+
+// Coulomb friction with distinct static and dynamic coefficients (LS-DYNA *CONTACT
+// FS, FD, DC). The paper uses 0.4 / 0.3 between rubber parts (Sec. IV).
+struct FrictionLaw {
+  double static_coefficient = 0.4;   // mu_s: limit while sticking
+  double dynamic_coefficient = 0.3;  // mu_d: force while slipping
+  // DC (s/m): when > 0 the slipping coefficient decays with the slip speed,
+  // mu(v) = mu_d + (mu_s - mu_d) exp(-DC |v_t|) (LS-DYNA); 0 gives mu_d.
+  double decay = 0.0;
+  void validate(const std::string& prefix) const;  // 0 <= mu_d <= mu_s, DC >= 0
+  double slip_coefficient(double slip_speed) const;
+};
+
+struct ContactParameters {
+  double penalty_scale = 0.1;               // f_s (-), > 0
+  double damping_ratio = 0.0;               // zeta_c (-), >= 0
+  double tangential_stiffness_ratio = 1.0;  // k_t / k (-), > 0 (LS-DYNA uses k_t = k)
+  double search_depth_factor = 0.5;         // FE-FE search depth over the master element thickness V / A
+  FrictionLaw friction;
+  void validate(const std::string& prefix) const;
+};
+
+// Tangential state of a contact pair kept between steps (the elastic stick spring).
+struct TangentialState {
+  Vec3 force = Vec3::Zero();  // tangential force on the slave (N)
+  bool slipping = false;
+};
+
+struct FrictionResult {
+  TangentialState state;
+  double dissipated = 0.0;  // friction work of this step (J), >= 0
+};
+
+// The old tangential force carried into the current tangent plane (normal n): its
+// projection, rescaled to the old magnitude (LS-DYNA rotates the stored force with
+// the segment). Zero stays zero.
+Vec3 rotate_into_plane(const Vec3& force, const Vec3& normal);
+
+// One step of the stick/slip law (elastic predictor, radial return; Wriggers,
+// Computational Contact Mechanics, 2006, sec. 5.2.2 and 10.3), with the
+// static/dynamic split of a two-state (stick/slip) Coulomb model:
+//   trial  F* = F_old - k_t v_t dt                 (F_old already in the plane)
+//   limit  mu_s N while sticking, mu(|v_t|) N while slipping
+//   |F*| <= limit: stick, F = F*
+//   else          slip,  F = mu(|v_t|) N F* / |F*|, dissipation mu N |F* - F| / k_t
+// A slipping contact sticks again once |F*| drops below its slip limit (the relative
+// motion stopped or reversed), so a sliding body feels mu_d, not an average of mu_s
+// and mu_d. `tangential_velocity` is v_t (slave minus master, in the plane).
+FrictionResult coulomb_friction_update(const FrictionLaw& law, const TangentialState& old_state,
+                                       double normal_force, const Vec3& tangential_velocity,
+                                       double tangential_stiffness, double dt);
+
+// Ericson's closest point on triangle abc to p, as barycentric weights (u, v, w)
+// with c = u a + v b + w c.
+Vec3 closest_point_barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Per-FE-body contact data precomputed from the reference configuration.
+class ContactSurface {
+ public:
+  // Extracts the boundary of `model`'s mesh. Uses the block materials' bulk moduli.
+  explicit ContactSurface(const fe::Model& model, double contact_thickness = 0.0);
+
+  const fe::BoundarySurface& boundary() const { return boundary_; }
+  double contact_thickness() const { return thickness_; }
+  // Local index (into boundary().nodes) of a mesh node, -1 if not on the boundary.
+  std::int32_t local_node(fe::Index node) const { return local_[node]; }
+  // Faces around a boundary node (local index).
+  const std::int32_t* node_faces_begin(std::int32_t local) const { return &node_faces_[node_face_offset_[local]]; }
+  const std::int32_t* node_faces_end(std::int32_t local) const { return &node_faces_[node_face_offset_[local + 1]]; }
+  // K A / V (Pa/m) of a face (the pressure stiffness over f_s) and its area A (m^2).
+  double face_pressure_stiffness(std::int32_t face) const { return face_k_[face]; }
+  double face_area(std::int32_t face) const { return face_area_[face]; }
+  double max_face_size() const { return max_face_size_; }  // max sqrt(A) (m)
+  // Thickness V / A of the face's element normal to it (m), and its maximum.
+  double face_element_thickness(std::int32_t face) const { return face_thickness_[face]; }
+  double max_element_thickness() const { return max_thickness_; }
+
+  // Current outward unit normal of a face (quads: cross product of the diagonals).
+  Vec3 face_normal(std::int32_t face, const std::array<std::vector<double>, 3>& x) const;
+  // Projected tributary area and stiffness over f_s of a slave node for contact
+  // normal n (see the header comment): {A_proj, k_s / f_s}.
+  std::pair<double, double> node_area_and_stiffness(std::int32_t local, const Vec3& n,
+                                                    const std::array<std::vector<double>, 3>& x) const;
+  // Area-weighted outward normal of a boundary node (unit; zero if degenerate).
+  Vec3 node_normal(std::int32_t local, const std::array<std::vector<double>, 3>& x) const;
+
+ private:
+  fe::BoundarySurface boundary_;
+  double thickness_;
+  std::vector<std::int32_t> local_;
+  std::vector<std::int32_t> node_face_offset_, node_faces_;
+  std::vector<double> face_k_, face_area_, face_thickness_;
+  double max_face_size_ = 0.0, max_thickness_ = 0.0;
+};
+
+// Body reference in a contact pair definition.
+struct BodyRef {
+  enum class Kind { Fe, Rigid };
+  Kind kind = Kind::Fe;
+  int index = 0;
+  static BodyRef fe(int i) { return {Kind::Fe, i}; }
+  static BodyRef rigid(int i) { return {Kind::Rigid, i}; }
+};
+
+// Which bodies interact and how. `a` must be an FE body; `b` an FE or rigid body.
+struct ContactPairDefinition {
+  std::string name;
+  BodyRef a, b;
+  ContactParameters parameters;
+  bool two_way = true;  // FE-FE: also b's nodes against a's faces (symmetric)
+};
+
+// Per-definition results of the last force evaluation.
+struct ContactPairOutput {
+  int active = 0, sticking = 0, slipping = 0;
+  double normal_force = 0.0;      // sum of N (N)
+  double tangential_force = 0.0;  // sum of |F_t| (N)
+  Vec3 force_on_a = Vec3::Zero();  // resultant contact force on body a (N)
+  double max_penetration = 0.0;   // max(-g) (m)
+  double min_time_step = std::numeric_limits<double>::infinity();  // min dt_c (s)
+};
+
+// Contact energies (J), reported at t_n like fe::EnergyReport: stored energies at
+// the current state, works summed through the previous step plus half the current.
+struct ContactEnergy {
+  double penalty = 0.0;        // sum 1/2 k g^2 of the active contacts
+  double stick = 0.0;          // sum |F_t|^2 / (2 k_t)
+  double friction_work = 0.0;  // dissipated by slip (and stick springs dropped on release)
+  double damping_work = 0.0;   // dissipated by contact damping
+  double work_on_fe = 0.0;     // work of the contact forces on the FE nodes
+  double work_on_rigid = 0.0;  // on rigid bodies (all kinds)
+  double work_on_driven_rigid = 0.0;  // the part on static/kinematic bodies
+  double stored() const { return penalty + stick; }
+  // Interface balance: what the forces did to the bodies plus what the interface
+  // stored and dissipated; zero up to the time discretisation error.
+  double balance_error() const { return work_on_fe + work_on_rigid + stored() + friction_work + damping_work; }
+};
+
+// One active contact (slave node against a master) of the current step.
+struct ActiveContact {
+  std::int32_t slave_body = 0;   // FE body index
+  fe::Index slave_node = 0;      // mesh node of the slave body
+  std::int32_t master = 0;       // broad-phase body id: FE index, or num_fe + rigid index
+  std::int32_t pair = 0;         // definition index
+  std::int32_t face = -1;        // master face (FE master), -1 for rigid
+  std::array<fe::Index, 3> master_nodes{};  // FE master triangle
+  Vec3 weights = Vec3::Zero();               // barycentric weights on them
+  Vec3 normal = Vec3::UnitZ();   // master outward unit normal
+  Vec3 point = Vec3::Zero();     // contact point on the master surface
+  double gap = 0.0;              // < 0
+  double stiffness = 0.0;        // k (N/m)
+  double mass = 0.0;             // m_eff (kg)
+  double normal_force = 0.0;     // N (N)
+  double damping_force = 0.0;    // its damping part (N)
+  TangentialState tangential;
+  Vec3 master_velocity = Vec3::Zero();
+
+  // Pair key: history is matched on (slave body, slave node, master).
+  std::int64_t key_hi() const { return (std::int64_t(slave_body) << 32) | std::uint32_t(slave_node); }
+};
+inline bool key_less(const ActiveContact& a, const ActiveContact& b) {
+  return a.key_hi() != b.key_hi() ? a.key_hi() < b.key_hi() : a.master < b.master;
+}
+
+// Broad phase, narrow phase, penalty and friction for a set of FE bodies and a rigid
+// system. Serial and deterministic; no allocation per step once the reserved buffers
+// are large enough (they only grow).
+class ContactSolver {
+ public:
+  ContactSolver() = default;
+
+  // --- set-up ---
+  // Registers an FE body (its model must be initialized before initialize()).
+  int add_fe_body(fe::Model& model, double contact_thickness = 0.0, int faces_per_patch = 16);
+  void set_rigid_system(RigidSystem* rigid) { rigid_ = rigid; }
+  int add_pair(const ContactPairDefinition& definition);
+  // Builds surfaces, broad phase and buffers. Throws InvalidContactParameter.
+  void initialize();
+
+  // --- per step (positions x_n, velocities v_{n-1/2}; rigid bodies at t_n) ---
+  // Broad phase refit + candidate pairs + narrow phase: the active contacts with their
+  // gaps, normals, stiffnesses and effective masses. `dt` sizes the broad-phase
+  // margin (max node speed times dt).
+  void detect(double dt);
+  // min dt_c over the active contacts (infinity when none).
+  double min_contact_time_step() const { return min_dt_; }
+  // Normal and friction forces for a step of size dt: added to the models'
+  // coupling_forces() and, opposite, to the rigid bodies; energies updated.
+  // dt_avg = (dt_{n-1/2} + dt_{n+1/2}) / 2 is the FE velocity update's step: a
+  // dynamic rigid body gets the force scaled by dt_avg / dt, so that its impulse over
+  // its step dt equals the FE side's F dt_avg and momentum is exchanged exactly even
+  // when dt varies (and on the first, half-length velocity step).
+  void apply_forces(double dt, double dt_avg);
+  // After the FE and rigid steps: the work of this step's contact forces with the new
+  // velocities (central-difference quadrature of fe::Model, dt_avg the step's
+  // average of the previous and current dt).
+  void accumulate_work(double dt_avg);
+
+  // --- results ---
+  const std::vector<ActiveContact>& contacts() const { return contacts_; }
+  const std::vector<ContactPairOutput>& pair_outputs() const { return outputs_; }
+  const std::vector<ContactPairDefinition>& pairs() const { return definitions_; }
+  const ContactEnergy& energy() const { return energy_; }
+  const ContactSurface& surface(int fe_body) const { return surfaces_.at(fe_body); }
+  const BroadPhase& broad_phase() const { return broad_; }
+  std::size_t candidate_pairs() const { return candidates_; }
+  int num_fe_bodies() const { return static_cast<int>(fe_.size()); }
+
+ private:
+  struct FeBody {
+    fe::Model* model = nullptr;
+    double thickness = 0.0;
+    int faces_per_patch = 16;
+    // Scratch per boundary node (local index).
+    std::vector<std::uint32_t> stamp, group_stamp;
+    std::vector<double> best_distance;
+    std::vector<std::int32_t> best_face;
+    std::vector<Vec3> best_weights, best_point, best_normal, slave_normal;
+    std::vector<std::array<fe::Index, 3>> best_nodes;
+    // Current triangle geometry of the boundary faces (quads: (0,1,2), (0,2,3)),
+    // computed once per detect() for the faces of candidate patches.
+    struct TriangleGeometry {
+      Vec3 normal = Vec3::Zero();  // unit (zero when degenerate)
+      Vec3 lower = Vec3::Zero(), upper = Vec3::Zero();  // bounding box
+    };
+    std::vector<std::uint32_t> face_stamp;
+    std::vector<std::array<TriangleGeometry, 2>> face_geometry;
+    // Contact forces of the current step, per mesh node, and the nodes touched.
+    std::array<std::vector<double>, 3> force;
+    std::vector<fe::Index> touched;
+    std::vector<std::int32_t> touched_index;  // per mesh node: index into touched, -1
+    std::vector<Vec3> velocity_before;
+  };
+  struct RigidForce {  // a force put on a rigid body this step
+    std::int32_t body;
+    Vec3 force, point, velocity_before;
+  };
+
+  void narrow_rigid(int pair, int slave, int rigid_body, const std::vector<CandidatePair>& candidates);
+  void narrow_fe(int pair, int slave, int master, const std::vector<CandidatePair>& candidates);
+  void add_node_force(int body, fe::Index node, const Vec3& f);
+
+  std::vector<FeBody> fe_;
+  std::vector<ContactSurface> surfaces_;
+  RigidSystem* rigid_ = nullptr;
+  std::vector<ContactPairDefinition> definitions_;
+  BroadPhase broad_;
+  bool initialized_ = false;
+
+  std::vector<ActiveContact> contacts_, previous_;
+  std::vector<RigidForce> rigid_forces_;
+  std::vector<ContactPairOutput> outputs_;
+  std::vector<std::int32_t> pass_nodes_;  // slave boundary nodes seen in a pass
+  std::vector<std::pair<std::int32_t, std::int32_t>> pass_pairs_;  // (master patch, slave patch)
+  std::vector<double> depth_scratch_;     // per FE body: search depth as a master
+  std::uint32_t stamp_ = 0, detect_stamp_ = 0;
+  std::size_t candidates_ = 0;
+  double min_dt_ = std::numeric_limits<double>::infinity();
+  ContactEnergy energy_;
+  double work_fe_ = 0.0, work_rigid_ = 0.0, work_driven_ = 0.0, friction_ = 0.0, damping_ = 0.0;
+  double step_friction_ = 0.0;
+  std::int64_t steps_ = 0;
+};
+
+}  // namespace cosim::coupling

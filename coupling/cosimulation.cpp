@@ -1,0 +1,174 @@
+#include "coupling/cosimulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace cosim::coupling {
+
+CoSimulation::CoSimulation(CoSimulationOptions options) : options_(options) {
+  if (!(options_.contact_time_step_scale > 0.0 && options_.contact_time_step_scale <= 1.0))
+    throw InvalidContactParameter("contact_time_step_scale", "must be in (0, 1]");
+  if (!(options_.contact_time_step_growth >= 1.0))
+    throw InvalidContactParameter("contact_time_step_growth", "must be >= 1");
+  if (!(options_.max_time_step > 0.0)) throw InvalidContactParameter("max_time_step", "must be > 0 s");
+}
+
+void CoSimulation::require_setup(const char* what) const {
+  if (initialized_) throw ContactError(std::string("CoSimulation: ") + what + " after initialize()");
+}
+
+int CoSimulation::add_fe_body(fe::Model& model, const FeBodyOptions& options) {
+  require_setup("add_fe_body");
+  const int id = contact_.add_fe_body(model, options.contact_thickness, options.faces_per_patch);
+  bodies_.push_back({&model, options.name.empty() ? "fe" + std::to_string(id) : options.name});
+  return id;
+}
+
+void CoSimulation::set_rigid_system(RigidSystem& rigid) {
+  require_setup("set_rigid_system");
+  rigid_ = &rigid;
+  contact_.set_rigid_system(&rigid);
+}
+
+void CoSimulation::attach_nodes(int fe_body, const std::vector<fe::Index>& nodes, int rigid_body) {
+  require_setup("attach_nodes");
+  if (fe_body < 0 || fe_body >= num_fe_bodies())
+    throw InvalidContactParameter("attach.fe_body", "no FE body " + std::to_string(fe_body));
+  if (!rigid_ || rigid_body < 0 || rigid_body >= static_cast<int>(rigid_->num_bodies()))
+    throw InvalidContactParameter("attach.rigid_body", "no rigid body " + std::to_string(rigid_body));
+  if (rigid_->motion(rigid_body) == RigidMotion::Dynamic)
+    throw InvalidContactParameter("attach.rigid_body", "body " + rigid_->body_name(rigid_body) +
+                                                           " is dynamic; nodes can only follow a prescribed motion");
+  // x(t) = P(t) P(0)^-1 X: R = R_t R_0^T, T = t_t - R t_0.
+  RigidSystem* rigid = rigid_;
+  const Pose p0 = rigid->pose_at(rigid_body, 0.0);
+  bodies_[fe_body].model->prescribe_motion(nodes, [rigid, rigid_body, p0](double t) {
+    const Pose p = rigid->pose_at(rigid_body, t);
+    fe::RigidPose out;
+    out.rotation = p.rotation * p0.rotation.transpose();
+    out.translation = p.translation - out.rotation * p0.translation;
+    return out;
+  });
+}
+
+int CoSimulation::add_contact(const ContactPairDefinition& definition) {
+  require_setup("add_contact");
+  return contact_.add_pair(definition);
+}
+
+void CoSimulation::initialize() {
+  require_setup("initialize");
+  if (bodies_.empty()) throw InvalidContactParameter("fe_bodies", "a co-simulation needs at least one FE body");
+  for (Body& b : bodies_) b.model->initialize();
+  if (rigid_) rigid_->set_kinematics(0.0);
+  contact_.initialize();
+  initial_fe_ = 0.0;
+  for (const Body& b : bodies_) initial_fe_ += b.model->energies().initial_total;
+  time_ = 0.0;
+  steps_ = 0;
+  last_dt_ = 0.0;
+  energy_ = CoSimEnergy{};
+  timings_ = StepTimings{};
+  initialized_ = true;
+}
+
+double CoSimulation::next_time_step() const {
+  double dt = options_.max_time_step;
+  for (const Body& b : bodies_) dt = std::min(dt, b.model->stable_time_step());
+  return dt;
+}
+
+void CoSimulation::step() { step(next_time_step()); }
+
+void CoSimulation::step(double dt) {
+  if (!initialized_) throw ContactError("CoSimulation: initialize() must be called before step()");
+  if (!(dt > 0.0 && std::isfinite(dt)))
+    throw InvalidContactParameter("dt", "time step must be > 0 s, got " + std::to_string(dt));
+  dt = std::min(dt, next_time_step());
+
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  // 1-4: rigid kinematics at t_n, broad + narrow phase, contact limit, forces.
+  const Clock::time_point t0 = Clock::now();
+  if (rigid_) rigid_->set_kinematics(time_);
+  contact_.detect(dt);
+  const Clock::time_point t1 = Clock::now();
+  last_contact_dt_ = contact_.min_contact_time_step();
+  if (options_.contact_time_step_limit != ContactTimeStepLimit::Off) {
+    const double a = options_.contact_time_step_scale;
+    double limit = std::numeric_limits<double>::infinity();  // no active contact
+    if (std::isfinite(last_contact_dt_)) {
+      if (options_.contact_time_step_limit == ContactTimeStepLimit::Contact) {
+        limit = a * last_contact_dt_;
+      } else {
+        double fe_critical = std::numeric_limits<double>::infinity();
+        for (const Body& b : bodies_)
+          fe_critical = std::min(fe_critical, b.model->stable_time_step() / b.model->options().time_step_scale);
+        limit = a / std::sqrt(1.0 / (fe_critical * fe_critical) + 1.0 / (last_contact_dt_ * last_contact_dt_));
+      }
+    }
+    contact_limit_ = std::min(limit, contact_limit_ * options_.contact_time_step_growth);
+    dt = std::min(dt, contact_limit_);
+  }
+  const double dt_avg = 0.5 * (last_dt_ + dt);  // fe::Model's velocity step and work quadrature
+  contact_.apply_forces(dt, dt_avg);
+  const Clock::time_point t2 = Clock::now();
+  const double rigid_energy_before = rigid_ ? rigid_->mechanical_energy() : 0.0;
+  const double rigid_work_before = rigid_ ? rigid_->external_work() : 0.0;
+
+  // 5-6: FE and rigid steps.
+  for (Body& b : bodies_) b.model->step(dt);
+  const Clock::time_point t3 = Clock::now();
+  if (rigid_) rigid_->step(dt);
+  const Clock::time_point t4 = Clock::now();
+  // Rigid energies at t_n as fe::Model reports its own: the staggered velocities'
+  // t_{n-1/2} and t_{n+1/2} values averaged (works: through step n-1 plus half of
+  // step n). On the first step, like fe::Model, the initial value itself.
+  const double half = steps_ == 0 ? 0.0 : 0.5;
+  const double rigid_energy =
+      rigid_ ? (1.0 - half) * rigid_energy_before + half * rigid_->mechanical_energy() : 0.0;
+  const double rigid_work = rigid_ ? (1.0 - half) * rigid_work_before + half * rigid_->external_work() : 0.0;
+  contact_.accumulate_work(dt_avg);
+  const Clock::time_point t5 = Clock::now();
+  timings_.contact_detection += seconds(t0, t1);
+  timings_.contact_forces += seconds(t1, t2) + seconds(t4, t5);
+  timings_.fe += seconds(t2, t3);
+  timings_.rigid += seconds(t3, t4);
+
+  // 7: energies at t_n.
+  CoSimEnergy& E = energy_;
+  E.time = time_;
+  E.fe_kinetic = E.fe_internal = E.fe_hourglass = E.fe_damping = E.fe_external_work = 0.0;
+  for (const Body& b : bodies_) {
+    const fe::EnergyReport& r = b.model->energies();
+    E.fe_kinetic += r.kinetic;
+    E.fe_internal += r.internal;
+    E.fe_hourglass += r.hourglass;
+    E.fe_damping += r.damping;
+    E.fe_external_work += r.external_work;
+  }
+  E.contact = contact_.energy();
+  E.fe_external_work -= E.contact.work_on_fe;
+  E.rigid_mechanical = rigid_energy;
+  E.rigid_external_work = rigid_work;
+  E.drive_work = -E.contact.work_on_driven_rigid;
+  if (steps_ == 0) E.initial_total = initial_fe_ + rigid_energy + E.contact.stored();
+  E.peak = std::max({E.peak, std::abs(E.fe_kinetic), std::abs(E.fe_internal), std::abs(E.fe_hourglass),
+                     std::abs(E.fe_damping), std::abs(E.fe_external_work), std::abs(E.rigid_mechanical),
+                     std::abs(E.drive_work), std::abs(E.contact.stored()), std::abs(E.contact.friction_work),
+                     std::abs(E.contact.damping_work), std::abs(E.contact.work_on_fe)});
+
+  last_dt_ = dt;
+  time_ += dt;
+  ++steps_;
+}
+
+void CoSimulation::run_until(double end_time, const std::function<void(const CoSimulation&)>& after_step) {
+  while (time_ < end_time * (1.0 - 1e-12)) {
+    step(std::min(next_time_step(), end_time - time_));
+    if (after_step) after_step(*this);
+  }
+}
+
+}  // namespace cosim::coupling

@@ -1,0 +1,149 @@
+#pragma once
+// The co-simulation step loop (DESIGN.md, "Data flow of one run"): several explicit FE
+// bodies, a rigid system, and penalty contact with Coulomb friction between them.
+// One step from t_n (FE at x_n with v_{n-1/2}, rigid bodies at t_n):
+//   1 dt = min over FE bodies of stable_time_step() (paper eq. 4, a = 0.9), capped by
+//     max_time_step and, if enabled, by a_c * min dt_c over the active contacts
+//   2 static/kinematic rigid bodies to their prescribed pose at t_n; FE nodes
+//     attached to them follow through fe::Model::prescribe_motion, whose pose
+//     function evaluates the body's prescribed pose at t_{n+1} inside the FE step
+//     (x = P(t) P(0)^-1 X: the roots stay on the drum to round-off)
+//   3 broad phase (patch boxes refit, FCL trees) -> sorted candidate pairs
+//   4 narrow phase + penalty + friction -> fe::Model::coupling_forces() on the FE
+//     nodes and the opposite force at the contact point on rigid bodies
+//   5 FE steps (central difference) with the contact loads
+//   6 rigid step of the dynamic bodies with the contact wrenches
+//   7 energies: FE (kinetic, internal, hourglass, damping, external work without
+//     contact), rigid (dynamic bodies' kinetic + potential), contact (stored penalty
+//     and stick springs, friction and damping dissipation) and the drives of the
+//     kinematic bodies, with the global balance error
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "coupling/contact.hpp"
+#include "coupling/rigid_interface.hpp"
+#include "fe/model.hpp"
+
+namespace cosim::coupling {
+
+struct FeBodyOptions {
+  std::string name;
+  double contact_thickness = 0.0;  // outward offset of the contact surface (m)
+  int faces_per_patch = 16;        // broad-phase patch size
+};
+
+// How the active contacts limit the global step (dt_c = 2 / sqrt(k / m_eff), the
+// smallest over the active contacts; dt_fe = the FE bodies' critical step, i.e.
+// min stable_time_step() / time_step_scale):
+//   Off       dt = min FE stable step (contact stiffness is the user's business)
+//   Contact   dt <= a_c dt_c, the penalty spring on its own
+//   Combined  dt <= a_c / sqrt(1 / dt_fe^2 + 1 / dt_c^2): a contact spring adds
+//             k / m_eff to the node's diagonal of M^-1 K, so by Weyl's inequality
+//             omega_max^2 <= omega_fe^2 + omega_c^2 (a bound, never exceeded)
+// The limit is held when contacts open and relaxes by at most
+// contact_time_step_growth per step: a contact that chatters (closed one step, open
+// the next) would otherwise alternate large and small steps, and the central
+// difference's averaged step (dt_{n-1/2} + dt_{n+1/2}) / 2 then exceeds the spring's
+// limit (observed: a sphere pressed into a block blew up within 500 steps).
+enum class ContactTimeStepLimit { Off, Contact, Combined };
+
+struct CoSimulationOptions {
+  ContactTimeStepLimit contact_time_step_limit = ContactTimeStepLimit::Off;
+  double contact_time_step_scale = 0.9;   // a_c
+  double contact_time_step_growth = 1.01; // max ratio of successive contact limits
+  double max_time_step = std::numeric_limits<double>::infinity();  // (s)
+};
+
+// Global energy statistics at t_n (J). The balance
+//   total() - external_work() - initial_total = 0
+// holds up to the time discretisation error; it is the sum of the FE bodies' own
+// balance errors, the rigid system's and the contact interface's
+// (ContactEnergy::balance_error).
+struct CoSimEnergy {
+  double time = 0.0;
+  double fe_kinetic = 0.0, fe_internal = 0.0, fe_hourglass = 0.0, fe_damping = 0.0;
+  double fe_external_work = 0.0;     // loads, gravity, supports; contact excluded
+  double rigid_mechanical = 0.0;     // dynamic rigid bodies: kinetic + potential
+  double rigid_external_work = 0.0;  // non-contact work on dynamic rigid bodies
+  double drive_work = 0.0;           // work the drives of static/kinematic bodies put in
+  ContactEnergy contact;
+  double initial_total = 0.0;
+  double peak = 0.0;  // largest |energy| of any kind so far
+
+  double total() const {
+    return fe_kinetic + fe_internal + fe_hourglass + fe_damping + rigid_mechanical + contact.stored() +
+           contact.friction_work + contact.damping_work;
+  }
+  double external_work() const { return fe_external_work + rigid_external_work + drive_work; }
+  double balance_error() const { return total() - external_work() - initial_total; }
+  double relative_balance_error() const { return peak > 0.0 ? std::abs(balance_error()) / peak : 0.0; }
+};
+
+// Wall-clock seconds spent in the parts of the step loop, summed over all steps
+// (std::chrono::steady_clock; a few clock reads per step).
+struct StepTimings {
+  double contact_detection = 0.0;  // broad phase refit + FCL + narrow phase
+  double contact_forces = 0.0;     // penalty, friction, force exchange, work
+  double fe = 0.0;                 // fe::Model::step of every body
+  double rigid = 0.0;              // rigid system step
+};
+
+class CoSimulation {
+ public:
+  explicit CoSimulation(CoSimulationOptions options = {});
+
+  // --- set-up: FE models are set up (fix_nodes, velocities, loads) but NOT
+  // initialized; initialize() does that after the attachments are in place. ---
+  int add_fe_body(fe::Model& model, const FeBodyOptions& options = {});
+  void set_rigid_system(RigidSystem& rigid);
+  // The nodes follow static/kinematic rigid body `rigid_body` exactly (finger roots
+  // on a drum). Throws InvalidContactParameter for a dynamic body.
+  void attach_nodes(int fe_body, const std::vector<fe::Index>& nodes, int rigid_body);
+  int add_contact(const ContactPairDefinition& definition);
+  void initialize();
+
+  // --- stepping ---
+  // dt the next step() will take before the contact limit (min FE stable step).
+  double next_time_step() const;
+  void step();                 // one step of the global stable dt
+  void step(double dt);        // one step of at most dt (contact limit still applies)
+  void run_until(double end_time, const std::function<void(const CoSimulation&)>& after_step = {});
+
+  double time() const { return time_; }
+  std::int64_t step_count() const { return steps_; }
+  double last_time_step() const { return last_dt_; }
+  // min dt_c of the last step's active contacts (infinity when none).
+  double last_contact_time_step() const { return last_contact_dt_; }
+
+  const CoSimEnergy& energies() const { return energy_; }
+  const StepTimings& timings() const { return timings_; }
+  const ContactSolver& contact() const { return contact_; }
+  const std::vector<ContactPairOutput>& pair_outputs() const { return contact_.pair_outputs(); }
+  fe::Model& fe_model(int body) { return *bodies_.at(body).model; }
+  const std::string& fe_name(int body) const { return bodies_.at(body).name; }
+  int num_fe_bodies() const { return static_cast<int>(bodies_.size()); }
+
+ private:
+  struct Body {
+    fe::Model* model;
+    std::string name;
+  };
+  void require_setup(const char* what) const;
+
+  CoSimulationOptions options_;
+  std::vector<Body> bodies_;
+  RigidSystem* rigid_ = nullptr;
+  ContactSolver contact_;
+  bool initialized_ = false;
+  double time_ = 0.0, last_dt_ = 0.0, last_contact_dt_ = std::numeric_limits<double>::infinity();
+  double contact_limit_ = std::numeric_limits<double>::infinity();  // held contact limit on dt
+  std::int64_t steps_ = 0;
+  CoSimEnergy energy_;
+  StepTimings timings_;
+  double initial_fe_ = 0.0;
+};
+
+}  // namespace cosim::coupling
