@@ -186,9 +186,14 @@ inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restr
         Fr[i][j] += xa * ref.grad4[a][j];
         Fdr[i][j] += va * ref.grad4[a][j];
         q[i][j] += xa * ref.gamma_t[a][j];
-        qd[i][j] += va * ref.gamma_t[a][j];
       }
     }
+  // Hourglass rates only matter with viscous hourglass control or beta damping.
+  const bool hourglass_rates = k.hourglass_damping != 0.0 || k.beta != 0.0;
+  if (hourglass_rates)
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j) qd[i][j] += v[i][a] * ref.gamma_t[a][j];
   Mat3 F, Fdot;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
