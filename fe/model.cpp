@@ -152,6 +152,11 @@ void Model::prescribe_motion(const std::vector<Index>& nodes, PoseFunction pose)
   prescribed_.push_back({nodes, std::move(pose)});
 }
 
+void Model::set_damping_reference(RigidVelocityFunction reference) {
+  require(static_cast<bool>(reference), "damping_reference", "empty velocity function");
+  damping_reference_ = std::move(reference);
+}
+
 void Model::add_point_mass(Index node, double mass) {
   require(node >= 0 && node < num_nodes(), "point_mass", "node " + std::to_string(node) + " out of range");
   require(mass >= 0.0 && std::isfinite(mass), "point_mass", "mass must be >= 0 kg");
@@ -278,7 +283,8 @@ void Model::initialize() {
     compute_internal_forces();
     const double element_minimum = stable_step_ / options_.time_step_scale;
     max_frequency_ = estimate_max_frequency();
-    if (max_frequency_ > 0.0) stability_factor_ = std::min(1.0, 2.0 / max_frequency_ / element_minimum);
+    if (max_frequency_ > 0.0)
+      stability_factor_ = std::min(1.0, 2.0 / (1.02 * max_frequency_) / element_minimum);
   }
   compute_internal_forces();
 
@@ -466,7 +472,9 @@ double Model::estimate_max_frequency() {
   // Power iteration on M^-1 K, K applied matrix-free as the central difference of
   // the internal force about the current state (with zero velocity, so the viscous
   // terms drop out). Constrained components are excluded. The Rayleigh quotient
-  // converges from below; iterate until it changes by < 1e-4 over 10 iterations.
+  // converges from below, slowly when the top of the spectrum is clustered; iterate
+  // at least 150 times and until it changes by < 1e-5 over 50 iterations (at most
+  // 1500), and the caller keeps a 2% margin on the result.
   const Index n = num_nodes();
   const auto x0 = x_;
   const auto v0 = v_;
@@ -483,8 +491,8 @@ double Model::estimate_max_frequency() {
       state = state * 6364136223846793005ull + 1442695040888963407ull;
       u[3 * i + c] = free_component(i, c) ? static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5 : 0.0;
     }
-  double quotient = 0.0, quotient_10_ago = 0.0;
-  for (int it = 0; it < 600; ++it) {
+  double quotient = 0.0, quotient_before = 0.0;
+  for (int it = 0; it < 1500; ++it) {
     double norm = 0.0;  // mass-weighted norm: the iteration is on the symmetric M^-1/2 K M^-1/2
     for (Index i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) norm += mass_[i] * u[3 * i + c] * u[3 * i + c];
@@ -509,9 +517,9 @@ double Model::estimate_max_frequency() {
         w[3 * i + c] /= mass_[i];
       }
     u.swap(w);
-    if (it % 10 == 9) {
-      if (std::abs(quotient - quotient_10_ago) < 1e-4 * std::abs(quotient)) break;
-      quotient_10_ago = quotient;
+    if (it % 50 == 49) {
+      if (it >= 149 && std::abs(quotient - quotient_before) < 1e-5 * std::abs(quotient)) break;
+      quotient_before = quotient;
     }
   }
   x_ = x0;
@@ -535,21 +543,27 @@ void Model::step(double dt) {
   // Work of step n uses the mid-velocity (v_{n-1/2} + v_{n+1/2}) / 2 over dt_avg: with
   // it, 1/2 m (v_{n+1/2}^2 - v_{n-1/2}^2) = (f - alpha m v_mid) . v_mid dt_avg holds
   // exactly, so only the elastic energy's quadrature error shows in the balance.
+  // Relative damping: the reference velocity at the node, mid-step.
+  const bool relative = alpha > 0.0 && static_cast<bool>(damping_reference_);
+  const RigidVelocity reference = relative ? damping_reference_(time_ + 0.5 * dt) : RigidVelocity{};
   double kinetic = 0.0, external = 0.0, alpha_work = 0.0, finite_probe = 0.0;
   for (Index i = 0; i < n; ++i) {
     const double m = mass_[i];
     const int pi = prescribed_index_[i];
     Vec3 target;
     if (pi >= 0) target = poses[pi].rotation * Vec3(mesh_.x[i], mesh_.y[i], mesh_.z[i]) + poses[pi].translation;
+    Vec3 v_ref = Vec3::Zero();
+    if (relative) v_ref = reference.at(Vec3(x_[0][i], x_[1][i], x_[2][i]));
     for (int c = 0; c < 3; ++c) {
       const double v_old = v_[c][i];
       const double f_ext = f_applied_[c][i] + f_coupling_[c][i] + m * options_.gravity[c];
       double v_new;
       if (pi < 0 && !(fixed_mask_[i] >> c & 1u)) {
-        v_new = (damp_minus * v_old + dt_avg * (f_ext - f_int_[c][i]) / m) / damp_plus;
+        // m (v_new - v_old) / dt_avg = f - alpha m (v_mid - v_ref)
+        v_new = (damp_minus * v_old + dt_avg * ((f_ext - f_int_[c][i]) / m + alpha * v_ref[c])) / damp_plus;
         const double v_mid = 0.5 * (v_old + v_new);
         external += f_ext * v_mid * dt_avg;
-        alpha_work += alpha * m * v_mid * v_mid * dt_avg;
+        alpha_work += alpha * m * (v_mid - v_ref[c]) * v_mid * dt_avg;
         x_[c][i] += dt * v_new;
       } else {
         // Constraint: v_{n+1/2} from the prescribed position (0 when fixed). Its

@@ -10,6 +10,7 @@
 // unconditionally stable for the alpha term:
 //   v_{n+1/2} = ((1 - alpha dt_avg / 2) v_{n-1/2} + dt_avg a_n) / (1 + alpha dt_avg / 2).
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -106,6 +107,16 @@ struct RigidPose {
 };
 using PoseFunction = std::function<RigidPose(double time)>;
 
+// Velocity field of a rigid motion, v(x) = linear + angular x (x - centre) (world
+// frame), e.g. of the drum that carries a finger.
+struct RigidVelocity {
+  Vec3 linear = Vec3::Zero();
+  Vec3 angular = Vec3::Zero();
+  Vec3 centre = Vec3::Zero();
+  Vec3 at(const Vec3& x) const { return linear + angular.cross(x - centre); }
+};
+using RigidVelocityFunction = std::function<RigidVelocity(double time)>;
+
 class Model {
  public:
   // `blocks` holds one BlockSettings per mesh block, or a single entry used for all.
@@ -123,6 +134,11 @@ class Model {
   void fix_nodes(const std::vector<Index>& nodes, unsigned component_mask = 7u);
   // Drives nodes rigidly: x(t) = R(t) X + T(t), for nodes attached to rigid parts.
   void prescribe_motion(const std::vector<Index>& nodes, PoseFunction pose);
+  // Mass-proportional damping relative to a rigid motion instead of to the ground:
+  // the alpha force becomes -alpha m (v - v_ref(x)), as LS-DYNA's *DAMPING_RELATIVE,
+  // so a finger carried by a turning drum is damped in its bending, not dragged in
+  // its rigid motion. Without it alpha acts on absolute velocities.
+  void set_damping_reference(RigidVelocityFunction reference);
   // Adds a concentrated mass (kg), e.g. a tip magnet; gravity acts on it too.
   void add_point_mass(Index node, double mass);
   void set_initial_velocity(Index node, const Vec3& velocity);
@@ -216,6 +232,7 @@ class Model {
     PoseFunction pose;
   };
   std::vector<Prescribed> prescribed_;
+  RigidVelocityFunction damping_reference_;
   std::vector<int> prescribed_index_;  // -1 or index into prescribed_
 
   // Nodal-pressure tets: nodal reference volume and current volume scratch.

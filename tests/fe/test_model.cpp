@@ -381,3 +381,45 @@ TEST(ExplicitModel, PatchTestOnDistortedMeshes) {
     }
   }
 }
+
+// Mass damping relative to a rigid motion (LS-DYNA *DAMPING_RELATIVE): a block that
+// translates and spins rigidly with the reference keeps its motion, while the same
+// block under absolute damping slows down as exp(-alpha t); the energy balance
+// closes in both cases.
+TEST(ExplicitModel, RelativeDampingLeavesTheReferenceMotionUndamped) {
+  BoxMeshSpec spec;
+  spec.lx = spec.ly = spec.lz = 0.02;
+  spec.nx = spec.ny = spec.nz = 2;
+  spec.origin = {-0.01, -0.01, -0.01};
+  const Vec3 v0(0.3, 0.0, 0.0), omega(0.0, 0.0, 2.0);
+  const double alpha = 50.0, end = 0.05;
+  auto run = [&](bool relative) {
+    ModelOptions options;
+    options.rayleigh.alpha = alpha;
+    Model model(make_box_mesh(spec), {BlockSettings{}}, options);
+    for (Index i = 0; i < model.num_nodes(); ++i) {
+      const Vec3 X(model.mesh().x[i], model.mesh().y[i], model.mesh().z[i]);
+      model.set_initial_velocity(i, v0 + omega.cross(X));
+    }
+    if (relative)
+      model.set_damping_reference([&](double t) {
+        RigidVelocity r;
+        r.linear = v0;
+        r.angular = omega;
+        r.centre = v0 * t;  // the block's centre moves with it
+        return r;
+      });
+    model.initialize();
+    model.run_until(end);
+    Vec3 momentum = Vec3::Zero();
+    for (Index i = 0; i < model.num_nodes(); ++i) momentum += model.nodal_mass()[i] * model.velocity(i);
+    const Vec3 mean_velocity = momentum / model.total_mass();  // evaluated: no Eigen expression escapes
+    return std::pair<Vec3, double>{mean_velocity, model.energies().relative_balance_error()};
+  };
+  const auto [v_relative, error_relative] = run(true);
+  const auto [v_absolute, error_absolute] = run(false);
+  EXPECT_NEAR(v_relative.x(), v0.x(), 1e-3 * v0.x());
+  EXPECT_NEAR(v_absolute.x() / v0.x(), std::exp(-alpha * end), 0.01);
+  EXPECT_LT(error_relative, 1e-3);
+  EXPECT_LT(error_absolute, 1e-3);
+}
