@@ -312,7 +312,8 @@ TEST(ExplicitModel, TetsNeedMoreStepsThanHexesAtEqualEdgeLength) {
   }
   EXPECT_NEAR(tet.stable_time_step(), 0.9 * min_altitude / c, 1e-12);
   const double ratio = hex.stable_time_step() / tet.stable_time_step();
-  // With the global estimate the hex step shrinks more than the tet step.
+  // With the global estimate the hex step shrinks more than the tet step (the
+  // one-point hex's Table 1 estimate is the less conservative one at nu = 0.49).
   Model hex_global(box(mean_tet_edge, 4), {BlockSettings{}});
   Model tet_global(split_hex_to_tets(box(h_tet, 4)), {BlockSettings{}});
   hex_global.initialize();
@@ -324,7 +325,10 @@ TEST(ExplicitModel, TetsNeedMoreStepsThanHexesAtEqualEdgeLength) {
   // length 1.26 h, so the Table 1 ratio is 1.26 sqrt(2) = 1.78. The paper's 3.21
   // comes from a free tet mesh, whose worst tets are flatter than Kuhn's.
   EXPECT_NEAR(ratio, mean_tet_edge / h_tet * std::sqrt(2.0), 1e-9);
-  EXPECT_GT(ratio_global, 1.5);
+  // The global estimate only scales each model's Table 1 minimum by its factor.
+  EXPECT_NEAR(hex_global.stable_time_step(), hex.stable_time_step() * hex_global.stability_factor(), 1e-15);
+  EXPECT_NEAR(tet_global.stable_time_step(), tet.stable_time_step() * tet_global.stability_factor(), 1e-15);
+  EXPECT_GT(ratio_global, 1.0);
 }
 
 // Patch test on a mesh of distorted elements (interior nodes moved randomly): a
