@@ -9,5 +9,6 @@ namespace cosim::app {
 void register_timestep_command(CLI::App& app);
 void register_modal_command(CLI::App& app);
 void register_impulse_command(CLI::App& app);
+void register_scene_commands(CLI::App& app);  // check-scene, scene-schema
 
 }  // namespace cosim::app

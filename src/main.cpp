@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   cosim::app::register_timestep_command(app);
   cosim::app::register_modal_command(app);
   cosim::app::register_impulse_command(app);
+  cosim::app::register_scene_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -135,6 +135,7 @@ namespace {
 
 struct BounceResult {
   double kinetic0, final_kinetic, final_total, work_on_fe, damping_work, balance, rebound_velocity;
+  double initial_dt;  // the FE stable step at t = 0
 };
 
 // The block hits the plane at v0 and flies off; no gravity. `max_dt` caps the step.
@@ -149,6 +150,7 @@ BounceResult bounce(double damping_ratio, double max_dt = 1.0) {
   s.contact.friction = {0.0, 0.0, 0.0};
   const double v0 = 1.0;
   s.build(material(fe::MaterialModel::NeoHookean, 6.1e6, 0.45, 1000.0), Vec3(0, 0, -v0));
+  const double initial_dt = s.model->stable_time_step();
   s.sim->run_until(2e-3);
   const CoSimEnergy& E = s.sim->energies();
   EXPECT_EQ(s.sim->pair_outputs()[0].active, 0) << "the block should have left the plane";
@@ -160,6 +162,7 @@ BounceResult bounce(double damping_ratio, double max_dt = 1.0) {
   r.damping_work = E.contact.damping_work;
   r.balance = E.balance_error();
   r.rebound_velocity = centroid_velocity(*s.model).z();
+  r.initial_dt = initial_dt;
   return r;
 }
 
@@ -177,7 +180,8 @@ TEST(Contact, ImpactCycleWorkReturnsToZeroWithoutDampingAndIsDissipativeWithIt) 
   EXPECT_NEAR(elastic.final_total / elastic.kinetic0, 1.0, 5e-3);
   EXPECT_LT(std::abs(elastic.balance), 5e-3 * elastic.kinetic0);
   EXPECT_GT(elastic.rebound_velocity, 0.5);
-  const BounceResult half = bounce(0.0, 1.25e-5), quarter = bounce(0.0, 6.25e-6);
+  // Halve and quarter the step the stable-step rule chose.
+  const BounceResult half = bounce(0.0, 0.5 * elastic.initial_dt), quarter = bounce(0.0, 0.25 * elastic.initial_dt);
   EXPECT_GT(std::abs(elastic.work_on_fe) / std::abs(half.work_on_fe), 3.0);
   EXPECT_GT(std::abs(half.work_on_fe) / std::abs(quarter.work_on_fe), 3.0);
   EXPECT_LT(std::abs(quarter.work_on_fe), 2.5e-4 * quarter.kinetic0);
