@@ -6,6 +6,7 @@
 #include <map>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -64,6 +65,9 @@ void write_vtu(const std::string& path, const Mesh& mesh, std::span<const double
 
 // ParaView collection of (time s, .vtu file name as referenced from the .pvd) for an
 // animation; same temporary-file-and-rename rule as write_vtu.
+// Escapes &, <, >, " and ' for XML text and attribute values (VTU, PVD, XDMF).
+std::string xml_escape(std::string_view text);
+
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& series);
 
 }  // namespace cosim::fe

@@ -1,5 +1,7 @@
 #include "src/field_output.hpp"
 
+#include "fe/mesh_io.hpp"
+
 #include <cstdio>
 #include <sstream>
 #include <system_error>
@@ -17,20 +19,7 @@ namespace {
 constexpr std::int64_t kXdmfTetrahedron = 6;
 constexpr std::int64_t kXdmfHexahedron = 9;
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+using fe::xml_escape;
 
 std::string dims_text(const std::vector<hsize_t>& dims) {
   std::string s;

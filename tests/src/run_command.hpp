@@ -117,4 +117,17 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+#ifdef COSIM_BINARY
+// Runs the built `cosim` binary with `args`.
+inline CommandResult run_cosim(std::vector<std::string> args) {
+  args.insert(args.begin(), COSIM_BINARY);
+  return run_command(args);
+}
+#endif
+
+// Exit code and both streams, for assertion messages.
+inline std::string describe(const CommandResult& r) {
+  return "exit " + std::to_string(r.exit_code) + "\n--- stdout\n" + r.out + "--- stderr\n" + r.err;
+}
+
 }  // namespace cosim::test

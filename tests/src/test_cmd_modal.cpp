@@ -16,19 +16,13 @@
 #include "tests/src/run_command.hpp"
 
 using cosim::test::CommandResult;
+using cosim::test::describe;
 using cosim::test::run_command;
+using cosim::test::run_cosim;
 using cosim::test::TempDir;
 
 namespace {
 
-CommandResult run_cosim(std::vector<std::string> args) {
-  args.insert(args.begin(), COSIM_BINARY);
-  return run_command(args);
-}
-
-std::string describe(const CommandResult& r) {
-  return "exit " + std::to_string(r.exit_code) + "\n--- stdout\n" + r.out + "--- stderr\n" + r.err;
-}
 
 // The scalar array under "key" (our JSON prints scalar arrays on one line).
 std::vector<std::string> json_array(const std::string& json, const std::string& key) {

@@ -17,20 +17,14 @@
 
 namespace fs = std::filesystem;
 using cosim::test::CommandResult;
+using cosim::test::describe;
 using cosim::test::run_command;
+using cosim::test::run_cosim;
 using cosim::test::run_shell;
 using cosim::test::TempDir;
 
 namespace {
 
-CommandResult run_cosim(std::vector<std::string> args) {
-  args.insert(args.begin(), COSIM_BINARY);
-  return run_command(args);
-}
-
-std::string describe(const CommandResult& r) {
-  return "exit " + std::to_string(r.exit_code) + "\n--- stdout\n" + r.out + "--- stderr\n" + r.err;
-}
 
 // The number under "key" in a flat JSON object (our output: "key": 1.234e-06).
 double json_number(const std::string& json, const std::string& key) {
