@@ -1,0 +1,333 @@
+// `cosim run` end to end on scenes/block_drop.yaml (a 4 g rubber box dropped 2 mm onto
+// a static plane, 0.2 s), and the SceneRuntime's typed errors.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <variant>
+#include <string>
+#include <vector>
+
+#include "fe/mesh_io.hpp"
+#include "src/hdf5_output.hpp"
+#include "src/scene_parser.hpp"
+#include "src/scene_runtime.hpp"
+#include "tests/src/run_command.hpp"
+
+namespace fs = std::filesystem;
+using namespace cosim::app;
+namespace fe = cosim::fe;
+using cosim::test::CommandResult;
+using cosim::test::describe;
+using cosim::test::run_command;
+using cosim::test::TempDir;
+
+namespace {
+
+const std::string kScene = std::string(COSIM_TEST_DATA) + "/../../scenes/block_drop.yaml";
+
+bool has_key(const std::string& json, const std::string& key) {
+  return json.find("\"" + key + "\"") != std::string::npos;
+}
+
+double json_number(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\"\\s*:\\s*([-+0-9.eE]+)");
+  std::smatch m;
+  if (!std::regex_search(json, m, re)) {
+    ADD_FAILURE() << "no number \"" << key << "\" in " << json;
+    return std::nan("");
+  }
+  return std::stod(m[1].str());
+}
+
+// One run of the scene shared by the tests of the suite.
+class CmdRunBlockDrop : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("cosim-run");
+    result_ = new CommandResult(run_command({COSIM_BINARY, "run", kScene, "--out", dir_->path().string(), "--json"}));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete dir_;
+  }
+  static fs::path h5_path() { return dir_->path() / "block_drop.h5"; }
+  static TempDir* dir_;
+  static CommandResult* result_;
+};
+TempDir* CmdRunBlockDrop::dir_ = nullptr;
+CommandResult* CmdRunBlockDrop::result_ = nullptr;
+
+TEST_F(CmdRunBlockDrop, JsonSummaryHasTheKeys) {
+  ASSERT_EQ(result_->exit_code, 0) << describe(*result_);
+  for (const char* k : {"steps", "dt_s", "wall_s", "energy_error", "hourglass_ratio", "max_penetration_mm",
+                        "contacts", "contact_impulse_Ns"})
+    EXPECT_TRUE(has_key(result_->out, k)) << k << " missing in " << result_->out;
+  EXPECT_GT(json_number(result_->out, "steps"), 100);
+  EXPECT_GT(json_number(result_->out, "dt_s"), 0.0);
+  // The ground carries the box: over 0.2 s the normal impulse is of the order of
+  // m g t (4 g, 9.81 m/s^2, the ~0.15 s the box has been down) and below m g t + the
+  // impact momentum.
+  const double impulse = json_number(result_->out, "contact_impulse_Ns");
+  EXPECT_GT(impulse, 0.004 * 9.81 * 0.1);
+  EXPECT_LT(impulse, 0.004 * 9.81 * 0.2 * 1.1);
+  RecordProperty("contact_impulse_Ns", std::to_string(impulse));
+  RecordProperty("wall_s", std::to_string(json_number(result_->out, "wall_s")));
+}
+
+TEST_F(CmdRunBlockDrop, WritesTimeAndProbeDatasets) {
+  ASSERT_EQ(result_->exit_code, 0) << describe(*result_);
+  ASSERT_TRUE(fs::exists(h5_path()));
+  EXPECT_FALSE(fs::exists(h5_path().string() + ".partial"));
+  h5::silence_errors();
+  h5::Handle file = h5::open_file_read(h5_path());
+  const std::vector<double> t = h5::read_doubles(file.get(), "/time");
+  ASSERT_GE(t.size(), 200u);  // every 1 ms over 0.2 s, plus t = 0
+  EXPECT_DOUBLE_EQ(t.front(), 0.0);
+  EXPECT_NEAR(t.back(), 0.2, 1e-9);
+  EXPECT_TRUE(std::is_sorted(t.begin(), t.end()));
+  const struct {
+    const char* path;
+    hsize_t columns;
+  } series[] = {{"/probes/box_center", 3}, {"/probes/top_corner", 3}, {"/probes/ground_force", 5},
+                {"/probes/box_stress", 1}, {"/probes/energy", 6},     {"/energies", 13}};
+  for (const auto& s : series) {
+    const std::vector<hsize_t> shape = h5::dataset_shape(file.get(), s.path);
+    ASSERT_EQ(shape.size(), 2u) << s.path;
+    EXPECT_EQ(shape[0], t.size()) << s.path;
+    EXPECT_EQ(shape[1], s.columns) << s.path;
+  }
+  EXPECT_FALSE(h5::read_string_attribute(file.get(), "scene_text").empty());
+  EXPECT_GT(h5::read_number_attribute(file.get(), "steps"), 100.0);
+  EXPECT_GT(h5::read_number_attribute(file.get(), "dt_s"), 0.0);
+}
+
+TEST_F(CmdRunBlockDrop, BoxComesToRestOnThePlane) {
+  ASSERT_EQ(result_->exit_code, 0) << describe(*result_);
+  h5::silence_errors();
+  h5::Handle file = h5::open_file_read(h5_path());
+  const std::vector<double> centre = h5::read_doubles(file.get(), "/probes/box_center");
+  const std::vector<double> force = h5::read_doubles(file.get(), "/probes/ground_force");
+  ASSERT_GE(centre.size(), 6u);
+  const std::size_t n = centre.size() / 3;
+  const double y_final = centre[3 * (n - 1) + 1];
+  const double y_start = centre[1];
+  const double penetration = force[5 * (n - 1) + 4];
+  const double rest = 0.005 - penetration;  // half the height, less the penalty penetration
+  EXPECT_NEAR(y_start, 0.007, 1e-9) << "released 2 mm above the plane";
+  EXPECT_NEAR(y_final, rest, 0.05 * rest);
+  // At rest: over the last 20 ms the centre moves by less than a micrometre and the
+  // ground carries the box's weight (4 g) within 5%.
+  const std::size_t last20 = n - 21;
+  EXPECT_LT(std::abs(centre[3 * (n - 1) + 1] - centre[3 * last20 + 1]), 1e-6);
+  double mean_force = 0.0;
+  for (std::size_t i = last20; i < n; ++i) mean_force += force[5 * i] / 21.0;
+  EXPECT_NEAR(mean_force / (0.004 * 9.81), 1.0, 0.05);
+  RecordProperty("final_centre_height_m", std::to_string(y_final));
+  RecordProperty("mean_force_over_weight", std::to_string(mean_force / (0.004 * 9.81)));
+}
+
+TEST_F(CmdRunBlockDrop, EnergyErrorBelowTwoPercent) {
+  ASSERT_EQ(result_->exit_code, 0) << describe(*result_);
+  const double error = json_number(result_->out, "energy_error");
+  EXPECT_GE(error, 0.0);
+  EXPECT_LT(error, 0.02);
+  EXPECT_LT(json_number(result_->out, "hourglass_ratio"), 0.5);  // measured 0.15: a resting box stores almost no internal energy
+  EXPECT_LT(json_number(result_->out, "max_penetration_mm"), 0.1);
+  RecordProperty("energy_error", std::to_string(error));
+  RecordProperty("hourglass_ratio", std::to_string(json_number(result_->out, "hourglass_ratio")));
+}
+
+TEST(CmdRun, UnknownSetKeyFailsNamingSetAndWritesNoFile) {
+  TempDir dir("cosim-run-bad");
+  const CommandResult r = run_command(
+      {COSIM_BINARY, "run", kScene, "--set", "simulation.end_tme_s=0.1", "--out", dir.path().string(), "--json"});
+  EXPECT_NE(r.exit_code, 0) << describe(r);
+  EXPECT_NE(r.err.find("--set"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(fs::exists(dir.path() / "block_drop.h5"));
+  EXPECT_FALSE(fs::exists(dir.path() / "block_drop.h5.partial"));
+}
+
+TEST(CmdRun, OverrideChangesTheRun) {
+  TempDir dir("cosim-run-set");
+  const CommandResult r = run_command({COSIM_BINARY, "run", kScene, "--set", "simulation.end_time_s=0.01", "--set",
+                                       "output.every_s=0.005", "--out", dir.path().string(), "--json", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  h5::silence_errors();
+  h5::Handle file = h5::open_file_read(dir.path() / "block_drop.h5");
+  const std::vector<double> t = h5::read_doubles(file.get(), "/time");
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_NEAR(t.back(), 0.01, 1e-12);
+  const std::vector<std::string> overrides = h5::read_string_list_attribute(file.get(), "overrides");
+  ASSERT_EQ(overrides.size(), 2u);
+  EXPECT_EQ(overrides[0], "simulation.end_time_s=0.01");
+}
+
+// Problems only the built mesh can show are typed errors naming the scene key.
+TEST(SceneRuntime, RuntimeErrorsNameTheSceneKey) {
+  const std::string base = R"(
+simulation: {end_time_s: 0.001}
+fe_bodies:
+  - name: box
+    mesh: {box: {lengths_m: [0.01, 0.01, 0.01], divisions: [1, 1, 1]}}
+    constraints: {fixed: [FIXED]}
+rigid_bodies:
+  - {name: ground, shape: {plane: {}}}
+)";
+  auto scene = [&](const std::string& fixed) {
+    std::string s = base;
+    s.replace(s.find("FIXED"), 5, fixed);
+    return parse_scene(s, "inline.yaml");
+  };
+  try {
+    SceneRuntime rt(scene("root"));
+    FAIL() << "an unknown node set should throw";
+  } catch (const SceneRuntimeError& e) {
+    EXPECT_EQ(e.key(), "fe_bodies.0.constraints.fixed.0");
+    EXPECT_NE(std::string(e.what()).find("xmin"), std::string::npos) << e.what();  // lists the mesh's sets
+  }
+  try {
+    SceneRuntime rt(scene("\"x<=-1\""));
+    FAIL() << "an empty selection should throw";
+  } catch (const SceneRuntimeError& e) {
+    EXPECT_EQ(e.key(), "fe_bodies.0.constraints.fixed.0");
+  }
+  SceneRuntime ok(scene("xmin"));
+  ok.run();
+  EXPECT_NEAR(ok.time(), 0.001, 1e-12);
+  EXPECT_GT(ok.statistics().steps, 0);
+}
+
+}  // namespace
+
+namespace {
+
+// Placement, symmetry planes, point masses, initial velocity and attach_to with
+// damping relative to the carrying body: a 40 x 6 x 6 mm bar placed by a 90 deg turn
+// about z (its local +x along world +y) and lifted by 0.1 m, its local x = 0 end
+// attached to a drum turning at 60 rpm about world y, alpha = 200 1/s.
+TEST(SceneRuntime, PlacementConstraintsAndAttachmentAreApplied) {
+  const SceneSpec spec = parse_scene(R"(
+simulation: {end_time_s: 0.005, gravity: [0, 0, 0]}
+fe_bodies:
+  - name: bar
+    mesh: {box: {lengths_m: [0.04, 0.006, 0.006], divisions: [8, 1, 1], origin_m: [0, -0.003, -0.003]}}
+    damping: {alpha: 200}
+    placement: {translation_m: [0, 0.1, 0], rotation: {axis: [0, 0, 1], angle_deg: 90}}
+    attach_to: {body: drum, node_set: "x<=0"}
+    point_masses: [{node_set: xmax, mass_kg: 0.001}]
+  - name: slab
+    mesh: {box: {lengths_m: [0.01, 0.01, 0.01], divisions: [2, 2, 2]}}
+    constraints: {symmetry_planes: [{normal: x, at_m: 0.5}]}
+    placement: {translation_m: [0.5, 0, 0]}
+    initial_velocity_m_s: [0.3, 0.2, 0]
+rigid_bodies:
+  - name: drum
+    type: kinematic
+    shape: {cylinder: {radius_m: 0.01, half_height_m: 0.01}}
+    pose: {translation_m: [0, 0.1, 0]}
+    motion: {rotation: {axis: [0, 1, 0], pivot_m: [0, 0.1, 0], profile: {levels_rpm: [[0, 60]]}}}
+probes:
+  - {name: tip, kind: point, body: bar, node_set: xmax}
+  - {name: drum_centre, kind: body_center, body: drum}
+)",
+                                     "inline.yaml");
+  SceneRuntime rt(spec);
+  const fe::Model& bar = rt.fe_model(0);
+  // Placed: local (0.04, y, z) -> world (-y, 0.1 + 0.04, z).
+  double top = -1.0;
+  for (fe::Index i = 0; i < bar.num_nodes(); ++i) top = std::max(top, bar.mesh().y[i]);
+  EXPECT_NEAR(top, 0.14, 1e-12);
+  EXPECT_NEAR(bar.total_mass(), 0.04 * 0.006 * 0.006 * 1000.0 + 0.001, 1e-9);
+  // Symmetry plane x = 0.5 (world): those nodes keep x fixed, the rest move with 0.3 m/s.
+  const fe::Model& slab = rt.fe_model(1);
+  unsigned fixed_x = 0;
+  for (fe::Index i = 0; i < slab.num_nodes(); ++i) fixed_x += (slab.fixed_mask()[i] & 1u) ? 1u : 0u;
+  EXPECT_EQ(fixed_x, 9u);
+  rt.run();
+  EXPECT_NEAR(rt.time(), 0.005, 1e-12);
+  // The attached end (world y = 0.1 plane) turned with the drum: 60 rpm for 5 ms.
+  const double angle = 2.0 * 3.14159265358979323846 * 0.005;
+  for (fe::Index i = 0; i < bar.num_nodes(); ++i) {
+    if (std::abs(bar.mesh().y[i] - 0.1) > 1e-12) continue;
+    const double X = bar.mesh().x[i], Z = bar.mesh().z[i];
+    EXPECT_NEAR(bar.position(i).x(), std::cos(angle) * X + std::sin(angle) * Z, 1e-12);
+    EXPECT_NEAR(bar.position(i).z(), -std::sin(angle) * X + std::cos(angle) * Z, 1e-12);
+  }
+  double my = 0.0, m = 0.0;
+  for (fe::Index i = 0; i < slab.num_nodes(); ++i) {
+    if (std::abs(slab.mesh().x[i] - 0.5) < 1e-9) {
+      EXPECT_NEAR(slab.position(i).x(), 0.5, 1e-15);
+    }
+    my += slab.nodal_mass()[i] * (slab.position(i).y() - slab.mesh().y[i]);
+    m += slab.nodal_mass()[i];
+  }
+  // The slab's centre of mass moved with the initial velocity's free y component.
+  EXPECT_NEAR(my / m, 0.2 * 0.005, 1e-9);
+  EXPECT_NEAR(rt.probe_values(1)[1], 0.1, 1e-12);  // drum centre stays on its axis
+}
+
+}  // namespace
+
+namespace {
+
+// A mesh file (relative to the scene's directory) split into tets by element: tet4.
+TEST(SceneRuntime, MeshFileWithHexToTetSplit) {
+  const SceneSpec spec = parse_scene(R"(
+simulation: {end_time_s: 0.0001}
+fe_bodies:
+  - {name: part, mesh: {file: two_hexes.msh}, element: tet4}
+)",
+                                     std::string(COSIM_TEST_DATA) + "/inline.yaml");
+  SceneRuntime rt(spec);
+  const fe::Mesh hex = fe::read_mesh(std::string(COSIM_TEST_DATA) + "/two_hexes.msh");
+  EXPECT_EQ(rt.fe_model(0).num_elements(), 6 * hex.num_elements());
+  for (const auto& block : rt.fe_model(0).mesh().blocks) EXPECT_EQ(block.type, fe::ElementType::Tet4);
+  rt.run();
+  EXPECT_GT(rt.statistics().steps, 0);
+}
+
+}  // namespace
+
+namespace {
+
+// A rigid body with a closed OBJ surface (a 20 mm cube, quads fanned into triangles).
+TEST(SceneRuntime, RigidMeshShapeFromObj) {
+  TempDir dir("cosim-run-obj");
+  {
+    std::ofstream obj(dir.path() / "cube.obj");
+    obj << "# cube\n";
+    for (int v = 0; v < 8; ++v) {
+      const int x = (v == 1 || v == 2 || v == 5 || v == 6) ? 1 : -1;
+      const int y = (v == 2 || v == 3 || v == 6 || v == 7) ? 1 : -1;
+      obj << "v " << 0.01 * x << " " << 0.01 * y << " " << (v >= 4 ? 0.01 : -0.01) << "\n";
+    }
+    obj << "f 1 4 3 2\nf 5 6 7 8\nf 1/1 2/2 6/6 5/5\nf 3 4 8 7\nf 1 5 8 4\nf -7 -6 -2 -3\n";
+  }
+  const SceneSpec spec = parse_scene(R"(
+simulation: {end_time_s: 0.0001}
+fe_bodies:
+  - {name: box, mesh: {box: {lengths_m: [0.01, 0.01, 0.01], divisions: [1, 1, 1], origin_m: [0, 0.02, 0]}}}
+rigid_bodies:
+  - {name: cube, shape: {mesh: {file: cube.obj}}}
+contacts:
+  - {pair: [box, cube]}
+)",
+                                     (dir.path() / "inline.yaml").string());
+  SceneRuntime rt(spec);
+  const cosim::rigid::Shape& shape = rt.world().shape(cosim::rigid::BodyId{0});
+  ASSERT_TRUE(std::holds_alternative<cosim::rigid::TriangleMesh>(shape));
+  EXPECT_EQ(std::get<cosim::rigid::TriangleMesh>(shape).triangles.size(), 12u);
+  EXPECT_NEAR(cosim::rigid::signed_distance(shape, Eigen::Vector3d::Zero()).distance, -0.01, 1e-12);
+  EXPECT_NEAR(cosim::rigid::signed_distance(shape, Eigen::Vector3d(0.03, 0, 0)).distance, 0.02, 1e-12);
+  rt.run();
+  EXPECT_GT(rt.statistics().steps, 0);
+}
+
+}  // namespace
