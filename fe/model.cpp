@@ -249,9 +249,11 @@ void Model::initialize() {
     }
   }
   added_mass_fraction_ = physical_mass_ > 0.0 ? added / physical_mass_ : 0.0;
+  inverse_mass_.resize(mass_.size());
   for (Index i = 0; i < num_nodes(); ++i) {
     mass_[i] += point_mass_[i];
     require(mass_[i] > 0.0, "mesh", "node " + std::to_string(i) + " belongs to no element and has no mass");
+    inverse_mass_[i] = 1.0 / mass_[i];
   }
 
   // Multi-threaded loops write per-corner forces and gather them per node in
@@ -532,7 +534,8 @@ void Model::step(double dt) {
   require(dt > 0.0 && std::isfinite(dt), "dt", [dt] { return "time step must be > 0 s, got " + std::to_string(dt); });
   const double dt_avg = 0.5 * (previous_dt_ + dt);
   const double alpha = options_.rayleigh.alpha;
-  const double damp_minus = 1.0 - 0.5 * alpha * dt_avg, damp_plus = 1.0 + 0.5 * alpha * dt_avg;
+  const double damp_minus = 1.0 - 0.5 * alpha * dt_avg;
+  const double inv_damp_plus = 1.0 / (1.0 + 0.5 * alpha * dt_avg);  // divisions hoisted out of the node loop
   const Index n = num_nodes();
   const double t_next = time_ + dt;
 
@@ -548,7 +551,7 @@ void Model::step(double dt) {
   const RigidVelocity reference = relative ? damping_reference_(time_ + 0.5 * dt) : RigidVelocity{};
   double kinetic = 0.0, external = 0.0, alpha_work = 0.0, finite_probe = 0.0;
   for (Index i = 0; i < n; ++i) {
-    const double m = mass_[i];
+    const double m = mass_[i], inv_m = inverse_mass_[i];
     const int pi = prescribed_index_[i];
     Vec3 target;
     if (pi >= 0) target = poses[pi].rotation * Vec3(mesh_.x[i], mesh_.y[i], mesh_.z[i]) + poses[pi].translation;
@@ -560,7 +563,7 @@ void Model::step(double dt) {
       double v_new;
       if (pi < 0 && !(fixed_mask_[i] >> c & 1u)) {
         // m (v_new - v_old) / dt_avg = f - alpha m (v_mid - v_ref)
-        v_new = (damp_minus * v_old + dt_avg * ((f_ext - f_int_[c][i]) / m + alpha * v_ref[c])) / damp_plus;
+        v_new = (damp_minus * v_old + dt_avg * ((f_ext - f_int_[c][i]) * inv_m + alpha * v_ref[c])) * inv_damp_plus;
         const double v_mid = 0.5 * (v_old + v_new);
         external += f_ext * v_mid * dt_avg;
         alpha_work += alpha * m * (v_mid - v_ref[c]) * v_mid * dt_avg;

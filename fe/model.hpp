@@ -225,7 +225,7 @@ class Model {
   std::vector<BlockData> block_data_;
 
   std::array<std::vector<double>, 3> x_, v_, f_int_, f_applied_, f_coupling_;
-  std::vector<double> mass_, point_mass_;
+  std::vector<double> mass_, inverse_mass_, point_mass_;
   std::vector<unsigned char> fixed_mask_;
   struct Prescribed {
     std::vector<Index> nodes;

@@ -153,12 +153,29 @@ template <MaterialModel Model>
     finish_stress_measures(elastic.kirchhoff, 1.0, out);
   } else {
     const Mat3 Finv = F.inverse();
-    const Mat3 L = Fdot * Finv;
-    const Mat3 D = 0.5 * (L + L.transpose());
-    const Mat3 tau_v = J * viscous_cauchy_stress(D, Le_of_volume_area_ratio, k);
-    P = (elastic.kirchhoff + tau_v) * Finv.transpose();
-    out.viscous_power = volume0 * tau_v.cwiseProduct(D).sum();
-    out.stable_step = damped_solid_step(Le_of_volume_area_ratio, D.trace(), k);
+    if (k.beta != 0.0) {
+      const Mat3 L = Fdot * Finv;
+      const Mat3 D = 0.5 * (L + L.transpose());
+      const Mat3 tau_v = J * viscous_cauchy_stress(D, Le_of_volume_area_ratio, k);
+      P = (elastic.kirchhoff + tau_v) * Finv.transpose();
+      out.viscous_power = volume0 * tau_v.cwiseProduct(D).sum();
+      out.stable_step = damped_solid_step(Le_of_volume_area_ratio, D.trace(), k);
+    } else {
+      // Without beta only the bulk viscosity pressure can act, and it needs only
+      // tr D = tr(Fdot F^-1) = Fdot : F^-T: the same stress as the general branch
+      // at a fraction of the cost (this is the common case).
+      const double trD = Fdot.cwiseProduct(Finv.transpose()).sum();
+      Mat3 tau = elastic.kirchhoff;
+      out.viscous_power = 0.0;
+      if (trD < 0.0) {
+        const double Le = Le_of_volume_area_ratio;
+        const double q = k.density * Le * (k.bulk.quadratic * Le * trD * trD - k.bulk.linear * k.wave_speed * trD);
+        tau.diagonal().array() -= J * q;
+        out.viscous_power = -volume0 * J * q * trD;  // tau_v : D with tau_v = -J q I
+      }
+      P = tau * Finv.transpose();
+      out.stable_step = damped_solid_step(Le_of_volume_area_ratio, trD, k);
+    }
     finish_stress_measures(elastic.kirchhoff, J, out);
   }
   return P;

@@ -252,3 +252,35 @@ TEST(NeoHookean, InverseTwoThirdsPowerMatchesCbrt) {
     EXPECT_NEAR(inverse_two_thirds_power(J), exact, 1e-15 * exact) << "J = " << J;
   }
 }
+
+// The beta = 0 fast path (bulk viscosity from tr D alone) and the general viscous
+// path (full D, beta C:D) give the same forces, powers and stable step when beta is
+// negligible, in compression (bulk viscosity active) and in expansion.
+TEST(Hex8, ViscousFastPathMatchesGeneralPath) {
+  double X[8][3], x[8][3], v[8][3];
+  distorted_hex(X);
+  const Hex8Reference ref = make_hex8_reference(X);
+  for (double sign : {-1.0, 1.0}) {  // compression, expansion
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) {
+        x[a][i] = X[a][i] * (1.0 + 0.02 * (i - 1));
+        v[a][i] = sign * 5.0 * (X[a][i] - 0.005) + 0.3 * X[a][(i + 1) % 3];
+      }
+    auto k = rubber_constants(30.0);
+    SolidElementResult fast{}, general{};
+    ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, fast));
+    k.beta = 1e-300;  // takes the general branch, contributes nothing
+    ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, general));
+    double scale = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int a = 0; a < 8; ++a) scale = std::max(scale, std::abs(general.force[i][a]));
+    for (int i = 0; i < 3; ++i)
+      for (int a = 0; a < 8; ++a) EXPECT_NEAR(fast.force[i][a], general.force[i][a], 1e-12 * scale);
+    // (the general path's beta C:D power is ~1e-296 here: beta is not exactly zero)
+    EXPECT_NEAR(fast.viscous_power, general.viscous_power, 1e-12 * std::abs(general.viscous_power) + 1e-280);
+    EXPECT_NEAR(fast.stable_step, general.stable_step, 1e-15 * general.stable_step);
+    if (sign < 0) {
+      EXPECT_GT(general.viscous_power, 0.0) << "bulk viscosity should act in compression";
+    }
+  }
+}
