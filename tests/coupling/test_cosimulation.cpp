@@ -235,7 +235,9 @@ TEST(CoSimulation, FeBlockSlidesOnFeSlabAtDynamicFrictionAcceleration) {
 // and the ground carries (m_block + m_ball) g, within 2% (impulse balance: the
 // ball's and block's momenta change by less than that); the contact interface's
 // energy balance stays within 1% of the largest energy throughout and the global one
-// (FE + Bullet + contact) ends within 0.5%.
+// (FE + Bullet + contact) ends within 0.5%. Over the first 50 ms the ball's momentum
+// change equals the contact impulse it received minus gravity's (2%), it never sinks
+// more than 0.1 R into the block (no tunnelling), and it ends resting on top.
 TEST(CoSimulation, BulletBallDroppedOnFeBlockComesToRestCarryingItsWeight) {
   const double g = rigid::kStandardGravity, R = 0.008, ball_mass = 0.001, h = 0.01;
   rigid::World world;  // gravity (0, -g, 0)
@@ -264,8 +266,21 @@ TEST(CoSimulation, BulletBallDroppedOnFeBlockComesToRestCarryingItsWeight) {
   sim.add_contact(top);
   sim.initialize();
   double worst_balance = 0.0, bounce_velocity = 0.0, ball_force = 0.0, ground_force = 0.0, window = 0.0;
+  double deepest = 0.0, contact_impulse = 0.0;
+  bool momentum_checked = false;
+  const double v_start = world.linear_velocity(ball).y();
   while (sim.time() < 0.3) {
     sim.step();
+    deepest = std::max(deepest, sim.pair_outputs()[1].max_penetration);
+    if (!momentum_checked) contact_impulse += -sim.pair_outputs()[1].force_on_a.y() * sim.last_time_step();
+    if (!momentum_checked && sim.time() >= 0.05) {
+      momentum_checked = true;
+      // Momentum exchange over the first bounce: the ball's momentum change equals
+      // the contact impulse it received (equal and opposite to the FE side's) minus
+      // gravity's, within the step-size variation of the time integral (2%).
+      const double dp = ball_mass * (world.linear_velocity(ball).y() - v_start) + ball_mass * g * world.time();
+      EXPECT_NEAR(dp / contact_impulse, 1.0, 0.02) << "ball momentum change vs contact impulse";
+    }
     // The contact interface's own balance (fe::Model's report has a one-step
     // transient of ~1.5% at the impact step itself: its internal energy is at t_n, the
     // impulsive load's work is split half and half over the step).
@@ -279,6 +294,11 @@ TEST(CoSimulation, BulletBallDroppedOnFeBlockComesToRestCarryingItsWeight) {
     }
   }
   EXPECT_GT(bounce_velocity, 0.01) << "the ball should bounce";
+  EXPECT_TRUE(momentum_checked);
+  // It fell 1 mm: at least its impact momentum m sqrt(2 g 1 mm) went through the contact.
+  EXPECT_GT(contact_impulse, ball_mass * std::sqrt(2 * g * 0.001)) << "the ball must have hit the block";
+  EXPECT_LT(deepest, 0.1 * R) << "no tunnelling: the ball never sinks far into the block";
+  EXPECT_GT(world.pose(ball).translation.y(), h + R - 0.1 * R) << "the ball rests on top of the block";
   EXPECT_LT(world.linear_velocity(ball).norm(), 0.01) << "the ball should have settled";
   EXPECT_NEAR(ball_force / window / (ball_mass * g), 1.0, 0.02);
   EXPECT_NEAR(ground_force / window / ((block.total_mass() + ball_mass) * g), 1.0, 0.02);
