@@ -226,30 +226,45 @@ TEST(Hdf5Output, KeepPartialLeavesReadableFile) {
   expect_samples(file.get(), 13);
 }
 
-// A killed process (no destructor, no close) leaves a readable file with everything
-// up to the last flush.
-TEST(Hdf5Output, CrashedRunLeavesFlushedData) {
-  TempDir dir("hdf5-output");
-  const fs::path path = dir.path() / "run.h5";
-  const pid_t crash = fork();
-  ASSERT_GE(crash, 0);
-  if (crash == 0) {
+namespace {
+
+// Runs `body` in a forked child and returns the child's exit code; `body` ends with
+// _exit(0) while its writer is alive, as if killed (no destructor, no close), and
+// the child exits 3 if it throws.
+template <typename Body>
+int run_in_crashing_child(const Body& body) {
+  const pid_t child = fork();
+  if (child < 0) return -1;
+  if (child == 0) {
     try {
-      TimeHistoryOptions options;
-      options.chunk_rows = 8;
-      TimeHistoryWriter w(path, {}, options);
-      write_samples(w, 19);
-      w.flush();
-      w.append(1.0);  // buffered, never written: lost in the crash
-      _exit(0);       // as if killed: no destructor, no close
+      body();
+      _exit(4);  // body returned: the writer's destructor ran, not a crash
     } catch (...) {
       _exit(3);
     }
   }
   int status = 0;
-  waitpid(crash, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  ASSERT_EQ(WEXITSTATUS(status), 0);
+  waitpid(child, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+// A killed process (no destructor, no close) leaves a readable file with everything
+// up to the last flush.
+TEST(Hdf5Output, CrashedRunLeavesFlushedData) {
+  TempDir dir("hdf5-output");
+  const fs::path path = dir.path() / "run.h5";
+  ASSERT_EQ(run_in_crashing_child([&] {
+              TimeHistoryOptions options;
+              options.chunk_rows = 8;
+              TimeHistoryWriter w(path, {}, options);
+              write_samples(w, 19);
+              w.flush();
+              w.append(1.0);  // buffered, never written: lost in the crash
+              _exit(0);
+            }),
+            0);
   EXPECT_FALSE(fs::exists(path));
   ASSERT_TRUE(fs::exists(path.string() + ".partial"));
   h5::Handle file = h5::open_file_read(path.string() + ".partial");
@@ -259,22 +274,15 @@ TEST(Hdf5Output, CrashedRunLeavesFlushedData) {
 TEST(Hdf5Output, PeriodicFlushWithoutExplicitCall) {
   TempDir dir("hdf5-output");
   const fs::path path = dir.path() / "run.h5";
-  const pid_t crash = fork();
-  ASSERT_GE(crash, 0);
-  if (crash == 0) {
-    try {
-      TimeHistoryOptions options;
-      options.chunk_rows = 1000;
-      options.flush_interval_s = 1e-9;  // every append is past the interval
-      TimeHistoryWriter w(path, {}, options);
-      write_samples(w, 5);
-      _exit(0);
-    } catch (...) {
-      _exit(3);
-    }
-  }
-  int status = 0;
-  waitpid(crash, &status, 0);
+  ASSERT_EQ(run_in_crashing_child([&] {
+              TimeHistoryOptions options;
+              options.chunk_rows = 1000;
+              options.flush_interval_s = 1e-9;  // every append is past the interval
+              TimeHistoryWriter w(path, {}, options);
+              write_samples(w, 5);
+              _exit(0);
+            }),
+            0);
   h5::Handle file = h5::open_file_read(path.string() + ".partial");
   expect_samples(file.get(), 5);
 }
