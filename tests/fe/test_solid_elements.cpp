@@ -159,6 +159,34 @@ TEST(Tet4, RigidRotationGivesZeroForce) {
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.force[i][a], 0.0, 610 * 1e-10);
 }
 
+namespace {
+
+// Checks f_int = dE/dx by central differences for a kernel `evaluate(x, result)` on
+// N nodes, E = elastic + hourglass energy (relative 1e-6 of the largest force).
+template <int N, typename Evaluate>
+void expect_force_is_energy_gradient(double x[N][3], const Evaluate& evaluate) {
+  SolidElementResult r{};
+  ASSERT_TRUE(evaluate(x, r));
+  double scale = 0;
+  for (int a = 0; a < N; ++a)
+    for (int i = 0; i < 3; ++i) scale = std::max(scale, std::abs(r.force[i][a]));
+  const double h = 1e-8;
+  for (int a = 0; a < N; ++a)
+    for (int i = 0; i < 3; ++i) {
+      SolidElementResult rp{}, rm{};
+      const double keep = x[a][i];
+      x[a][i] = keep + h;
+      evaluate(x, rp);
+      x[a][i] = keep - h;
+      evaluate(x, rm);
+      x[a][i] = keep;
+      const double dE = ((rp.elastic_energy + rp.hourglass_energy) - (rm.elastic_energy + rm.hourglass_energy)) / (2 * h);
+      EXPECT_NEAR(r.force[i][a], dE, 1e-6 * scale) << "node " << a << " dir " << i;
+    }
+}
+
+}  // namespace
+
 // The internal force is the gradient of the stored energy (elastic + hourglass),
 // checked by central differences at a random large deformation (relative 1e-6).
 TEST(Hex8, ForceIsGradientOfStoredEnergy) {
@@ -170,24 +198,9 @@ TEST(Hex8, ForceIsGradientOfStoredEnergy) {
   for (int a = 0; a < 8; ++a)
     for (int i = 0; i < 3; ++i) x[a][i] = X[a][i] * (1.0 + jitter(rng)) + 0.001 * jitter(rng);
   const auto k = rubber_constants(200.0);
-  SolidElementResult r;
-  ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, r));
-  const double h = 1e-8;
-  double scale = 0;
-  for (int a = 0; a < 8; ++a)
-    for (int i = 0; i < 3; ++i) scale = std::max(scale, std::abs(r.force[i][a]));
-  for (int a = 0; a < 8; ++a)
-    for (int i = 0; i < 3; ++i) {
-      SolidElementResult rp, rm;
-      const double keep = x[a][i];
-      x[a][i] = keep + h;
-      hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, rp);
-      x[a][i] = keep - h;
-      hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, rm);
-      x[a][i] = keep;
-      const double dE = ((rp.elastic_energy + rp.hourglass_energy) - (rm.elastic_energy + rm.hourglass_energy)) / (2 * h);
-      EXPECT_NEAR(r.force[i][a], dE, 1e-6 * scale) << "node " << a << " dir " << i;
-    }
+  expect_force_is_energy_gradient<8>(x, [&](const double (*xs)[3], SolidElementResult& r) {
+    return hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(xs).v, Cm8(v).v, k, r);
+  });
 }
 
 TEST(Tet4, ForceIsGradientOfStoredEnergy) {
@@ -199,23 +212,9 @@ TEST(Tet4, ForceIsGradientOfStoredEnergy) {
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i) x[a][i] = X[a][i] * (1.0 + jitter(rng));
   const auto k = rubber_constants();
-  SolidElementResult r;
-  ASSERT_TRUE(tet4_internal_force<MaterialModel::NeoHookean>(ref, Cm4(x).v, Cm4(v).v, k, r));
-  double scale = 0;
-  for (int a = 0; a < 4; ++a)
-    for (int i = 0; i < 3; ++i) scale = std::max(scale, std::abs(r.force[i][a]));
-  const double h = 1e-8;
-  for (int a = 0; a < 4; ++a)
-    for (int i = 0; i < 3; ++i) {
-      SolidElementResult rp, rm;
-      const double keep = x[a][i];
-      x[a][i] = keep + h;
-      tet4_internal_force<MaterialModel::NeoHookean>(ref, Cm4(x).v, Cm4(v).v, k, rp);
-      x[a][i] = keep - h;
-      tet4_internal_force<MaterialModel::NeoHookean>(ref, Cm4(x).v, Cm4(v).v, k, rm);
-      x[a][i] = keep;
-      EXPECT_NEAR(r.force[i][a], (rp.elastic_energy - rm.elastic_energy) / (2 * h), 1e-6 * scale);
-    }
+  expect_force_is_energy_gradient<4>(x, [&](const double (*xs)[3], SolidElementResult& r) {
+    return tet4_internal_force<MaterialModel::NeoHookean>(ref, Cm4(xs).v, Cm4(v).v, k, r);
+  });
 }
 
 // An inverted element is reported (J <= 0) instead of producing forces.
