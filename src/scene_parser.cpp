@@ -19,6 +19,7 @@
 #include "fe/error.hpp"
 #include "rigid/error.hpp"
 #include "rigid/motion_profile.hpp"
+#include "src/scene_parameters.hpp"
 
 namespace cosim::app {
 
@@ -59,6 +60,22 @@ const char* to_string(ElementChoice choice) {
   }
   return "?";
 }
+Vec3d LoadSpec::force_at(double t) const {
+  const double tau = t - start_s;
+  double g = 0.0;
+  if (tau >= 0.0) {
+    const double T = duration_s;
+    switch (shape) {
+      case Shape::Constant: g = (T <= 0.0 || tau <= T) ? 1.0 : 0.0; break;
+      case Shape::HalfSine: g = tau <= T ? std::sin(std::numbers::pi * tau / T) : 0.0; break;
+      case Shape::Ramp: g = (T <= 0.0 || tau >= T) ? 1.0 : tau / T; break;
+    }
+  }
+  double amplitude = 1.0;  // force per unit of `vector`
+  if (impulse) amplitude = shape == Shape::HalfSine ? std::numbers::pi / (2.0 * duration_s) : 1.0 / duration_s;
+  return {vector[0] * amplitude * g, vector[1] * amplitude * g, vector[2] * amplitude * g};
+}
+
 const char* to_string(RigidBodyType type) {
   switch (type) {
     case RigidBodyType::Static: return "static";
@@ -231,6 +248,9 @@ NodeSelector parse_node_selector(const std::string& text_in) {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr const char* kWhenDoc =
+    "include this entry only when the condition holds: true, false or A op B (op == != < <= > >=) after "
+    "parameter substitution, e.g. \"${football.model} == rigid\"";
 
 class SchemaBuilder {
  public:
@@ -302,6 +322,9 @@ std::vector<SchemaEntry> build_schema() {
   using T = SchemaType;
   SchemaBuilder s;
   s.add("description", T::String, "", "\"\"", "free text describing the scene");
+  s.add("parameters", T::Map, "", "{}",
+        "named values used anywhere as ${NAME} or ${EXPRESSION} and set with --set NAME=VALUE (see "
+        "src/scene_parameters.hpp); names [A-Za-z_][A-Za-z0-9_.]*, values numbers or text");
 
   // simulation
   s.add("simulation", T::Map, "", "", "time integration settings").required();
@@ -405,8 +428,25 @@ std::vector<SchemaEntry> build_schema() {
   s.add(fb + ".attach_to.node_set", T::NodeSelector, "", "", "attached nodes: set name or predicate").required();
   s.add(fb + ".point_masses", T::MapList, "", "[]", "concentrated masses (a tip magnet)");
   s.add(fb + ".point_masses[].node_set", T::NodeSelector, "", "", "nodes carrying the mass (split equally)").required();
-  s.add(fb + ".point_masses[].mass_kg", T::Number, "kg", "", "total mass").required().gt(0);
+  s.add(fb + ".point_masses[].mass_kg", T::Number, "kg", "", "total mass (0 = none, for sweeps)").required().ge(0);
+  s.add(fb + ".loads", T::MapList, "", "[]",
+        "applied nodal loads: each a force history or an impulse (one of force_N, impulse_N_s), split "
+        "equally over the selected nodes")
+      .one_of({"force_N", "impulse_N_s"}, true);
+  s.add(fb + ".loads[].node_set", T::NodeSelector, "", "", "loaded nodes: set name or predicate").required();
+  s.add(fb + ".loads[].force_N", T::Vec3, "N", "", "total force (world frame), scaled by the shape's history");
+  s.add(fb + ".loads[].impulse_N_s", T::Vec3, "N s", "",
+        "total impulse (world frame) delivered over duration_s with the shape's history");
+  s.add(fb + ".loads[].shape", T::Enum, "", "auto",
+        "time history over [start_s, start_s + duration_s]: constant, half_sine (sin(pi tau / T)), ramp "
+        "(linear rise, then held); auto = constant for a force, half_sine for an impulse")
+      .values({"auto", "constant", "half_sine", "ramp"});
+  s.add(fb + ".loads[].start_s", T::Number, "s", "0", "time the load starts").ge(0);
+  s.add(fb + ".loads[].duration_s", T::Number, "s", "0",
+        "length of the history; 0 = a force held to the end (an impulse or half_sine needs > 0)")
+      .ge(0);
   s.add(fb + ".initial_velocity_m_s", T::Vec3, "m/s", "[0, 0, 0]", "initial velocity of all nodes");
+  s.add(fb + ".when", T::String, "", "true", kWhenDoc);
 
   // rigid_bodies
   const std::string rb = "rigid_bodies[]";
@@ -448,6 +488,7 @@ std::vector<SchemaEntry> build_schema() {
       .required()
       .one_of({"levels_rpm", "levels_rad_s"}, true);
   s.profile(rb + ".motion.rotation.profile", true);
+  s.add(rb + ".when", T::String, "", "true", kWhenDoc);
 
   // contacts
   const std::string ct = "contacts[]";
@@ -459,6 +500,7 @@ std::vector<SchemaEntry> build_schema() {
   s.add(ct + ".penalty_scale", T::Number, "-", "0.1", "penalty stiffness scale factor").gt(0);
   s.add(ct + ".damping_ratio", T::Number, "-", "0", "contact damping ratio").ge(0);
   s.add(ct + ".thickness_m", T::Number, "m", "0", "contact thickness (gap at which contact starts)").ge(0);
+  s.add(ct + ".when", T::String, "", "true", kWhenDoc);
 
   // probes
   const std::string pr = "probes[]";
@@ -475,6 +517,7 @@ std::vector<SchemaEntry> build_schema() {
         "point / finger_tip: the nodes whose mean displacement is recorded (finger_tip: tip_center)");
   s.add(pr + ".nearest_to_m", T::Vec3, "m", "", "point / finger_tip: the node nearest this local-frame point");
   s.add(pr + ".pair", T::NamePair, "", "", "contact_force: the pair of a contacts entry (either order)");
+  s.add(pr + ".when", T::String, "", "true", kWhenDoc);
 
   // output
   s.add("output", T::Map, "", "{}", "output files");
@@ -801,7 +844,8 @@ class Validator {
           const Location item_where = where_of(item, where);
           ctx_.record(item_path, item_where);
           if (!item.IsMap()) ctx_.fail_at(item_path, item_where, "expected a map, got " + describe(item));
-          map(item, e.path + "[]", item_path, item_where, nullptr);
+          // A list's one_of group applies to each of its entries.
+          map(item, e.path + "[]", item_path, item_where, e.one_of.empty() ? nullptr : &e);
         }
         return;
       case SchemaType::Number:
@@ -1066,6 +1110,24 @@ class Reader {
         out.push_back({list.node[i], list.pattern + "[]", list.path + "." + std::to_string(i)});
     return out;
   }
+  // The entries of a list whose `when` condition holds (all when none has one).
+  std::vector<Level> active_items(const Level& m, const std::string& key) const {
+    std::vector<Level> out;
+    for (const Level& item : items(m, key)) {
+      if (!has(item, "when")) {
+        out.push_back(item);
+        continue;
+      }
+      bool active = false;
+      try {
+        active = evaluate_condition(string(item, "when"));
+      } catch (const ExpressionError& e) {
+        ctx_.fail(item.path + ".when", e.what());
+      }
+      if (active) out.push_back(item);
+    }
+    return out;
+  }
   // The value of `key` or its schema default (a key with neither: logic_error).
   YAML::Node get(const Level& m, const std::string& key) const {
     const SchemaEntry& e = schema_.at(join_pattern(m.pattern, key));
@@ -1272,6 +1334,24 @@ FeBodySpec read_fe_body(const Reader& r, const Level& m) {
   }
   for (const Level& pm : r.items(m, "point_masses"))
     b.point_masses.push_back({r.selector(pm, "node_set"), r.number(pm, "mass_kg")});
+  for (const Level& lm : r.items(m, "loads")) {
+    LoadSpec load;
+    load.node_set = r.selector(lm, "node_set");
+    load.impulse = r.has(lm, "impulse_N_s");
+    load.vector = r.vec3(lm, load.impulse ? "impulse_N_s" : "force_N");
+    const std::string shape = r.string(lm, "shape");
+    load.shape = shape == "half_sine" || (shape == "auto" && load.impulse) ? LoadSpec::Shape::HalfSine
+                 : shape == "ramp"                                       ? LoadSpec::Shape::Ramp
+                                                                         : LoadSpec::Shape::Constant;
+    load.start_s = r.number(lm, "start_s");
+    load.duration_s = r.number(lm, "duration_s");
+    if (load.impulse && load.shape == LoadSpec::Shape::Ramp)
+      r.ctx().fail(lm.path + ".shape", "an impulse needs a history that ends: constant or half_sine, not ramp");
+    if ((load.impulse || load.shape == LoadSpec::Shape::HalfSine) && !(load.duration_s > 0.0))
+      r.ctx().fail(lm.path + ".duration_s",
+                   std::string(load.impulse ? "an impulse" : "a half_sine force") + " needs duration_s > 0");
+    b.loads.push_back(load);
+  }
   b.initial_velocity_m_s = r.vec3(m, "initial_velocity_m_s");
   return b;
 }
@@ -1360,9 +1440,9 @@ SceneSpec read_scene(const Reader& r, const YAML::Node& root) {
   spec.simulation.bulk_viscosity.linear = r.number(bv, "linear");
   spec.simulation.bulk_viscosity.quadratic = r.number(bv, "quadratic");
 
-  const std::vector<Level> fe_levels = r.items(top, "fe_bodies");
+  const std::vector<Level> fe_levels = r.active_items(top, "fe_bodies");
   for (const Level& m : fe_levels) spec.fe_bodies.push_back(read_fe_body(r, m));
-  const std::vector<Level> rigid_levels = r.items(top, "rigid_bodies");
+  const std::vector<Level> rigid_levels = r.active_items(top, "rigid_bodies");
   for (const Level& m : rigid_levels) spec.rigid_bodies.push_back(read_rigid_body(r, m));
 
   // Body names: unique over FE and rigid bodies.
@@ -1393,7 +1473,7 @@ SceneSpec read_scene(const Reader& r, const YAML::Node& root) {
 
   // Contacts.
   std::set<std::pair<std::string, std::string>> pairs;
-  for (const Level& m : r.items(top, "contacts")) {
+  for (const Level& m : r.active_items(top, "contacts")) {
     ContactSpec c;
     c.pair = r.pair(m, "pair");
     for (int k = 0; k < 2; ++k)
@@ -1420,7 +1500,7 @@ SceneSpec read_scene(const Reader& r, const YAML::Node& root) {
 
   // Probes.
   std::map<std::string, std::string> probe_names;
-  for (const Level& m : r.items(top, "probes")) {
+  for (const Level& m : r.active_items(top, "probes")) {
     ProbeSpec p;
     p.name = r.string(m, "name");
     const auto [it, fresh] = probe_names.emplace(p.name, m.path + ".name");
@@ -1496,6 +1576,131 @@ SceneSpec read_scene(const Reader& r, const YAML::Node& root) {
   return spec;
 }
 
+// ---- parameters ------------------------------------------------------------------------------
+
+// Takes the `parameters` map out of the tree (the validator never sees it) and declares
+// its entries; `where` receives each parameter's location.
+SceneParameters take_parameters(YAML::Node& root, const std::string& file, std::map<std::string, Location>& where) {
+  SceneParameters params;
+  if (!root.IsDefined() || !root.IsMap()) return params;
+  const YAML::Node block = root["parameters"];
+  if (!block.IsDefined()) return params;
+  const Location block_at = location_of(block.Mark());
+  if (!block.IsNull() && !block.IsMap())
+    throw SceneError(file, block_at.line, block_at.column, "parameters",
+                     "expected a map of NAME: VALUE, got " + describe(block));
+  const std::vector<std::string>& top_keys = schema().keys("");
+  if (block.IsMap()) {
+    for (auto it = block.begin(); it != block.end(); ++it) {
+      const Location at = location_of(it->first.Mark());
+      const std::string name = it->first.IsScalar() ? it->first.Scalar() : "";
+      const std::string path = "parameters." + name;
+      if (!SceneParameters::valid_name(name))
+        throw SceneError(file, at.line, at.column, path,
+                         "invalid parameter name '" + name + "': use [A-Za-z_][A-Za-z0-9_.]* (not 'pi')");
+      const std::string head = name.substr(0, name.find('.'));
+      if (std::find(top_keys.begin(), top_keys.end(), head) != top_keys.end())
+        throw SceneError(file, at.line, at.column, path,
+                         "parameter '" + name + "' would shadow the scene key '" + head + "' in --set; rename it");
+      if (params.has(name)) throw SceneError(file, at.line, at.column, path, "duplicate parameter '" + name + "'");
+      const YAML::Node value = it->second;
+      if (!value.IsScalar()) {
+        const Location vat = location_of(value.Mark());
+        throw SceneError(file, vat.line, vat.column, path,
+                         "a parameter is a number or a text, got " + describe(value));
+      }
+      params.declare(name, value.Scalar());
+      where[name] = location_of(value.Mark());
+    }
+  }
+  root.remove("parameters");
+  return params;
+}
+
+// Applies the --set arguments that name a parameter (NAME=VALUE or parameters.NAME=VALUE)
+// and returns the others, which address the tree.
+std::vector<std::string> set_parameters(SceneParameters& params, const std::vector<std::string>& overrides,
+                                        const std::string& file) {
+  std::vector<std::string> rest;
+  for (const std::string& arg : overrides) {
+    const std::size_t eq = arg.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      rest.push_back(arg);  // apply_override reports the syntax
+      continue;
+    }
+    std::string key = trim(arg.substr(0, eq));
+    const bool prefixed = key.rfind("parameters.", 0) == 0;
+    if (prefixed) key = key.substr(std::string("parameters.").size());
+    if (!params.has(key)) {
+      const std::vector<std::string>& top_keys = schema().keys("");
+      const std::string head = key.substr(0, key.find('.'));
+      if (!prefixed && std::find(top_keys.begin(), top_keys.end(), head) != top_keys.end()) {
+        rest.push_back(arg);
+        continue;
+      }
+      if (!prefixed) {
+        std::string guess = did_you_mean(key, params.names());
+        if (guess.empty()) {
+          guess = did_you_mean(head, top_keys);
+        }
+        throw SceneError(file, 0, 0, key,
+                         "unknown key or parameter '" + key + "'" +
+                             (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; scene keys: " +
+                             join(top_keys) +
+                             (params.all().empty() ? "; the scene declares no parameters"
+                                                   : "; parameters: " + join(params.names())),
+                         arg);
+      }
+      const std::string guess = did_you_mean(key, params.names());
+      throw SceneError(file, 0, 0, "parameters." + key,
+                       "unknown parameter '" + key + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+                           (params.all().empty() ? "; the scene declares no parameters"
+                                                 : "; the scene declares: " + join(params.names())),
+                       arg);
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(arg.substr(eq + 1));
+    } catch (const YAML::Exception& ex) {
+      throw SceneError(file, 0, 0, "parameters." + key, "the value is not valid YAML: " + ex.msg, arg);
+    }
+    if (!value.IsScalar())
+      throw SceneError(file, 0, 0, "parameters." + key, "a parameter is a number or a text, got " + describe(value),
+                       arg);
+    params.set(key, value.Scalar());
+  }
+  return rest;
+}
+
+// Replaces every ${...} in the tree's scalars (keys are left alone).
+void substitute_parameters(YAML::Node node, const SceneParameters& params, const std::string& file,
+                           const std::string& path) {
+  if (node.IsScalar()) {
+    const std::string& text = node.Scalar();
+    if (text.find("${") == std::string::npos) return;
+    bool numeric = false;
+    std::string value;
+    try {
+      value = params.substitute(text, &numeric);
+    } catch (const ExpressionError& e) {
+      const Location at = location_of(node.Mark());
+      throw SceneError(file, at.line, at.column, path, e.what());
+    }
+    node = value;
+    if (numeric) node.SetTag("?");  // a quoted "${x}" of a number is a number
+    return;
+  }
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      substitute_parameters(node[i], params, file, join_pattern(path, std::to_string(i)));
+    return;
+  }
+  if (node.IsMap())
+    for (auto it = node.begin(); it != node.end(); ++it)
+      substitute_parameters(it->second, params, file,
+                            join_pattern(path, it->first.IsScalar() ? it->first.Scalar() : std::string("?")));
+}
+
 }  // namespace
 
 // ---- public entry points -------------------------------------------------------------------
@@ -1513,8 +1718,28 @@ SceneSpec parse_scene(const std::string& text, const std::string& name, const st
     const Location l = location_of(ex.mark);
     throw SceneError(name, l.line, l.column, "", "YAML error: " + ex.msg);
   }
+  std::map<std::string, Location> parameter_at;
+  SceneParameters params = take_parameters(root, name, parameter_at);
+  const std::vector<std::string> tree_overrides = set_parameters(params, overrides, name);
+  try {
+    params.resolve();
+  } catch (const ExpressionError& e) {
+    // Attribute the error to the parameter's line (or its --set argument).
+    for (const SceneParameter& p : params.all()) {
+      if (std::string(e.what()).rfind("parameter '" + p.name + "':", 0) != 0) continue;
+      if (p.overridden)
+        for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {
+          const std::string k = trim(it->substr(0, it->find('=')));
+          if (k == p.name || k == "parameters." + p.name) throw SceneError(name, 0, 0, "parameters." + p.name, e.what(), *it);
+        }
+      const Location at = parameter_at[p.name];
+      throw SceneError(name, at.line, at.column, "parameters." + p.name, e.what());
+    }
+    throw SceneError(name, 0, 0, "parameters", e.what());
+  }
   std::vector<OverrideRecord> records;
-  for (const std::string& arg : overrides) records.push_back(apply_override(root, arg, name));
+  for (const std::string& arg : tree_overrides) records.push_back(apply_override(root, arg, name));
+  substitute_parameters(root, params, name, "");
 
   Context ctx(name, records);
   Validator(ctx).root(root);
@@ -1532,6 +1757,7 @@ SceneSpec parse_scene(const std::string& text, const std::string& name, const st
   spec.source_dir = base.string();
   spec.source_text = text;
   spec.overrides = overrides;
+  for (const SceneParameter& p : params.all()) spec.parameters.emplace_back(p.name, p.value);
   return spec;
 }
 
@@ -1714,10 +1940,27 @@ Json scene_to_json(const SceneSpec& s) {
       masses.push_back(mj);
     }
     j.set("point_masses", masses);
+    Json::Array loads;
+    for (const auto& load : b.loads) {
+      Json lj = Json::object();
+      lj.set("node_set", load.node_set.text);
+      lj.set(load.impulse ? "impulse_N_s" : "force_N", vec(load.vector));
+      lj.set("shape", load.shape == LoadSpec::Shape::HalfSine ? "half_sine"
+                      : load.shape == LoadSpec::Shape::Ramp   ? "ramp"
+                                                              : "constant");
+      lj.set("start_s", load.start_s).set("duration_s", load.duration_s);
+      loads.push_back(lj);
+    }
+    j.set("loads", loads);
     j.set("initial_velocity_m_s", vec(b.initial_velocity_m_s));
     fe.push_back(j);
   }
   root.set("fe_bodies", fe);
+  if (!s.parameters.empty()) {
+    Json params = Json::object();
+    for (const auto& [name, value] : s.parameters) params.set(name, value);
+    root.set("parameters", params);
+  }
 
   Json::Array rigid_array;
   for (const RigidBodySpec& b : s.rigid_bodies) {

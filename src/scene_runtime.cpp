@@ -347,6 +347,11 @@ SceneRuntime::SceneRuntime(const SceneSpec& spec) : spec_(spec) {
                                        k + ".point_masses." + std::to_string(s) + ".node_set"),
                           b.point_masses[s].mass_kg);
 
+    for (std::size_t s = 0; s < b.loads.size(); ++s)
+      loads_.push_back({static_cast<int>(f),
+                        select_nodes(mesh, local, b.loads[s].node_set, k + ".loads." + std::to_string(s) + ".node_set"),
+                        b.loads[s]});
+
     fe::ModelOptions options;
     options.time_step_scale = sim_spec.dt_scale;
     options.bulk_viscosity = sim_spec.bulk_viscosity;
@@ -632,6 +637,24 @@ void SceneRuntime::update_statistics() {
   }
 }
 
+// Applied loads at t_n, the time of the force evaluation of the coming step (central
+// difference uses f_n to advance v_{n-1/2} to v_{n+1/2}).
+void SceneRuntime::apply_loads(double time) {
+  if (loads_.empty()) return;
+  for (const AppliedLoad& load : loads_) {
+    auto& f = models_[static_cast<std::size_t>(load.body)]->applied_forces();
+    for (fe::Index i : load.nodes)
+      for (int c = 0; c < 3; ++c) f[c][i] = 0.0;
+  }
+  for (const AppliedLoad& load : loads_) {
+    auto& f = models_[static_cast<std::size_t>(load.body)]->applied_forces();
+    const Vec3d total = load.spec.force_at(time);
+    const double share = 1.0 / static_cast<double>(load.nodes.size());
+    for (fe::Index i : load.nodes)
+      for (int c = 0; c < 3; ++c) f[c][i] += total[static_cast<std::size_t>(c)] * share;
+  }
+}
+
 void SceneRuntime::run(const std::function<void(const SceneRuntime&)>& after_step) {
   const double end = spec_.simulation.end_time_s;
   const double every = spec_.output.every_s;
@@ -649,6 +672,7 @@ void SceneRuntime::run(const std::function<void(const SceneRuntime&)>& after_ste
   maybe_sample(true);
   if (after_step) after_step(*this);
   while (sim_->time() < end * (1.0 - 1e-12)) {
+    apply_loads(sim_->time());
     sim_->step(std::min(sim_->next_time_step(), end - sim_->time()));
     update_statistics();
     maybe_sample(false);

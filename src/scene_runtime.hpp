@@ -102,6 +102,12 @@ class SceneRuntime {
 
  private:
   struct Probe;
+  struct AppliedLoad {
+    int body;                      // FE body index
+    std::vector<fe::Index> nodes;  // the load is split equally over them
+    LoadSpec spec;
+  };
+  void apply_loads(double time);
   void sample();
   void update_statistics();
 
@@ -112,6 +118,7 @@ class SceneRuntime {
   std::unique_ptr<coupling::WorldRigidSystem> rigid_;
   std::unique_ptr<coupling::CoSimulation> sim_;
   std::vector<Probe> probes_;
+  std::vector<AppliedLoad> loads_;
   TimeHistoryWriter* history_ = nullptr;
   std::vector<TimeHistoryWriter::SeriesId> probe_series_;
   TimeHistoryWriter::SeriesId energy_series_ = -1;

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fe/material.hpp"
@@ -143,7 +144,27 @@ struct AttachSpec {
 
 struct PointMassSpec {
   NodeSelector node_set;  // mass split equally over the selected nodes
-  double mass_kg = 0.0;   // kg, required, > 0
+  double mass_kg = 0.0;   // kg, required, >= 0 (0 = none)
+};
+
+// An applied load on FE nodes, split equally over them, in the world frame. Its
+// history g(tau), tau = t - start_s in [0, T] (T = duration_s), scales `vector`:
+//   constant: g = 1;  half_sine: g = sin(pi tau / T);  ramp: g = tau / T, then 1.
+// Outside [start, start + T] the load is 0, except a constant or ramp force with
+// T = 0 (constant from start_s on) and a ramp, which stays at full value after T.
+// An impulse J becomes the force amplitude F = J / integral_0^T g: J / T (constant),
+// J pi / (2 T) (half_sine); a ramp impulse is not allowed (it never ends).
+struct LoadSpec {
+  enum class Shape { Constant, HalfSine, Ramp };
+  NodeSelector node_set;
+  bool impulse = false;          // vector is impulse_N_s (N s) rather than force_N (N)
+  Vec3d vector{0.0, 0.0, 0.0};
+  Shape shape = Shape::Constant;  // "auto" resolved: constant (force), half_sine (impulse)
+  double start_s = 0.0;           // s, >= 0
+  double duration_s = 0.0;        // s, >= 0; > 0 for impulses and half_sine
+
+  // Total force (N) at time t.
+  Vec3d force_at(double t) const;
 };
 
 struct FeBodySpec {
@@ -160,6 +181,7 @@ struct FeBodySpec {
   ConstraintSpec constraints;
   std::optional<AttachSpec> attach_to;
   std::vector<PointMassSpec> point_masses;
+  std::vector<LoadSpec> loads;
   Vec3d initial_velocity_m_s{0.0, 0.0, 0.0};  // m/s, all nodes
 };
 
@@ -264,6 +286,8 @@ struct SceneSpec {
   std::string source_dir;              // directory relative paths were resolved against
   std::string source_text;             // the scene file's text, unmodified
   std::vector<std::string> overrides;  // the --set arguments, in order
+  // The scene's parameters (src/scene_parameters.hpp) after overrides: name, value.
+  std::vector<std::pair<std::string, std::string>> parameters;
 
   const FeBodySpec* find_fe_body(const std::string& name) const {
     for (const auto& b : fe_bodies)
