@@ -360,6 +360,59 @@ Mesh make_ellipsoid_mesh(const std::array<double, 3>& semi_axes, int divisions,
   return mesh;
 }
 
+Mesh keep_half_space(const Mesh& mesh, int axis, bool keep_positive, double at, double tolerance) {
+  if (axis < 0 || axis > 2) throw InvalidParameter("axis", "must be 0, 1 or 2, got " + std::to_string(axis));
+  if (!std::isfinite(at)) throw InvalidParameter("at", "must be finite");
+  const std::vector<double>& c = axis == 0 ? mesh.x : axis == 1 ? mesh.y : mesh.z;
+  const double side = keep_positive ? 1.0 : -1.0;
+  std::vector<Index> new_id(static_cast<std::size_t>(mesh.num_nodes()), -1);
+  std::vector<Index> new_element;  // global old id -> new id (-1 = dropped)
+  Mesh out;
+  Index next_element = 0;
+  for (const ElementBlock& block : mesh.blocks) {
+    ElementBlock kept;
+    kept.name = block.name;
+    kept.type = block.type;
+    const int npe = nodes_per_element(block.type);
+    for (Index e = 0; e < block.num_elements(); ++e) {
+      const Index* nodes = block.element_nodes(e);
+      double centroid = 0.0;
+      for (int a = 0; a < npe; ++a) centroid += c[static_cast<std::size_t>(nodes[a])];
+      centroid /= npe;
+      if (side * (centroid - at) <= 0.0) {
+        new_element.push_back(-1);
+        continue;
+      }
+      new_element.push_back(next_element++);
+      for (int a = 0; a < npe; ++a) {
+        Index& id = new_id[static_cast<std::size_t>(nodes[a])];
+        if (id < 0) id = out.add_node(mesh.x[nodes[a]], mesh.y[nodes[a]], mesh.z[nodes[a]]);
+        kept.connectivity.push_back(id);
+      }
+    }
+    if (kept.num_elements() > 0) out.blocks.push_back(std::move(kept));
+  }
+  if (out.num_elements() == 0)
+    throw InvalidParameter("mesh", "no element has its centroid on the kept side of the plane");
+  for (const auto& [name, nodes] : mesh.node_sets) {
+    std::vector<Index> kept;
+    for (Index i : nodes)
+      if (new_id[static_cast<std::size_t>(i)] >= 0) kept.push_back(new_id[static_cast<std::size_t>(i)]);
+    out.node_sets[name] = std::move(kept);
+  }
+  for (const auto& [name, elements] : mesh.element_sets) {
+    std::vector<Index> kept;
+    for (Index e : elements)
+      if (new_element[static_cast<std::size_t>(e)] >= 0) kept.push_back(new_element[static_cast<std::size_t>(e)]);
+    out.element_sets[name] = std::move(kept);
+  }
+  std::vector<Index>& cut = out.node_sets["cut"];
+  const std::vector<double>& oc = axis == 0 ? out.x : axis == 1 ? out.y : out.z;
+  for (Index i = 0; i < out.num_nodes(); ++i)
+    if (std::abs(oc[static_cast<std::size_t>(i)] - at) <= tolerance) cut.push_back(i);
+  return out;
+}
+
 Mesh split_hex_to_tets(const Mesh& mesh) {
   Mesh out;
   out.x = mesh.x;

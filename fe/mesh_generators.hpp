@@ -54,6 +54,13 @@ Mesh make_finger_mesh(const FingerMeshSpec& spec);
 Mesh make_ellipsoid_mesh(const std::array<double, 3>& semi_axes, int divisions,
                          const std::array<double, 3>& centre = {0.0, 0.0, 0.0});
 
+// The part of `mesh` on one side of the plane x_axis = at: the elements whose centroid
+// lies on the `keep_positive` side, their nodes renumbered in order, node sets
+// restricted to the kept nodes, element sets to the kept elements (renumbered).
+// Node set "cut" holds the kept nodes within `tolerance` of the plane (the symmetry
+// plane of a half model). Throws InvalidParameter if nothing is kept.
+Mesh keep_half_space(const Mesh& mesh, int axis, bool keep_positive, double at = 0.0, double tolerance = 1e-9);
+
 // Each hex into 6 tets sharing the 0-6 diagonal (Kuhn / Freudenthal split); tet blocks
 // are copied. Node sets are copied, element sets map each hex id to its 6 tet ids,
 // block names are kept. Structured meshes with consistently oriented hexes give a

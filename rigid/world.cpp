@@ -118,6 +118,8 @@ struct World::Impl {
     Eigen::Vector3d v_com = Eigen::Vector3d::Zero();
     Eigen::Vector3d omega = Eigen::Vector3d::Zero();
     Eigen::Vector3d momentum = Eigen::Vector3d::Zero();  // angular, about com, world
+    // 1 = free, 0 = locked, per world axis (set_locked_dofs).
+    Eigen::Vector3d free_translation = Eigen::Vector3d::Ones(), free_rotation = Eigen::Vector3d::Ones();
     double work = 0.0, gravity_work = 0.0;
     // Wrench accumulated for the next step (torque about the origin at add time) and
     // that of the last step.
@@ -333,6 +335,21 @@ BodyId World::add_dynamic_body(Shape shape, double mass, const Pose& pose,
   return id;
 }
 
+void World::set_locked_dofs(BodyId id, const std::array<bool, 3>& translation, const std::array<bool, 3>& rotation) {
+  Impl::Body& b = impl_->body(id);
+  if (b.kind != BodyKind::Dynamic) {
+    throw InvalidParameter("body", "set_locked_dofs needs a dynamic body, got a " + std::string(to_string(b.kind)) +
+                                       " one");
+  }
+  for (int c = 0; c < 3; ++c) {
+    b.free_translation[c] = translation[static_cast<std::size_t>(c)] ? 0.0 : 1.0;
+    b.free_rotation[c] = rotation[static_cast<std::size_t>(c)] ? 0.0 : 1.0;
+  }
+  b.rb->setLinearFactor(to_bt(b.free_translation));
+  b.rb->setAngularFactor(to_bt(b.free_rotation));
+  set_velocity(id, {b.v_com - b.omega.cross(b.com - b.pose.translation), b.omega});
+}
+
 void World::set_velocity(BodyId id, const BodyVelocity& velocity) {
   Impl::Body& b = impl_->body(id);
   if (b.kind != BodyKind::Dynamic) {
@@ -342,8 +359,8 @@ void World::set_velocity(BodyId id, const BodyVelocity& velocity) {
   if (!velocity.linear.allFinite() || !velocity.angular.allFinite()) {
     throw InvalidParameter("velocity", "must be finite");
   }
-  b.omega = velocity.angular;
-  b.v_com = velocity.linear + b.omega.cross(b.com - b.pose.translation);
+  b.omega = velocity.angular.cwiseProduct(b.free_rotation);
+  b.v_com = (velocity.linear + b.omega.cross(b.com - b.pose.translation)).cwiseProduct(b.free_translation);
   b.momentum = b.inertia_world() * b.omega;
   b.rb->setLinearVelocity(to_bt(b.v_com));
   b.rb->setAngularVelocity(to_bt(b.omega));
@@ -374,11 +391,12 @@ void World::step(double dt) {
     Impl::Body& b = *owned;
     if (b.kind != BodyKind::Dynamic) continue;
     const Eigen::Vector3d f = b.force_acc;
-    const Eigen::Vector3d tau = b.torque_acc - (b.com - b.pose.translation).cross(f);  // about com
-    b.rb->applyCentralForce(to_bt(f));  // Bullet adds gravity itself
+    const Eigen::Vector3d tau =
+        (b.torque_acc - (b.com - b.pose.translation).cross(f)).cwiseProduct(b.free_rotation);  // about com
+    b.rb->applyCentralForce(to_bt(f));  // Bullet adds gravity itself (both scaled by the linear factor)
     if (momentum_scheme) {
       const Eigen::Vector3d l_next = b.momentum + tau * dt;
-      b.rb->setAngularVelocity(to_bt(im.midpoint_omega(b, l_next, dt)));
+      b.rb->setAngularVelocity(to_bt(im.midpoint_omega(b, l_next, dt).cwiseProduct(b.free_rotation)));
     } else {
       b.rb->applyTorque(to_bt(tau));
     }
@@ -396,12 +414,18 @@ void World::step(double dt) {
     Impl::Body& b = *owned;
     if (b.kind == BodyKind::Dynamic) {
       const Eigen::Vector3d f = b.force_acc;
-      const Eigen::Vector3d tau = b.torque_acc - (b.com - b.pose.translation).cross(f);
+      const Eigen::Vector3d tau =
+          (b.torque_acc - (b.com - b.pose.translation).cross(f)).cwiseProduct(b.free_rotation);
       const Eigen::Vector3d v_old = b.v_com, w_old = b.omega;
       im.sync_dynamic_from_bullet(b);
       if (momentum_scheme) {
         b.momentum += tau * dt;
         b.omega = b.inv_inertia_world_times(b.r_wp, b.momentum);
+        if (b.free_rotation != Eigen::Vector3d::Ones()) {
+          // A locked axis holds no angular velocity; the momentum follows the projection.
+          b.omega = b.omega.cwiseProduct(b.free_rotation);
+          b.momentum = b.inertia_world() * b.omega;
+        }
         b.rb->setAngularVelocity(to_bt(b.omega));
       } else {
         b.omega = from_bt(b.rb->getAngularVelocity());

@@ -41,6 +41,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <array>
 #include <memory>
 #include <optional>
 
@@ -188,6 +189,11 @@ class World {
 
   // Overwrite a dynamic body's velocity (origin velocity + angular velocity).
   void set_velocity(BodyId id, const BodyVelocity& velocity);
+  // Locks translation along and rotation about world axes (true = locked) of a dynamic
+  // body: a body cut by the symmetry plane z = const of a half model keeps uz, rx, ry
+  // locked. Locked components of the velocity are zeroed; forces and torques along
+  // them are taken by the lock (they do no work).
+  void set_locked_dofs(BodyId id, const std::array<bool, 3>& translation, const std::array<bool, 3>& rotation);
 
   // ---- forces ----
   // Accumulate a force applied at a world point for the next step (torque about the

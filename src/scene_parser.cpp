@@ -387,6 +387,10 @@ std::vector<SchemaEntry> build_schema() {
   s.add(fb + ".mesh.ellipsoid", T::Map, "", "", "solid ellipsoid generator centred on the origin; node set surface");
   s.add(fb + ".mesh.ellipsoid.semi_axes_m", T::Vec3, "m", "", "semi-axes along x, y, z").required().gt(0);
   s.add(fb + ".mesh.ellipsoid.divisions", T::Integer, "-", "8", "divisions of the cube grid").ge(1).le(1000);
+  s.add(fb + ".mesh.ellipsoid.half", T::Enum, "", "none",
+        "keep one half for a half-symmetric model (+z: the half z >= 0; divisions must be even); node set cut "
+        "holds the nodes on the cut plane")
+      .values({"none", "+x", "-x", "+y", "-y", "+z", "-z"});
   s.add(fb + ".mesh.file", T::Path, "", "", "Gmsh 4.1 (.msh) or Abaqus (.inp) mesh, relative to the scene file")
       .extensions({".msh", ".inp"});
   s.add(fb + ".element", T::Enum, "", "auto",
@@ -475,6 +479,9 @@ std::vector<SchemaEntry> build_schema() {
   s.placement(rb + ".pose", "the body frame");
   s.add(rb + ".initial_velocity_m_s", T::Vec3, "m/s", "[0, 0, 0]", "dynamic bodies: velocity of the body origin");
   s.add(rb + ".initial_angular_velocity_rad_s", T::Vec3, "rad/s", "[0, 0, 0]", "dynamic bodies: angular velocity");
+  s.add(rb + ".locked_dofs", T::NameList, "", "[]",
+        "dynamic bodies: world-axis translations (ux uy uz) and rotations (rx ry rz) held at zero velocity; a body "
+        "cut by the symmetry plane z = const of a half model: [uz, rx, ry]");
   s.add(rb + ".motion", T::Map, "", "",
         "kinematic bodies: commanded motion x(t) = Rot(axis, theta(t)) (x0 - pivot) + pivot + direction s(t)");
   s.add(rb + ".motion.translation", T::Map, "", "", "translation s(t) along direction");
@@ -1243,6 +1250,12 @@ rigid::MotionProfileSpec read_profile(const Reader& r, const Level& m, bool rota
   return p;
 }
 
+std::string suggestion(const std::string& name, const std::vector<std::string>& names) {
+  const std::string guess = did_you_mean(name, names);
+  if (!guess.empty()) return " (did you mean '" + guess + "'?)";
+  return names.empty() ? std::string(" (there are none)") : "; known: " + join(names);
+}
+
 FeBodySpec read_fe_body(const Reader& r, const Level& m) {
   FeBodySpec b;
   b.name = r.string(m, "name");
@@ -1281,6 +1294,14 @@ FeBodySpec read_fe_body(const Reader& r, const Level& m) {
     const Level e = r.child(mesh, "ellipsoid");
     b.mesh.ellipsoid.semi_axes_m = r.vec3(e, "semi_axes_m");
     b.mesh.ellipsoid.divisions = r.integer(e, "divisions");
+    const std::string half = r.string(e, "half");
+    if (half != "none") {
+      b.mesh.ellipsoid.half_axis = half[1] - 'x';
+      b.mesh.ellipsoid.half_positive = half[0] == '+';
+      if (b.mesh.ellipsoid.divisions % 2 != 0)
+        r.ctx().fail(e.path + ".divisions", "a half ellipsoid needs an even number of divisions (the cut is a grid plane), got " +
+                                                std::to_string(b.mesh.ellipsoid.divisions));
+    }
   } else {
     b.mesh.kind = MeshSourceSpec::Kind::File;
     b.mesh.file = r.existing_file(mesh, "file");
@@ -1384,7 +1405,7 @@ RigidBodySpec read_rigid_body(const Reader& r, const Level& m) {
   const bool dynamic = b.type == RigidBodyType::Dynamic;
   if (dynamic && !r.has(m, "mass_kg")) r.ctx().fail(m.path + ".mass_kg", "a dynamic body needs mass_kg (kg)");
   if (!dynamic) {
-    for (const char* key : {"mass_kg", "initial_velocity_m_s", "initial_angular_velocity_rad_s"})
+    for (const char* key : {"mass_kg", "initial_velocity_m_s", "initial_angular_velocity_rad_s", "locked_dofs"})
       if (r.has(m, key))
         r.ctx().fail(m.path + "." + key, std::string("applies to dynamic bodies only (this one is ") + type + ")");
   }
@@ -1394,6 +1415,16 @@ RigidBodySpec read_rigid_body(const Reader& r, const Level& m) {
   b.pose = read_placement(r, r.child(m, "pose"));
   b.initial_velocity_m_s = r.vec3(m, "initial_velocity_m_s");
   b.initial_angular_velocity_rad_s = r.vec3(m, "initial_angular_velocity_rad_s");
+  const std::vector<std::string> locked = r.strings(m, "locked_dofs");
+  const std::vector<std::string> dof_names = {"ux", "uy", "uz", "rx", "ry", "rz"};
+  for (std::size_t i = 0; i < locked.size(); ++i) {
+    const auto it = std::find(dof_names.begin(), dof_names.end(), locked[i]);
+    if (it == dof_names.end())
+      r.ctx().fail(m.path + ".locked_dofs." + std::to_string(i),
+                   "unknown degree of freedom '" + locked[i] + "'" + suggestion(locked[i], dof_names));
+    const std::size_t d = static_cast<std::size_t>(it - dof_names.begin());
+    (d < 3 ? b.locked_translation[d] : b.locked_rotation[d - 3]) = true;
+  }
   if (r.has(m, "motion")) {
     if (b.type != RigidBodyType::Kinematic)
       r.ctx().fail(m.path + ".motion", std::string("only kinematic bodies have a motion (this one is ") + type + ")");
@@ -1415,12 +1446,6 @@ RigidBodySpec read_rigid_body(const Reader& r, const Level& m) {
     b.motion = motion;
   }
   return b;
-}
-
-std::string suggestion(const std::string& name, const std::vector<std::string>& names) {
-  const std::string guess = did_you_mean(name, names);
-  if (!guess.empty()) return " (did you mean '" + guess + "'?)";
-  return names.empty() ? std::string(" (there are none)") : "; known: " + join(names);
 }
 
 SceneSpec read_scene(const Reader& r, const YAML::Node& root) {
@@ -1897,6 +1922,9 @@ Json scene_to_json(const SceneSpec& s) {
       case MeshSourceSpec::Kind::Ellipsoid: {
         Json e = Json::object();
         e.set("semi_axes_m", vec(b.mesh.ellipsoid.semi_axes_m)).set("divisions", b.mesh.ellipsoid.divisions);
+        const int h = b.mesh.ellipsoid.half_axis;
+        e.set("half", h < 0 ? std::string("none")
+                            : std::string(b.mesh.ellipsoid.half_positive ? "+" : "-") + static_cast<char>('x' + h));
         mesh.set("ellipsoid", e);
         break;
       }
@@ -2000,6 +2028,11 @@ Json scene_to_json(const SceneSpec& s) {
       j.set("mass_kg", b.mass_kg);
       j.set("initial_velocity_m_s", vec(b.initial_velocity_m_s));
       j.set("initial_angular_velocity_rad_s", vec(b.initial_angular_velocity_rad_s));
+      Json::Array locked;
+      for (int d = 0; d < 6; ++d)
+        if (d < 3 ? b.locked_translation[d] : b.locked_rotation[d - 3])
+          locked.push_back(Json(std::string(d < 3 ? "u" : "r") + static_cast<char>('x' + d % 3)));
+      j.set("locked_dofs", locked);
     }
     j.set("pose", placement_json(b.pose));
     if (b.motion) {

@@ -78,6 +78,8 @@ fe::Mesh build_mesh(const FeBodySpec& b, const std::string& k) {
       }
       case MeshSourceSpec::Kind::Ellipsoid:
         mesh = fe::make_ellipsoid_mesh(b.mesh.ellipsoid.semi_axes_m, b.mesh.ellipsoid.divisions);
+        if (b.mesh.ellipsoid.half_axis >= 0)
+          mesh = fe::keep_half_space(mesh, b.mesh.ellipsoid.half_axis, b.mesh.ellipsoid.half_positive);
         break;
       case MeshSourceSpec::Kind::File: mesh = fe::read_mesh(b.mesh.file); break;
     }
@@ -265,7 +267,11 @@ SceneRuntime::SceneRuntime(const SceneSpec& spec) : spec_(spec) {
         }
         case RigidBodyType::Dynamic: {
           rigid::BodyVelocity v{vec(b.initial_velocity_m_s), vec(b.initial_angular_velocity_rad_s)};
-          world_->add_dynamic_body(shape, b.mass_kg, pose, std::nullopt, v);
+          const rigid::BodyId id = world_->add_dynamic_body(shape, b.mass_kg, pose, std::nullopt, v);
+          if (std::count(b.locked_translation.begin(), b.locked_translation.end(), true) +
+                  std::count(b.locked_rotation.begin(), b.locked_rotation.end(), true) >
+              0)
+            world_->set_locked_dofs(id, b.locked_translation, b.locked_rotation);
           motions.emplace_back(std::nullopt);
           break;
         }

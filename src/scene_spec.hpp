@@ -108,7 +108,11 @@ struct FingerGeneratorSpec {
 
 struct EllipsoidGeneratorSpec {
   Vec3d semi_axes_m{0.0, 0.0, 0.0};  // m, required, each > 0
-  int divisions = 8;                 // cube-grid divisions (-), >= 1
+  int divisions = 8;                 // cube-grid divisions (-), >= 1; even when half is set
+  // half: keep only the half x_axis >= 0 (positive) or <= 0 of a symmetric model;
+  // -1 = the whole ellipsoid. Node set "cut" holds the nodes on the cut plane.
+  int half_axis = -1;
+  bool half_positive = true;
 };
 
 struct MeshSourceSpec {
@@ -219,6 +223,9 @@ struct RigidBodySpec {
   std::optional<MotionSpec> motion;                     // kinematic bodies only (none = at rest)
   Vec3d initial_velocity_m_s{0.0, 0.0, 0.0};            // dynamic: body-origin velocity (m/s)
   Vec3d initial_angular_velocity_rad_s{0.0, 0.0, 0.0};  // dynamic (rad/s)
+  // Dynamic: world-axis translations / rotations held at zero velocity (locked_dofs).
+  std::array<bool, 3> locked_translation{false, false, false};
+  std::array<bool, 3> locked_rotation{false, false, false};
 };
 
 // ---- contacts ----------------------------------------------------------------------

@@ -361,3 +361,22 @@ TEST(MeshGenerators, SplitRejectsInvertedHex) {
   std::swap(mesh.blocks[0].connectivity[6], mesh.blocks[0].connectivity[7]);
   EXPECT_THROW(split_hex_to_tets(mesh), InvalidParameter);
 }
+
+// A half-symmetric football: the half z >= 0 of the 10^3 ellipsoid keeps 500 hexes,
+// exactly half the volume, 11^2 nodes on the cut plane z = 0, and no node below it.
+TEST(MeshGenerators, KeepHalfSpaceCutsTheEllipsoidOnItsGridPlane) {
+  const Mesh full = make_ellipsoid_mesh({0.122, 0.066, 0.066}, 10);
+  const Mesh half = keep_half_space(full, 2, true);
+  EXPECT_EQ(half.num_elements(), 500);
+  EXPECT_EQ(half.num_nodes(), 11 * 11 * 6);
+  EXPECT_NEAR(mesh_volume(half), 0.5 * mesh_volume(full), 1e-12 * mesh_volume(full));
+  EXPECT_EQ(half.node_sets.at("cut").size(), 121u);
+  for (Index i : half.node_sets.at("cut")) EXPECT_EQ(half.z[static_cast<std::size_t>(i)], 0.0);
+  EXPECT_GE(*std::min_element(half.z.begin(), half.z.end()), 0.0);
+  // Surface nodes of the kept half stay in the set: 6 of the 11 layers of the cube grid.
+  EXPECT_EQ(half.node_sets.at("surface").size(), 121u + 5u * 40u);
+  const Mesh lower = keep_half_space(full, 2, false);
+  EXPECT_LE(*std::max_element(lower.z.begin(), lower.z.end()), 0.0);
+  EXPECT_THROW(keep_half_space(full, 3, true), InvalidParameter);
+  EXPECT_THROW(keep_half_space(full, 0, true, 1.0), InvalidParameter);  // nothing beyond x = 1 m
+}

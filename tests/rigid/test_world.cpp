@@ -444,3 +444,46 @@ TEST(World, InvalidInputsThrow) {
 
 }  // namespace
 }  // namespace cosim::rigid
+
+namespace cosim::rigid {
+namespace {
+
+// A half model's football: uz, rx and ry locked. An off-centre force with components
+// along every axis moves it as m a = F in x and y only, spins it as I_zz w' = tau_z
+// about z only, and gravity still acts along the free -y.
+TEST(World, LockedDofsKeepTheSymmetryPlaneMotion) {
+  World world;
+  const BodyId ball = world.add_dynamic_body(kFootball, kFootballMass, Pose::from_translation(Vector3d(0, 0, 0.184)),
+                                             std::nullopt, {Vector3d(0.1, 0.0, 0.3), Vector3d(1.0, 2.0, 3.0)});
+  world.set_locked_dofs(ball, {false, false, true}, {true, true, false});
+  EXPECT_EQ(world.linear_velocity(ball).z(), 0.0);
+  EXPECT_EQ(world.angular_velocity(ball).x(), 0.0);
+  EXPECT_EQ(world.angular_velocity(ball).y(), 0.0);
+  EXPECT_EQ(world.angular_velocity(ball).z(), 3.0);
+  const Vector3d force(0.5, 0.2, 0.7);
+  const double dt = 1e-4;
+  const int steps = 1000;
+  for (int n = 0; n < steps; ++n) {
+    // Applied at an offset in x: torque (0, -0.05 F_z, 0.05 F_y) about the centre.
+    world.add_force_at_point(ball, force, world.pose(ball).translation + world.pose(ball).rotation * Vector3d(0.05, 0, 0));
+    world.step(dt);
+  }
+  const double t = steps * dt, m = kFootballMass;
+  const Vector3d v = world.linear_velocity(ball);
+  // The centre's velocity integrates F / m + g exactly, wherever the force acts.
+  EXPECT_NEAR(v.x(), 0.1 + force.x() / m * t, 1e-12);
+  EXPECT_NEAR(v.y(), (force.y() / m - kStandardGravity) * t, 1e-12);
+  EXPECT_EQ(v.z(), 0.0);
+  EXPECT_EQ(world.pose(ball).translation.z(), 0.184);
+  const Vector3d w = world.angular_velocity(ball);
+  EXPECT_EQ(w.x(), 0.0);
+  EXPECT_EQ(w.y(), 0.0);
+  // The body's z axis stays the world z axis (no tilt out of the plane).
+  EXPECT_NEAR((world.pose(ball).rotation * Vector3d::UnitZ() - Vector3d::UnitZ()).norm(), 0.0, 1e-12);
+  World other;
+  const BodyId fixed = other.add_static_body(kFootball, Pose{});
+  EXPECT_THROW(other.set_locked_dofs(fixed, {true, true, true}, {true, true, true}), InvalidParameter);
+}
+
+}  // namespace
+}  // namespace cosim::rigid
