@@ -10,6 +10,13 @@
 //               [--material neo-hookean|linear-elastic]
 //               [--element-formulation nodal-pressure|constant-strain] [--hourglass 1.0]
 //               [--axis x|y|z] [--json]
+//   cosim modal --scene SCENE [--set key=value ...] [--body NAME] [--modes 10] ...
+//               (the body exactly as `cosim run` builds it: mesh, element choice,
+//               material, hourglass control, fixed nodes, symmetry planes, attached
+//               nodes, point masses, mass scaling)
+//   either form: [--export-inp DECK.inp [--inp-hex-type C3D8R|C3D8I|C3D8]
+//               [--inp-mass lumped|consistent]] writes a CalculiX *FREQUENCY deck of
+//               the same body (src/calculix.hpp) for tools/ccx_modal_check.sh
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -25,8 +32,11 @@
 #include "fe/mesh_io.hpp"
 #include "fe/modal.hpp"
 #include "fe/model.hpp"
+#include "src/calculix.hpp"
 #include "src/commands.hpp"
 #include "src/json.hpp"
+#include "src/scene_parser.hpp"
+#include "src/scene_runtime.hpp"
 
 namespace cosim::app {
 namespace {
@@ -167,8 +177,12 @@ struct Options {
   double E = 0.0, nu = 0.0, rho = 0.0, hourglass = 1.0;
   int modes = 10;
   bool json = false;
+  std::string scene, body;
+  std::vector<std::string> overrides;
+  std::string export_inp, inp_hex_type = "C3D8R", inp_mass = "lumped";
   CLI::Option *mesh_opt = nullptr, *box_opt = nullptr, *finger_opt = nullptr, *E_opt = nullptr, *nu_opt = nullptr,
-              *rho_opt = nullptr, *fix_opt = nullptr;
+              *rho_opt = nullptr, *fix_opt = nullptr, *scene_opt = nullptr, *body_opt = nullptr, *set_opt = nullptr;
+  std::vector<CLI::Option*> body_flags;  // --material, --element-formulation, --hourglass
 };
 
 // The mesh from exactly one of --mesh, --box, --finger, and a description of it.
@@ -235,7 +249,20 @@ fe::MaterialParameters material_from(const Options& o) {
   return m;
 }
 
-void run(const Options& o) {
+// The body to analyse: a model built here from the flags, or one FE body of a scene
+// as SceneRuntime builds it for `cosim run` (the runtime owns that model).
+struct ModalBody {
+  std::unique_ptr<fe::Model> own;
+  std::unique_ptr<SceneRuntime> scene;
+  const fe::Model* model = nullptr;
+  std::string source;  // what the body is, for the human table
+  std::string fix;     // which nodes are constrained
+  std::string name;    // the scene body's name ("" for the flag forms)
+};
+
+ModalBody body_from_flags(const Options& o) {
+  for (const CLI::Option* opt : {o.set_opt, o.body_opt})
+    if (opt->count()) throw InvalidParameter(opt->get_name(), "only with --scene");
   if (!o.fix_opt->count())
     throw InvalidParameter("--fix", std::string("required: the clamped nodes, ") + kFixSyntax);
   const std::vector<Condition> conditions = parse_fix(o.fix);  // syntax first: cheap
@@ -249,19 +276,11 @@ void run(const Options& o) {
   }
   if (!std::isfinite(o.hourglass) || o.hourglass < 0.0)
     throw InvalidParameter("--hourglass", "stiffness coefficient must be finite and >= 0, got " + num(o.hourglass));
-  if (o.modes < 1) throw InvalidParameter("--modes", "must be >= 1, got " + std::to_string(o.modes));
-  fe::ModalOptions modal;
-  if (!o.axis.empty()) {
-    if (o.axis == "x" || o.axis == "X") modal.axis = fe::Vec3::UnitX();
-    else if (o.axis == "y" || o.axis == "Y") modal.axis = fe::Vec3::UnitY();
-    else if (o.axis == "z" || o.axis == "Z") modal.axis = fe::Vec3::UnitZ();
-    else throw InvalidParameter("--axis", "expected x, y or z, got '" + o.axis + "'");
-  }
 
-  std::string source;
-  fe::Mesh mesh = build_mesh(o, source);
-  bool has_hex = false, has_tet = false;
-  for (const fe::ElementBlock& b : mesh.blocks) (b.type == fe::ElementType::Hex8 ? has_hex : has_tet) = true;
+  ModalBody body;
+  fe::Mesh mesh = build_mesh(o, body.source);
+  bool has_tet = false;
+  for (const fe::ElementBlock& b : mesh.blocks) has_tet |= b.type == fe::ElementType::Tet4;
   if (has_tet && formulation == fe::TetFormulation::NodalPressure &&
       material.model == fe::MaterialModel::LinearElastic)
     throw InvalidParameter("--element-formulation",
@@ -273,17 +292,104 @@ void run(const Options& o) {
                                         num(b[3], 6) + ", y " + num(b[1], 6) + ".." + num(b[4], 6) + ", z " +
                                         num(b[2], 6) + ".." + num(b[5], 6) + " m)");
   }
-  const Index nodes = mesh.num_nodes(), elements = mesh.num_elements();
-
   fe::BlockSettings block;
   block.material = material;
   block.tet_formulation = formulation;
   block.hourglass.stiffness = o.hourglass;
   fe::ModelOptions options;
   options.global_step_estimate = false;  // no time stepping here
-  fe::Model model(std::move(mesh), {block}, options);
-  model.fix_nodes(fixed);
-  model.initialize();
+  body.own = std::make_unique<fe::Model>(std::move(mesh), std::vector<fe::BlockSettings>{block}, options);
+  body.own->fix_nodes(fixed);
+  body.own->initialize();
+  body.model = body.own.get();
+  body.fix = o.fix;
+  return body;
+}
+
+ModalBody body_from_scene(const Options& o) {
+  // The scene is the whole description of the body; a flag beside it would be
+  // silently overridden or would silently override, so it is refused.
+  std::vector<const CLI::Option*> conflicting = {o.mesh_opt, o.box_opt, o.finger_opt, o.E_opt,
+                                                 o.nu_opt,   o.rho_opt, o.fix_opt};
+  conflicting.insert(conflicting.end(), o.body_flags.begin(), o.body_flags.end());
+  for (const CLI::Option* opt : conflicting)
+    if (opt->count())
+      throw InvalidParameter(opt->get_name(), "not with --scene: the scene gives the body's mesh, material and "
+                                              "constraints (change them with --set fe_bodies.N.KEY=VALUE)");
+  const SceneSpec spec = load_scene(o.scene, o.overrides);
+  std::vector<std::string> names;
+  for (const FeBodySpec& b : spec.fe_bodies) names.push_back(b.name);
+  std::string listed;
+  for (const std::string& n : names) listed += (listed.empty() ? "" : ", ") + n;
+  int index = -1;
+  if (o.body.empty()) {
+    if (names.size() != 1)
+      throw InvalidParameter("--body", o.scene + " has " + std::to_string(names.size()) + " FE bodies" +
+                                           (names.empty() ? "" : " (" + listed + "); name one"));
+    index = 0;
+  } else {
+    for (std::size_t k = 0; k < names.size(); ++k)
+      if (names[k] == o.body) index = static_cast<int>(k);
+    if (index < 0) {
+      const std::string guess = did_you_mean(o.body, names);
+      throw InvalidParameter("--body", "no FE body '" + o.body + "' in " + o.scene +
+                                           (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+                                           (names.empty() ? "; it has none" : "; FE bodies: " + listed));
+    }
+  }
+  ModalBody body;
+  body.scene = std::make_unique<SceneRuntime>(spec);
+  body.model = &body.scene->fe_model(index);
+  const FeBodySpec& b = spec.fe_bodies[static_cast<std::size_t>(index)];
+  body.name = b.name;
+  body.source = "scene " + o.scene + ", body " + b.name + " (" + to_string(b.mesh.kind) + " mesh)";
+  for (const NodeSelector& s : b.constraints.fixed) body.fix += (body.fix.empty() ? "" : ", ") + s.text;
+  if (!b.constraints.symmetry_planes.empty())
+    body.fix += (body.fix.empty() ? "" : ", ") + std::to_string(b.constraints.symmetry_planes.size()) +
+                " symmetry plane(s)";
+  if (b.attach_to) body.fix += (body.fix.empty() ? "" : ", ") + ("attached to " + b.attach_to->body);
+  return body;
+}
+
+// Writes the CalculiX deck of --export-inp; errors name that flag.
+void export_deck(const Options& o, const fe::Model& model, CalculixDeckOptions deck) {
+  try {
+    const std::string mesh_file = write_calculix_frequency_deck(model, o.export_inp, deck);
+    if (!o.json) std::printf("wrote     %s (CalculiX *FREQUENCY deck) and %s\n", o.export_inp.c_str(), mesh_file.c_str());
+  } catch (const fe::Error& e) {
+    throw InvalidParameter("--export-inp", e.what());
+  }
+}
+
+void run(const Options& o) {
+  if (o.modes < 1) throw InvalidParameter("--modes", "must be >= 1, got " + std::to_string(o.modes));
+  fe::ModalOptions modal;
+  if (!o.axis.empty()) {
+    if (o.axis == "x" || o.axis == "X") modal.axis = fe::Vec3::UnitX();
+    else if (o.axis == "y" || o.axis == "Y") modal.axis = fe::Vec3::UnitY();
+    else if (o.axis == "z" || o.axis == "Z") modal.axis = fe::Vec3::UnitZ();
+    else throw InvalidParameter("--axis", "expected x, y or z, got '" + o.axis + "'");
+  }
+  CalculixDeckOptions deck;
+  deck.modes = o.modes;
+  deck.hex_type = o.inp_hex_type;
+  if (deck.hex_type != "C3D8R" && deck.hex_type != "C3D8I" && deck.hex_type != "C3D8")
+    throw InvalidParameter("--inp-hex-type", "expected C3D8R, C3D8I or C3D8, got '" + o.inp_hex_type + "'");
+  try {
+    deck.mass = parse_calculix_mass(o.inp_mass);
+  } catch (const InvalidParameter&) {
+    throw InvalidParameter("--inp-mass", "expected lumped or consistent, got '" + o.inp_mass + "'");
+  }
+
+  const ModalBody body = o.scene_opt->count() ? body_from_scene(o) : body_from_flags(o);
+  const fe::Model& model = *body.model;
+  const fe::Mesh& mesh = model.mesh();
+  bool has_hex = false, has_tet = false;
+  for (const fe::ElementBlock& b : mesh.blocks) (b.type == fe::ElementType::Hex8 ? has_hex : has_tet) = true;
+  const fe::BlockSettings& block = model.block_settings().front();
+  long fixed_nodes = 0;
+  for (Index i = 0; i < model.num_nodes(); ++i) fixed_nodes += model.is_prescribed(i) || model.fixed_mask()[i] != 0;
+
   fe::ModalResult r;
   try {
     r = fe::compute_modes(model, o.modes, modal);
@@ -292,8 +398,11 @@ void run(const Options& o) {
     const std::string what = e.what();
     throw InvalidParameter("--modes", what.substr(what.find(": ") + 2));
   }
+  if (!o.export_inp.empty()) export_deck(o, model, deck);
 
+  const Index nodes = mesh.num_nodes(), elements = mesh.num_elements();
   const std::string element_type = has_hex && has_tet ? "mixed" : has_hex ? "hex8" : "tet4";
+  const fe::MaterialParameters& material = block.material;
   if (o.json) {
     Json j = Json::object();
     j.set("frequencies_hz", Json::array_of(r.frequencies_hz));
@@ -308,24 +417,30 @@ void run(const Options& o) {
     j.set("bending_directions", Json(std::move(directions)));
     j.set("nodes", nodes);
     j.set("elements", elements);
-    j.set("fixed_nodes", static_cast<long>(fixed.size()));
+    j.set("fixed_nodes", fixed_nodes);
     j.set("free_dofs", static_cast<long>(r.free_dofs));
     j.set("element_type", element_type);
-    j.set("tet_formulation", has_tet ? Json(fe::to_string(formulation)) : Json());
+    j.set("tet_formulation", has_tet ? Json(fe::to_string(block.tet_formulation)) : Json());
     j.set("material", fe::to_string(material.model));
+    j.set("E", material.youngs_modulus);
+    j.set("nu", material.poisson_ratio);
+    j.set("rho", material.density);
     j.set("mass", model.total_mass());
     j.set("axis", Json(Json::Array{r.axis.x(), r.axis.y(), r.axis.z()}));
     j.set("rigid_modes", r.rigid_modes);
+    j.set("body", body.name.empty() ? Json() : Json(body.name));
+    j.set("export_inp", o.export_inp.empty() ? Json() : Json(o.export_inp));
     std::printf("%s\n", j.dump().c_str());
     return;
   }
-  std::printf("mesh      %s (%d nodes, %d %s elements)\n", source.c_str(), static_cast<int>(nodes),
+  std::printf("mesh      %s (%d nodes, %d %s elements)\n", body.source.c_str(), static_cast<int>(nodes),
               static_cast<int>(elements), element_type.c_str());
   std::printf("material  %s, E = %s Pa, nu = %s, rho = %s kg/m^3; mass %s kg\n", fe::to_string(material.model),
               num(material.youngs_modulus, 6).c_str(), num(material.poisson_ratio, 6).c_str(),
               num(material.density, 6).c_str(), num(model.total_mass(), 6).c_str());
-  std::printf("fixed     %zu nodes (%s), %ld free DOFs; long axis (%.3f, %.3f, %.3f)\n", fixed.size(), o.fix.c_str(),
-              static_cast<long>(r.free_dofs), r.axis.x(), r.axis.y(), r.axis.z());
+  std::printf("fixed     %ld nodes (%s), %ld free DOFs; long axis (%.3f, %.3f, %.3f)\n", fixed_nodes,
+              body.fix.empty() ? "none" : body.fix.c_str(), static_cast<long>(r.free_dofs), r.axis.x(), r.axis.y(),
+              r.axis.z());
   std::printf("%4s %14s %14s  %-10s %s\n", "mode", "f (Hz)", "w (rad/s)", "kind", "bending direction");
   for (std::size_t k = 0; k < r.kinds.size(); ++k) {
     const fe::Vec3& d = r.measures[k].bending_direction;
@@ -352,12 +467,19 @@ void register_modal_command(CLI::App& app) {
       "                              semi-axes a (y) and b (z), n x n x m hexes\n"
       "--fix selects the clamped nodes (all three components fixed) by coordinates: terms\n"
       "x<=0.0, x>=0.114, y==0, z<-0.01 joined by && or , (tolerance 1e-9 of the mesh size).\n"
+      "Or --scene SCENE [--set k=v ...] [--body NAME]: an FE body of a scene file exactly as\n"
+      "`cosim run` builds it (mesh, elements, material, hourglass, fixed, symmetry and attached\n"
+      "nodes, point masses); --body may be left out when the scene has one FE body.\n"
+      "--export-inp DECK.inp writes a CalculiX *FREQUENCY deck of the same body (and\n"
+      "DECK_mesh.inp); --inp-mass lumped gives ccx our diagonal mass as MASS elements,\n"
+      "consistent its own; tools/ccx_modal_check.sh runs ccx and compares.\n"
       "The stiffness is the tangent at the undeformed state (Neo-Hookean and linear elastic\n"
       "coincide there); --hourglass scales the hexes' FB hourglass stiffness as in the explicit\n"
       "runs. Kinds come from slicing the body along its long axis (--axis to override).\n"
       "Examples:\n"
       "  cosim modal --box 0.1,0.01,0.01,40,4,4 --E 6.1e6 --nu 0.49 --rho 1000 --fix \"x<=0\" --modes 8\n"
-      "  cosim modal --finger 0.114,0.0076,0.012,5,29 --E 6.1e6 --nu 0.49 --rho 1000 --fix \"x==0\" --json");
+      "  cosim modal --finger 0.114,0.0076,0.012,5,29 --E 6.1e6 --nu 0.49 --rho 1000 --fix \"x==0\" --json\n"
+      "  cosim modal --scene scenes/finger_modal_8in.yaml --body finger --modes 10");
   o->mesh_opt = cmd->add_option("--mesh", o->mesh, "Mesh file (.msh Gmsh 4.1 ASCII, .inp Abaqus/CalculiX)");
   o->box_opt = cmd->add_option("--box", o->box, "Generated box lx,ly,lz,nx,ny,nz (m, divisions)");
   o->finger_opt = cmd->add_option("--finger", o->finger, "Generated finger L,a,b,n,m (m, divisions)");
@@ -366,10 +488,18 @@ void register_modal_command(CLI::App& app) {
   o->rho_opt = cmd->add_option("--rho", o->rho, "Density in kg/m^3 (> 0)");
   o->fix_opt = cmd->add_option("--fix", o->fix, "Clamped nodes, e.g. \"x<=0.0\" or \"x==0 && y>=0\"");
   cmd->add_option("--modes", o->modes, "Number of modes (default 10)");
-  cmd->add_option("--material", o->material, "neo-hookean (default) or linear-elastic");
-  cmd->add_option("--element-formulation", o->formulation,
-                  "Tets: nodal-pressure (default, Bonet & Burton) or constant-strain");
-  cmd->add_option("--hourglass", o->hourglass, "Hex hourglass stiffness coefficient (default 1.0, >= 0)");
+  o->body_flags.push_back(cmd->add_option("--material", o->material, "neo-hookean (default) or linear-elastic"));
+  o->body_flags.push_back(cmd->add_option("--element-formulation", o->formulation,
+                                          "Tets: nodal-pressure (default, Bonet & Burton) or constant-strain"));
+  o->body_flags.push_back(
+      cmd->add_option("--hourglass", o->hourglass, "Hex hourglass stiffness coefficient (default 1.0, >= 0)"));
+  o->scene_opt = cmd->add_option("--scene", o->scene, "Scene file (YAML): analyse one of its FE bodies");
+  o->set_opt = cmd->add_option("--set", o->overrides, "With --scene: override a scene key, dotted.key=value (repeatable)")
+                   ->allow_extra_args(false);
+  o->body_opt = cmd->add_option("--body", o->body, "With --scene: the FE body's name (default: the only one)");
+  cmd->add_option("--export-inp", o->export_inp, "Also write a CalculiX *FREQUENCY deck of the body (.inp)");
+  cmd->add_option("--inp-hex-type", o->inp_hex_type, "Hex element type in the deck: C3D8R (default), C3D8I, C3D8");
+  cmd->add_option("--inp-mass", o->inp_mass, "Mass in the deck: lumped (default, ours) or consistent (ccx's)");
   cmd->add_option("--axis", o->axis, "Long axis for the mode kinds: x, y or z (default: from the node cloud)");
   cmd->add_flag("--json", o->json, "Print only JSON on stdout");
   cmd->callback([o] { run(*o); });

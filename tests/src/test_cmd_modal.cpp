@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <regex>
 #include <string>
@@ -206,4 +207,96 @@ TEST(CmdModal, ErrorsAreOneLineNamingTheFlagOrFile) {
                         "--mesh");
   expect_one_line_error(run_cosim(with(kCantilever, {"--element-formulation", "quadratic"})),
                         "--element-formulation");
+}
+
+// ---------------------------------------------------------------- --scene
+
+namespace {
+
+std::string write_text(const TempDir& dir, const std::string& name, const std::string& text) {
+  const std::string path = (dir.path() / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+// A clamped 4.5-in SM-A-type finger with a tip mass, as a scene and as flags: the same
+// mesh (the generator's), material and root.
+const char* kFingerScene = R"(simulation: {end_time_s: 0.01, gravity: [0, 0, 0]}
+fe_bodies:
+  - name: finger
+    mesh:
+      finger: {model: SM-A, length_m: 0.1143}
+    material: {model: neo-hookean, E: 6.1e6, nu: 0.49, rho: 1000}
+    constraints:
+      fixed: [root]
+  - name: block
+    mesh:
+      box: {lengths_m: [0.01, 0.01, 0.01], divisions: [2, 2, 2], origin_m: [0.5, 0, 0]}
+)";
+
+}  // namespace
+
+// The scene's body gives exactly the modes of the same body given by flags (same
+// generator, material and clamped root x = 0), to the printed digits.
+TEST(CmdModal, SceneBodyEqualsTheSameBodyFromFlags) {
+  TempDir dir("cosim-modal-scene");
+  const std::string scene = write_text(dir, "finger.yaml", kFingerScene);
+  const CommandResult s = run_cosim({"modal", "--scene", scene, "--body", "finger", "--modes", "6", "--json"});
+  const CommandResult m = run_cosim({"modal", "--finger", "0.1143,0.0076,0.012,5,29", "--E", "6.1e6", "--nu", "0.49",
+                                     "--rho", "1000", "--fix", "x<=0", "--modes", "6", "--json"});
+  ASSERT_EQ(s.exit_code, 0) << describe(s);
+  ASSERT_EQ(m.exit_code, 0) << describe(m);
+  const auto fs = json_array(s.out, "frequencies_hz"), fm = json_array(m.out, "frequencies_hz");
+  ASSERT_EQ(fs.size(), 6u);
+  ASSERT_EQ(fm.size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(std::stod(fs[k]) / std::stod(fm[k]), 1.0, 1e-9) << k;
+  EXPECT_EQ(json_array(s.out, "kinds"), json_array(m.out, "kinds"));
+  EXPECT_EQ(json_scalar(s.out, "nodes"), "1080");
+  EXPECT_EQ(json_scalar(s.out, "elements"), "725");
+  EXPECT_EQ(json_scalar(s.out, "fixed_nodes"), json_scalar(m.out, "fixed_nodes"));
+  EXPECT_EQ(json_scalar(s.out, "body"), "finger");
+}
+
+// --set reaches the body (here its model: SM-C is the tet split of SM-A, 6 per hex),
+// and a point mass of the scene lowers the first frequency.
+TEST(CmdModal, SceneOverridesAndPointMassesReachTheBody) {
+  TempDir dir("cosim-modal-scene");
+  const std::string scene = write_text(dir, "finger.yaml", kFingerScene);
+  const CommandResult c = run_cosim({"modal", "--scene", scene, "--body", "finger", "--modes", "1", "--json", "--set",
+                                     "fe_bodies.0.mesh.finger.model=SM-C"});
+  ASSERT_EQ(c.exit_code, 0) << describe(c);
+  EXPECT_EQ(json_scalar(c.out, "elements"), "4350");
+  EXPECT_EQ(json_scalar(c.out, "tet_formulation"), "nodal-pressure");
+  const CommandResult plain = run_cosim({"modal", "--scene", scene, "--body", "finger", "--modes", "1", "--json"});
+  const CommandResult heavy =
+      run_cosim({"modal", "--scene", scene, "--body", "finger", "--modes", "1", "--json", "--set",
+                 "fe_bodies.0.point_masses=[{node_set: tip_center, mass_kg: 6.22e-4}]"});
+  ASSERT_EQ(plain.exit_code, 0) << describe(plain);
+  ASSERT_EQ(heavy.exit_code, 0) << describe(heavy);
+  const double f0 = std::stod(json_array(plain.out, "frequencies_hz").at(0));
+  const double f1 = std::stod(json_array(heavy.out, "frequencies_hz").at(0));
+  EXPECT_LT(f1, f0);
+  // Rayleigh's quotient with the first cantilever mode unchanged: its modal mass for a
+  // unit tip deflection is m / 4 (integral of phi^2 over the length with phi(L) = 1),
+  // so f1 / f0 ~ sqrt((m / 4) / (m / 4 + m_tip)); the shape change with the tip mass is
+  // second order (Blevins, Formulas for Natural Frequency and Mode Shape, table 8-8).
+  const double mass = std::stod(json_scalar(plain.out, "mass"));
+  EXPECT_NEAR(f1 / f0, std::sqrt(0.25 * mass / (0.25 * mass + 6.22e-4)), 0.01);
+}
+
+TEST(CmdModal, SceneErrorsAreOneLine) {
+  TempDir dir("cosim-modal-scene");
+  const std::string scene = write_text(dir, "finger.yaml", kFingerScene);
+  expect_one_line_error(run_cosim({"modal", "--scene", scene, "--body", "fnger"}), "did you mean 'finger'");
+  expect_one_line_error(run_cosim({"modal", "--scene", scene}), "--body");  // two FE bodies, none named
+  expect_one_line_error(run_cosim({"modal", "--scene", scene, "--body", "finger", "--E", "5e6"}), "--E");
+  expect_one_line_error(run_cosim({"modal", "--scene", scene, "--body", "finger", "--fix", "x<=0"}), "--fix");
+  expect_one_line_error(run_cosim({"modal", "--scene", scene, "--body", "finger", "--set",
+                                   "fe_bodies.0.mesh.finger.model=SM-X"}),
+                        "SM-X");
+  expect_one_line_error(run_cosim(with(kCantilever, {"--body", "finger"})), "--body");
+  expect_one_line_error(run_cosim({"modal", "--scene", (dir.path() / "missing.yaml").string()}), "missing.yaml");
+  expect_one_line_error(run_cosim({"modal", "--scene", scene, "--body", "finger", "--export-inp",
+                                   (dir.path() / "d.inp").string(), "--inp-mass", "heavy"}),
+                        "--inp-mass");
 }
