@@ -12,5 +12,6 @@ void register_impulse_command(CLI::App& app);
 void register_scene_commands(CLI::App& app);  // check-scene, scene-schema
 void register_run_command(CLI::App& app);
 void register_damping_command(CLI::App& app);  // damping critical, damping fit
+void register_timing_command(CLI::App& app);
 
 }  // namespace cosim::app
