@@ -183,13 +183,22 @@ void run_scene(const RunOptions& o) {
 
   // 4. Summary.
   Json::Array pairs;
+  Json named_impulses = Json::object();
   for (std::size_t c = 0; c < spec.contacts.size(); ++c) {
     Json entry = Json::object();
+    if (!spec.contacts[c].name.empty()) {
+      entry.set("name", spec.contacts[c].name);
+      named_impulses.set(spec.contacts[c].name, s.contact_impulse_Ns[c]);
+    }
     entry.set("pair", Json::array_of(std::vector<std::string>{spec.contacts[c].pair[0], spec.contacts[c].pair[1]}))
         .set("contact_impulse_Ns", s.contact_impulse_Ns[c])
-        .set("peak_normal_force_N", s.peak_normal_force_N[c]);
+        .set("peak_normal_force_N", s.peak_normal_force_N[c])
+        .set("in_contact_at_end", static_cast<bool>(s.in_contact_at_end[c]));
     pairs.push_back(std::move(entry));
   }
+  Json stresses = Json::object();
+  for (int b = 0; b < rt.num_fe_bodies(); ++b)
+    stresses.set(rt.fe_name(b), s.peak_von_mises_Pa[static_cast<std::size_t>(b)] * 1e-6);
   Json summary = Json::object();
   summary.set("scene", o.scene)
       .set("steps", static_cast<long>(s.steps))
@@ -203,7 +212,17 @@ void run_scene(const RunOptions& o) {
       .set("hourglass_ratio", s.hourglass_ratio())
       .set("max_penetration_mm", s.max_penetration_m * 1e3)
       .set("contacts", Json(std::move(pairs)))
-      .set("out", dir.string())
+      .set("contact_impulse_Ns", std::move(named_impulses))
+      .set("max_von_mises_MPa", std::move(stresses));
+  if (s.has_lift) {
+    summary.set("lift_rest_m", s.lift_rest_m)
+        .set("lift_max_mm", s.lift_max_m * 1e3)
+        .set("lift_duration_s", s.lift_duration_s)
+        .set("lift_interval_s", Json::array_of(std::vector<double>{s.lift_start_s, s.lift_end_s}));
+  }
+  if (!spec.analysis.release_contacts.empty())
+    summary.set("release_time_s", s.release_time_s >= 0.0 ? Json(s.release_time_s) : Json());
+  summary.set("out", dir.string())
       .set("file", file.string());
   if (o.json) {
     std::printf("%s\n", summary.dump().c_str());
@@ -213,8 +232,13 @@ void run_scene(const RunOptions& o) {
                 o.scene.c_str(), static_cast<long>(s.steps), s.initial_dt_s, rt.time(), wall, s.energy_error(),
                 s.hourglass_ratio(), s.max_penetration_m * 1e3);
     for (std::size_t c = 0; c < spec.contacts.size(); ++c)
-      std::printf("  contact %s-%s: impulse %.4g N s, peak normal force %.4g N\n", spec.contacts[c].pair[0].c_str(),
+      std::printf("  contact %s%s%s-%s: impulse %.4g N s, peak normal force %.4g N\n", spec.contacts[c].name.c_str(),
+                  spec.contacts[c].name.empty() ? "" : " ", spec.contacts[c].pair[0].c_str(),
                   spec.contacts[c].pair[1].c_str(), s.contact_impulse_Ns[c], s.peak_normal_force_N[c]);
+    if (s.has_lift)
+      std::printf("  lift: max %.3g mm, %.3g s above %.3g mm (%.3g to %.3g s)\n", s.lift_max_m * 1e3, s.lift_duration_s,
+                  spec.analysis.lift->threshold_m * 1e3, s.lift_start_s, s.lift_end_s);
+    if (!spec.analysis.release_contacts.empty()) std::printf("  release: %.4g s\n", s.release_time_s);
     std::printf("wrote %s\n", file.string().c_str());
   }
 }

@@ -31,8 +31,10 @@ const char* to_string(FingerModel model) {
 fe::FingerMeshSpec finger_mesh_spec(FingerModel model, const FingerGeometry& g) {
   if (!(g.length > 0.0) || !(g.semi_axis_y > 0.0) || !(g.semi_axis_z > 0.0))
     throw fe::InvalidParameter("finger", "length and semi-axes must be > 0 m");
-  // Axial element lengths of Table 5: 114 mm / 29 = 3.93 mm (SM-A), 114 / 58 (SM-B).
-  const double axial = model == FingerModel::SmB ? 0.1143 / 58 : 0.1143 / 29;
+  // Axial element lengths: SM-A 3.89 mm gives Table 5's 29 divisions on the 114.3 mm
+  // finger and Table 8's 20 on the 76.2 mm fingers C, D, E (500 elements / 756 nodes);
+  // any length in (3.875, 3.908) mm gives both. SM-B: 114.3 mm / 58 (Table 5).
+  const double axial = model == FingerModel::SmB ? 0.1143 / 58 : 0.00389;
   fe::FingerMeshSpec spec;
   spec.length = g.length;
   spec.semi_axis_y = g.semi_axis_y;

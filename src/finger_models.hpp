@@ -1,6 +1,6 @@
 #pragma once
 // The paper's finger models (Table 5) as mesh recipes, for any finger length:
-//  SM-A  hex, ~4 mm: 5 x 5 section, length / 3.93 mm divisions (4.5 in: 725 / 1080)
+//  SM-A  hex, ~4 mm: 5 x 5 section, length / 3.89 mm divisions (4.5 in: 725 / 1080)
 //  SM-B  refined hex, ~2 mm: 9 x 9 section, length / 1.97 mm (4.5 in: 4698 / 5900,
 //        exactly the paper's counts)
 //  SM-C  tet, ~4 mm: SM-A split into 6 tets per hex, nodal-pressure tets

@@ -290,6 +290,11 @@ class SchemaBuilder {
     add(p + ".euler_deg", SchemaType::Vec3, "deg", "",
         "rotations about the fixed x, y, z axes applied in that order (R = Rz Ry Rx); "
         "alternative to rotation");
+    add(p + ".rotations", SchemaType::MapList, "", "",
+        "a sequence of rotations about fixed world axes through the local origin, the first applied first "
+        "(R = R_n ... R_1); alternative to rotation and euler_deg");
+    add(p + ".rotations[].axis", SchemaType::Vec3, "-", "", "rotation axis (normalised)").required().nonzero();
+    add(p + ".rotations[].angle_deg", SchemaType::Number, "deg", "", "rotation angle, right-handed").required();
   }
   // Motion profile under `p`; rotation profiles take levels_rpm or levels_rad_s.
   void profile(const std::string& p, bool rotation) {
@@ -413,7 +418,7 @@ std::vector<SchemaEntry> build_schema() {
   s.add(fb + ".damping.alpha", T::Number, "1/s", "0", "mass-proportional coefficient").ge(0);
   s.add(fb + ".damping.beta", T::Number, "s", "0", "stiffness-proportional coefficient").ge(0);
   s.add(fb + ".placement", T::Map, "", "{}", "placement of the local frame in the world: x = R x_local + t")
-      .one_of({"rotation", "euler_deg"}, false);
+      .one_of({"rotation", "euler_deg", "rotations"}, false);
   s.placement(fb + ".placement", "the body");
   s.add(fb + ".constraints", T::Map, "", "{}", "displacement constraints");
   s.add(fb + ".constraints.fixed", T::SelectorList, "", "[]",
@@ -475,7 +480,8 @@ std::vector<SchemaEntry> build_schema() {
         "static (fixed), kinematic (moved by `motion`), dynamic (moved by forces and gravity)")
       .values({"static", "kinematic", "dynamic"});
   s.add(rb + ".mass_kg", T::Number, "kg", "", "mass, dynamic bodies only (required there)").gt(0);
-  s.add(rb + ".pose", T::Map, "", "{}", "pose at t = 0: x = R x_body + t").one_of({"rotation", "euler_deg"}, false);
+  s.add(rb + ".pose", T::Map, "", "{}", "pose at t = 0: x = R x_body + t")
+      .one_of({"rotation", "euler_deg", "rotations"}, false);
   s.placement(rb + ".pose", "the body frame");
   s.add(rb + ".initial_velocity_m_s", T::Vec3, "m/s", "[0, 0, 0]", "dynamic bodies: velocity of the body origin");
   s.add(rb + ".initial_angular_velocity_rad_s", T::Vec3, "rad/s", "[0, 0, 0]", "dynamic bodies: angular velocity");
@@ -500,6 +506,7 @@ std::vector<SchemaEntry> build_schema() {
   // contacts
   const std::string ct = "contacts[]";
   s.add("contacts", T::MapList, "", "[]", "penalty contact pairs with Coulomb friction");
+  s.add(ct + ".name", T::Name, "", "", "optional unique name; the summary's contact_impulse_Ns is keyed by it");
   s.add(ct + ".pair", T::NamePair, "", "", "the two bodies (FE or rigid; at least one FE)").required();
   s.add(ct + ".mu_static", T::Number, "-", "0.4", "static friction coefficient").ge(0);
   s.add(ct + ".mu_dynamic", T::Number, "-", "0.3", "dynamic friction coefficient, <= mu_static").ge(0);
@@ -525,6 +532,19 @@ std::vector<SchemaEntry> build_schema() {
   s.add(pr + ".nearest_to_m", T::Vec3, "m", "", "point / finger_tip: the node nearest this local-frame point");
   s.add(pr + ".pair", T::NamePair, "", "", "contact_force: the pair of a contacts entry (either order)");
   s.add(pr + ".when", T::String, "", "true", kWhenDoc);
+
+  // analysis
+  s.add("analysis", T::Map, "", "{}", "derived measures in the run summary");
+  s.add("analysis.lift", T::Map, "", "",
+        "lift of a body: its centre's rise above the resting height (lift_max_mm, lift_duration_s)");
+  s.add("analysis.lift.body", T::Name, "", "", "the lifted body (FE or rigid)").required();
+  s.add("analysis.lift.axis", T::Enum, "", "y", "the up axis").values({"x", "y", "z"});
+  s.add("analysis.lift.threshold_m", T::Number, "m", "0.005", "lift_duration_s: longest time continuously above").gt(0);
+  s.add("analysis.lift.rest_time_s", T::Number, "s", "0",
+        "time of the resting height (after settling, before anything lifts)")
+      .ge(0);
+  s.add("analysis.release_contacts", T::NameList, "", "[]",
+        "contact names; release_time_s = the last time any of them carried load");
 
   // output
   s.add("output", T::Map, "", "{}", "output files");
@@ -1214,6 +1234,10 @@ PlacementSpec read_placement(const Reader& r, const Level& m) {
   } else if (r.has(m, "euler_deg")) {
     p.rotation = PlacementSpec::Rotation::Euler;
     p.euler_deg = r.vec3(m, "euler_deg");
+  } else if (r.has(m, "rotations")) {
+    p.rotation = PlacementSpec::Rotation::Sequence;
+    for (const Level& step : r.items(m, "rotations"))
+      p.sequence.push_back({r.unit_vec3(step, "axis"), r.number(step, "angle_deg")});
   }
   return p;
 }
@@ -1498,8 +1522,14 @@ SceneSpec read_scene(const Reader& r, const YAML::Node& root) {
 
   // Contacts.
   std::set<std::pair<std::string, std::string>> pairs;
+  std::map<std::string, std::string> contact_names;
   for (const Level& m : r.active_items(top, "contacts")) {
     ContactSpec c;
+    if (r.has(m, "name")) {
+      c.name = r.string(m, "name");
+      const auto [it, fresh] = contact_names.emplace(c.name, m.path + ".name");
+      if (!fresh) ctx.fail(m.path + ".name", "duplicate contact name '" + c.name + "' (also " + it->second + ")");
+    }
     c.pair = r.pair(m, "pair");
     for (int k = 0; k < 2; ++k)
       if (!is_in(c.pair[k], all_names))
@@ -1581,6 +1611,32 @@ SceneSpec read_scene(const Reader& r, const YAML::Node& root) {
       }
     }
     spec.probes.push_back(p);
+  }
+
+  // Analysis.
+  const Level analysis = r.child(top, "analysis");
+  if (r.has(analysis, "lift")) {
+    const Level lift = r.child(analysis, "lift");
+    LiftAnalysisSpec l;
+    l.body = r.string(lift, "body");
+    if (!is_in(l.body, all_names))
+      ctx.fail(lift.path + ".body", "no body named '" + l.body + "'" + suggestion(l.body, all_names));
+    l.axis = r.string(lift, "axis")[0] - 'x';
+    l.threshold_m = r.number(lift, "threshold_m");
+    l.rest_time_s = r.number(lift, "rest_time_s");
+    spec.analysis.lift = l;
+  }
+  spec.analysis.release_contacts = r.strings(analysis, "release_contacts");
+  {
+    std::vector<std::string> named;
+    for (const auto& c : spec.contacts)
+      if (!c.name.empty()) named.push_back(c.name);
+    for (std::size_t i = 0; i < spec.analysis.release_contacts.size(); ++i) {
+      const std::string& n = spec.analysis.release_contacts[i];
+      if (!is_in(n, named))
+        ctx.fail(analysis.path + ".release_contacts." + std::to_string(i),
+                 "no contact named '" + n + "'" + suggestion(n, named));
+    }
   }
 
   // Output.
@@ -1853,6 +1909,14 @@ Json placement_json(const PlacementSpec& p) {
     j.set("rotation", r);
   } else if (p.rotation == PlacementSpec::Rotation::Euler) {
     j.set("euler_deg", vec(p.euler_deg));
+  } else if (p.rotation == PlacementSpec::Rotation::Sequence) {
+    Json::Array steps;
+    for (const auto& step : p.sequence) {
+      Json r = Json::object();
+      r.set("axis", vec(step.axis)).set("angle_deg", step.angle_deg);
+      steps.push_back(r);
+    }
+    j.set("rotations", steps);
   }
   return j;
 }
@@ -2058,6 +2122,7 @@ Json scene_to_json(const SceneSpec& s) {
   Json::Array contacts;
   for (const ContactSpec& c : s.contacts) {
     Json j = Json::object();
+    if (!c.name.empty()) j.set("name", c.name);
     j.set("pair", pair_json(c.pair))
         .set("mu_static", c.mu_static)
         .set("mu_dynamic", c.mu_dynamic)
@@ -2080,6 +2145,17 @@ Json scene_to_json(const SceneSpec& s) {
     probes.push_back(j);
   }
   root.set("probes", probes);
+  Json analysis = Json::object();
+  if (s.analysis.lift) {
+    Json lift = Json::object();
+    lift.set("body", s.analysis.lift->body)
+        .set("axis", std::string(1, static_cast<char>('x' + s.analysis.lift->axis)))
+        .set("threshold_m", s.analysis.lift->threshold_m)
+        .set("rest_time_s", s.analysis.lift->rest_time_s);
+    analysis.set("lift", lift);
+  }
+  analysis.set("release_contacts", Json::array_of(s.analysis.release_contacts));
+  root.set("analysis", analysis);
 
   Json fields = Json::object();
   fields.set("every_s", s.output.fields.every_s)

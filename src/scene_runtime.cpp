@@ -43,6 +43,14 @@ Matrix3d rotation_of(const PlacementSpec& p) {
               Eigen::AngleAxisd(p.euler_deg[1] * deg, Vector3d::UnitY()) *
               Eigen::AngleAxisd(p.euler_deg[0] * deg, Vector3d::UnitX()))
           .toRotationMatrix();
+    case PlacementSpec::Rotation::Sequence: {
+      Matrix3d R = Matrix3d::Identity();
+      for (const auto& step : p.sequence)
+        R = Eigen::AngleAxisd(step.angle_deg * deg, Vector3d(step.axis[0], step.axis[1], step.axis[2]).normalized())
+                .toRotationMatrix() *
+            R;
+      return R;
+    }
   }
   return Matrix3d::Identity();
 }
@@ -527,6 +535,18 @@ SceneRuntime::SceneRuntime(const SceneSpec& spec) : spec_(spec) {
   }
   stats_.contact_impulse_Ns.assign(spec_.contacts.size(), 0.0);
   stats_.peak_normal_force_N.assign(spec_.contacts.size(), 0.0);
+  stats_.in_contact_at_end.assign(spec_.contacts.size(), 0);
+  stats_.peak_von_mises_Pa.assign(models_.size(), 0.0);
+  if (spec_.analysis.lift) {
+    const std::string& name = spec_.analysis.lift->body;
+    lift_fe_ = fe_index(name);
+    lift_rigid_ = lift_fe_ < 0 ? rigid_index(name) : -1;
+    if (lift_fe_ < 0 && lift_rigid_ < 0) throw SceneRuntimeError("analysis.lift.body", "no body \"" + name + "\"");
+    stats_.has_lift = true;
+  }
+  for (const std::string& name : spec_.analysis.release_contacts)
+    for (std::size_t c = 0; c < spec_.contacts.size(); ++c)
+      if (spec_.contacts[c].name == name) release_pairs_.push_back(static_cast<int>(c));
 }
 
 SceneRuntime::~SceneRuntime() = default;
@@ -553,6 +573,47 @@ void SceneRuntime::attach_history(TimeHistoryWriter& writer) {
                                      "");
 }
 
+Vector3d SceneRuntime::body_center(int fe_body, int rigid_body) const {
+  if (rigid_body >= 0) return world_->pose(rigid::BodyId{rigid_body}).translation;
+  const fe::Model& m = *models_[static_cast<std::size_t>(fe_body)];
+  const auto& x = m.positions();
+  const auto& mass = m.nodal_mass();
+  double c[3] = {0, 0, 0}, total = 0.0;
+  for (fe::Index i = 0; i < m.num_nodes(); ++i) {
+    total += mass[i];
+    for (int k = 0; k < 3; ++k) c[k] += mass[i] * x[k][i];
+  }
+  return {c[0] / total, c[1] / total, c[2] / total};
+}
+
+// analysis: the lift of the lifted body and the release time, every step.
+void SceneRuntime::update_analysis() {
+  const double t = sim_->time();
+  const auto& outputs = sim_->pair_outputs();
+  for (int c : release_pairs_)
+    if (outputs[static_cast<std::size_t>(c)].normal_force > 0.0) stats_.release_time_s = t;
+  if (!stats_.has_lift) return;
+  const LiftAnalysisSpec& spec = *spec_.analysis.lift;
+  const double height = body_center(lift_fe_, lift_rigid_)[spec.axis];
+  if (!lift_rested_) {
+    if (t < spec.rest_time_s * (1.0 - 1e-12)) return;
+    lift_rested_ = true;
+    stats_.lift_rest_m = height;
+  }
+  const double rise = height - stats_.lift_rest_m;
+  stats_.lift_max_m = std::max(stats_.lift_max_m, rise);
+  if (rise > spec.threshold_m) {
+    if (lift_above_since_ < 0.0) lift_above_since_ = t;
+    if (t - lift_above_since_ > stats_.lift_duration_s) {
+      stats_.lift_duration_s = t - lift_above_since_;
+      stats_.lift_start_s = lift_above_since_;
+      stats_.lift_end_s = t;
+    }
+  } else {
+    lift_above_since_ = -1.0;
+  }
+}
+
 std::vector<double> SceneRuntime::probe_values(std::size_t index) const {
   const Probe& p = probes_.at(index);
   const coupling::CoSimEnergy& E = sim_->energies();
@@ -566,19 +627,8 @@ std::vector<double> SceneRuntime::probe_values(std::size_t index) const {
       return {u.x(), u.y(), u.z()};
     }
     case ProbeKind::BodyCenter: {
-      if (p.rigid_body >= 0) {
-        const Vector3d& x = world_->pose(rigid::BodyId{p.rigid_body}).translation;
-        return {x.x(), x.y(), x.z()};
-      }
-      const fe::Model& m = *models_[static_cast<std::size_t>(p.fe_body)];
-      const auto& x = m.positions();
-      const auto& mass = m.nodal_mass();
-      double c[3] = {0, 0, 0}, total = 0.0;
-      for (fe::Index i = 0; i < m.num_nodes(); ++i) {
-        total += mass[i];
-        for (int k = 0; k < 3; ++k) c[k] += mass[i] * x[k][i];
-      }
-      return {c[0] / total, c[1] / total, c[2] / total};
+      const Vector3d c = body_center(p.fe_body, p.rigid_body);
+      return {c.x(), c.y(), c.z()};
     }
     case ProbeKind::ContactForce: {
       const coupling::ContactPairOutput& o = sim_->pair_outputs().at(static_cast<std::size_t>(p.pair));
@@ -599,6 +649,8 @@ std::vector<double> SceneRuntime::probe_values(std::size_t index) const {
 
 void SceneRuntime::sample() {
   ++samples_;
+  for (std::size_t b = 0; b < models_.size(); ++b)
+    stats_.peak_von_mises_Pa[b] = std::max(stats_.peak_von_mises_Pa[b], models_[b]->max_von_mises());
   if (!history_) return;
   for (std::size_t p = 0; p < probes_.size(); ++p) history_->set(probe_series_[p], probe_values(p));
   const coupling::CoSimEnergy& E = sim_->energies();
@@ -640,7 +692,9 @@ void SceneRuntime::update_statistics() {
     stats_.contact_impulse_Ns[c] += outputs[c].normal_force * dt;
     stats_.peak_normal_force_N[c] = std::max(stats_.peak_normal_force_N[c], outputs[c].normal_force);
     stats_.max_penetration_m = std::max(stats_.max_penetration_m, outputs[c].max_penetration);
+    stats_.in_contact_at_end[c] = outputs[c].normal_force > 0.0;
   }
+  update_analysis();
 }
 
 // Applied loads at t_n, the time of the force evaluation of the coming step (central

@@ -66,6 +66,16 @@ struct RunStatistics {
   double max_penetration_m = 0.0;            // over all pairs and steps
   std::vector<double> contact_impulse_Ns;    // per contact (spec order): integral of the normal force
   std::vector<double> peak_normal_force_N;   // per contact
+  std::vector<char> in_contact_at_end;       // per contact: carrying load after the last step
+  std::vector<double> peak_von_mises_Pa;     // per FE body, over the samples
+  // analysis.lift (has_lift): rise of the body centre above its height at rest_time_s.
+  bool has_lift = false;
+  double lift_rest_m = 0.0;                    // the resting height (m)
+  double lift_max_m = 0.0;                     // max rise after rest_time_s (m)
+  double lift_duration_s = 0.0;                // longest continuous time above threshold
+  double lift_start_s = -1.0, lift_end_s = -1.0;  // that interval (-1: none)
+  // analysis.release_contacts: the last time any of them carried load (-1: never).
+  double release_time_s = -1.0;
   double energy_error() const { return peak_energy_J > 0.0 ? max_abs_balance_error_J / peak_energy_J : 0.0; }
   double hourglass_ratio() const { return peak_internal_J > 0.0 ? peak_hourglass_J / peak_internal_J : 0.0; }
 };
@@ -102,6 +112,9 @@ class SceneRuntime {
 
  private:
   struct Probe;
+  // Centre of a body: rigid pose translation, or the FE body's current centre of mass.
+  Eigen::Vector3d body_center(int fe_body, int rigid_body) const;
+  void update_analysis();
   struct AppliedLoad {
     int body;                      // FE body index
     std::vector<fe::Index> nodes;  // the load is split equally over them
@@ -119,6 +132,10 @@ class SceneRuntime {
   std::unique_ptr<coupling::CoSimulation> sim_;
   std::vector<Probe> probes_;
   std::vector<AppliedLoad> loads_;
+  int lift_fe_ = -1, lift_rigid_ = -1;  // analysis.lift body
+  bool lift_rested_ = false;
+  double lift_above_since_ = -1.0;
+  std::vector<int> release_pairs_;      // contact indices of analysis.release_contacts
   TimeHistoryWriter* history_ = nullptr;
   std::vector<TimeHistoryWriter::SeriesId> probe_series_;
   TimeHistoryWriter::SeriesId energy_series_ = -1;

@@ -44,12 +44,19 @@ struct SimulationSpec {
 // Euler angles applied in the order x, then y, then z about the fixed world axes
 // (R = Rz Ry Rx).
 struct PlacementSpec {
-  enum class Rotation { None, AxisAngle, Euler };
+  // Sequence: rotations[0] first, then rotations[1]... about the fixed world axes
+  // (R = R_n ... R_2 R_1).
+  enum class Rotation { None, AxisAngle, Euler, Sequence };
+  struct AxisAngle {
+    Vec3d axis{0.0, 0.0, 1.0};  // normalised
+    double angle_deg = 0.0;
+  };
   Vec3d translation_m{0.0, 0.0, 0.0};  // m
   Rotation rotation = Rotation::None;
   Vec3d axis{0.0, 0.0, 1.0};       // rotation.axis (-), nonzero; normalised by the parser
   double angle_deg = 0.0;          // rotation.angle_deg (deg)
   Vec3d euler_deg{0.0, 0.0, 0.0};  // euler_deg [x, y, z] (deg)
+  std::vector<AxisAngle> sequence;  // rotations: [{axis, angle_deg}, ...]
 };
 
 // ---- node selection ----------------------------------------------------------------
@@ -98,7 +105,7 @@ struct FingerGeneratorSpec {
   double semi_axis_y_m = 0.0076;     // m, > 0 (bending direction)
   double semi_axis_z_m = 0.012;      // m, > 0
   int divisions_section = 5;         // >= 1; recipe: 5 (SM-B: 9)
-  int divisions_length = 29;         // >= 1; recipe: round(length / 3.93 mm) (SM-B: / 1.97 mm), >= 4
+  int divisions_length = 29;         // >= 1; recipe: round(length / 3.89 mm) (SM-B: / 1.97 mm), >= 4
   double root_taper_length_m = 0.0;  // m, >= 0; recipe: 0 (DM: 0.2 length)
   double root_taper_scale = 1.0;     // (-), > 0; recipe: 1 (DM: 1.4)
   int rib_count = 0;                 // >= 0; recipe: 0 (DM: 4)
@@ -230,6 +237,7 @@ struct RigidBodySpec {
 
 // ---- contacts ----------------------------------------------------------------------
 struct ContactSpec {
+  std::string name;                 // optional, unique among contacts ("A": finger A on the football)
   std::array<std::string, 2> pair;  // body names (FE or rigid), at least one FE, distinct
   double mu_static = 0.4;           // (-), >= 0
   double mu_dynamic = 0.3;          // (-), >= 0, <= mu_static
@@ -261,6 +269,22 @@ struct ProbeSpec {
   std::array<std::string, 2> pair;  // ContactForce: as in a contacts[] entry (either order)
 };
 
+// ---- analysis (the run summary's derived measures) --------------------------------
+// Lift: the rise of a body's centre along `axis` above its height at rest_time_s (the
+// resting height, once it has settled); lift_max and the longest continuous interval
+// above threshold_m. Release: the last time any of release_contacts carried load.
+struct LiftAnalysisSpec {
+  std::string body;           // FE or rigid body
+  int axis = 1;               // 0 = x, 1 = y, 2 = z
+  double threshold_m = 0.005;  // m, > 0
+  double rest_time_s = 0.0;    // s, >= 0
+};
+
+struct AnalysisSpec {
+  std::optional<LiftAnalysisSpec> lift;
+  std::vector<std::string> release_contacts;  // contact names
+};
+
 // ---- output ------------------------------------------------------------------------
 enum class FieldFormat { Xdmf, Vtu };
 
@@ -286,6 +310,7 @@ struct SceneSpec {
   std::vector<RigidBodySpec> rigid_bodies;
   std::vector<ContactSpec> contacts;
   std::vector<ProbeSpec> probes;
+  AnalysisSpec analysis;
   OutputSpec output;
 
   // Provenance (for the HDF5 root attributes).

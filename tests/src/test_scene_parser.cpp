@@ -369,7 +369,7 @@ TEST(SceneParserErrors, UnknownNestedKeySuggestsMuStatic) {
   const SceneError e = parse_error(box_scene("contacts:\n  - pair: [a, b]\n    mu_statc: 0.5\n"));
   EXPECT_AT(e, 7, 5, "contacts.0.mu_statc");
   EXPECT_TRUE(contains(e.message(), "did you mean 'mu_static'?")) << e.what();
-  EXPECT_TRUE(contains(e.message(), "allowed here: pair, mu_static")) << e.what();
+  EXPECT_TRUE(contains(e.message(), "allowed here: name, pair, mu_static")) << e.what();
 }
 
 TEST(SceneParserErrors, UnknownKeyWithoutCloseMatchListsAllowed) {
