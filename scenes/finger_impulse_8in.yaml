@@ -1,0 +1,43 @@
+# The paper's finger impulse test (Sec. III, Fig. 8, Table 6) as a scene: a 8-in
+# (0.2032 m) SM-A-type finger (constant elliptical section, semi-axes 7.6 mm in the bending
+# direction y and 12 mm; the SM-A recipe: 5 x 5 section, about 3.9 mm axial hexes, here
+# 52 along the length) clamped at its root, with the sensor magnet (4 mm radius x
+# 1.65 mm NdFeB, 0.62 g) as a point mass on the tip centre node. First bending mode
+# with the magnet: about 4.0 Hz.
+#
+# The "strike": as in finger_impulse_4p5in.yaml, an initial velocity of the whole finger,
+# -0.15 m/s along y (the bending direction; the clamped root nodes start at rest), i.e. a
+# momentum of 0.0582 kg x 0.15 m/s. It excites mostly the first bending mode.
+#
+# Damping: alpha = 7.5 1/s, the paper's identified value for this length (Table 6:
+# alpha_cr = 50 1/s, underdamped).
+#
+#   cosim run scenes/finger_impulse_8in.yaml --out out/finger_impulse_8in --json
+#   cosim damping critical --scene scenes/finger_impulse_8in.yaml --json
+description: clamped 8-in SM-A finger with a tip magnet, struck by an initial velocity (-y)
+
+simulation:
+  end_time_s: 1.0
+  gravity: [0, 0, 0]       # the bench test is horizontal: bending in y, gravity along z is left out
+
+fe_bodies:
+  - name: finger
+    mesh:
+      finger: {model: SM-A, length_m: 0.2032}
+    material: {model: neo-hookean, E: 6.1e6, nu: 0.49, rho: 1000}
+    damping: {alpha: 7.5}
+    constraints:
+      fixed: [root]
+    point_masses:
+      - {node_set: tip_center, mass_kg: 6.22e-4}
+    initial_velocity_m_s: [0, -0.15, 0]
+
+probes:
+  - {name: tip, kind: finger_tip, body: finger}
+  - {name: stress, kind: max_stress, body: finger}
+  - {name: energy, kind: energies}
+
+output:
+  every_s: 1.0e-4
+  fields: {every_s: 0.01, format: xdmf}
+  plots: false
