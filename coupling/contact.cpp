@@ -52,6 +52,14 @@ void ContactParameters::validate(const std::string& prefix) const {
   friction.validate(prefix + ".friction");
 }
 
+void RigidRigidParameters::validate(const std::string& prefix) const {
+  require(std::isfinite(sample_spacing) && sample_spacing > 0.0, prefix + ".sample_spacing_m", "must be > 0 m");
+  require(std::isfinite(foundation_modulus) && foundation_modulus > 0.0, prefix + ".rigid_stiffness_N_m3",
+          "must be > 0 N/m^3");
+  require(std::isfinite(thickness) && thickness >= 0.0, prefix + ".thickness_m", "must be >= 0 m");
+  require(half.axis >= -1 && half.axis <= 2, prefix + ".sample_half", "axis must be -1 (none), 0, 1 or 2");
+}
+
 Vec3 rotate_into_plane(const Vec3& force, const Vec3& normal) {
   const double magnitude = force.norm();
   if (magnitude <= 0.0) return Vec3::Zero();
@@ -240,7 +248,9 @@ int ContactSolver::add_pair(const ContactPairDefinition& d) {
   if (initialized_) throw ContactError("ContactSolver: add_pair after initialize()");
   const std::string prefix = "contact[" + (d.name.empty() ? std::to_string(definitions_.size()) : d.name) + "]";
   d.parameters.validate(prefix);
-  require(d.a.kind == BodyRef::Kind::Fe, prefix + ".a", "the first body of a pair must be an FE body");
+  require(d.a.kind == BodyRef::Kind::Fe || d.b.kind == BodyRef::Kind::Rigid, prefix + ".a",
+          "the first body of a pair must be an FE body, or both must be rigid");
+  if (d.rigid_rigid_pair()) d.rigid_rigid.validate(prefix);
   definitions_.push_back(d);
   return static_cast<int>(definitions_.size()) - 1;
 }
@@ -252,13 +262,19 @@ void ContactSolver::initialize() {
   for (std::size_t p = 0; p < definitions_.size(); ++p) {
     const ContactPairDefinition& d = definitions_[p];
     const std::string prefix = "contact[" + (d.name.empty() ? std::to_string(p) : d.name) + "]";
-    require(d.a.index >= 0 && d.a.index < nfe, prefix + ".a", "no FE body " + std::to_string(d.a.index));
+    const bool rigid_a = d.a.kind == BodyRef::Kind::Rigid;
+    require(d.a.index >= 0 && d.a.index < (rigid_a ? nr : nfe), prefix + ".a",
+            std::string("no ") + (rigid_a ? "rigid" : "FE") + " body " + std::to_string(d.a.index));
     const bool rigid = d.b.kind == BodyRef::Kind::Rigid;
     require(d.b.index >= 0 && d.b.index < (rigid ? nr : nfe), prefix + ".b",
             std::string("no ") + (rigid ? "rigid" : "FE") + " body " + std::to_string(d.b.index));
-    const int b = rigid ? nfe + d.b.index : d.b.index;
-    require(b != d.a.index, prefix + ".b", "a body cannot be in contact with itself");
-    const std::pair<int, int> key = std::minmax(d.a.index, b);
+    const int a = body_id(d.a), b = body_id(d.b);
+    require(b != a, prefix + ".b", "a body cannot be in contact with itself");
+    if (d.rigid_rigid_pair())
+      require(rigid_->motion(d.a.index) == RigidMotion::Dynamic || rigid_->motion(d.b.index) == RigidMotion::Dynamic,
+              prefix, "rigid bodies " + rigid_->body_name(d.a.index) + " and " + rigid_->body_name(d.b.index) +
+                          " are both static or kinematic: neither can respond to their contact");
+    const std::pair<int, int> key = std::minmax(a, b);
     require(std::find(seen.begin(), seen.end(), key) == seen.end(), prefix,
             "the two bodies already have a contact definition");
     seen.push_back(key);
@@ -292,8 +308,25 @@ void ContactSolver::initialize() {
     capacity += nb;
   }
   for (int r = 0; r < nr; ++r) broad_.add_box();
-  for (const ContactPairDefinition& d : definitions_)
-    broad_.add_interaction(d.a.index, d.b.kind == BodyRef::Kind::Rigid ? nfe + d.b.index : d.b.index);
+  for (const ContactPairDefinition& d : definitions_) broad_.add_interaction(body_id(d.a), body_id(d.b));
+  // Rigid-rigid pairs: the slave's surface samples (body frame).
+  samples_.assign(definitions_.size(), SurfaceSamples{});
+  for (std::size_t p = 0; p < definitions_.size(); ++p) {
+    const ContactPairDefinition& d = definitions_[p];
+    if (!d.rigid_rigid_pair()) continue;
+    const std::string prefix = "contact[" + (d.name.empty() ? std::to_string(p) : d.name) + "]";
+    bool sampled = false;
+    try {
+      sampled = rigid_->sample_surface(d.a.index, d.rigid_rigid.sample_spacing, d.rigid_rigid.half, samples_[p]);
+    } catch (const InvalidContactParameter& e) {
+      const std::string what = e.what();
+      throw InvalidContactParameter(prefix + "." + e.parameter(), what.substr(std::min(what.size(), e.parameter().size() + 2)));
+    }
+    require(sampled && !samples_[p].points.empty(), prefix + ".a",
+            "rigid body " + rigid_->body_name(d.a.index) +
+                " cannot be sampled for rigid-rigid contact (an infinite plane): make it the master (b)");
+    capacity += samples_[p].points.size();
+  }
   const std::size_t reserve = std::max<std::size_t>(capacity * std::max<std::size_t>(1, definitions_.size()), 64);
   contacts_.reserve(reserve);
   previous_.reserve(reserve);
@@ -339,7 +372,9 @@ void ContactSolver::detect(double dt) {
   contacts_.clear();
   for (std::size_t p = 0; p < definitions_.size(); ++p) {
     const ContactPairDefinition& d = definitions_[p];
-    if (d.b.kind == BodyRef::Kind::Rigid) {
+    if (d.rigid_rigid_pair()) {
+      narrow_rigid_rigid(static_cast<int>(p), candidates);
+    } else if (d.b.kind == BodyRef::Kind::Rigid) {
       narrow_rigid(static_cast<int>(p), d.a.index, d.b.index, candidates);
     } else {
       narrow_fe(static_cast<int>(p), d.a.index, d.b.index, candidates);
@@ -387,6 +422,52 @@ void ContactSolver::narrow_rigid(int pair, int slave, int rigid_body, const std:
       contacts_.push_back(a);
     }
   }
+}
+
+void ContactSolver::narrow_rigid_rigid(int pair, const std::vector<CandidatePair>& candidates) {
+  const ContactPairDefinition& d = definitions_[pair];
+  const int slave = body_id(d.a), master = body_id(d.b);
+  // The pair's only possible candidate: the two bodies' boxes overlap.
+  const CandidatePair key{std::min(slave, master), 0, std::max(slave, master), 0};
+  if (!std::binary_search(candidates.begin(), candidates.end(), key)) return;
+  const RigidRigidParameters& rp = d.rigid_rigid;
+  const Pose pose = rigid_->pose(d.a.index);
+  // The master's box, inflated by the thickness, as a box in the slave's frame
+  // (Arvo's transformed box), so that samples are rejected before any transform.
+  Aabb world = broad_.box(master, 0);
+  world.inflate(rp.thickness);
+  const Vec3 centre = pose.to_local(0.5 * (world.lower + world.upper));
+  const Vec3 half = pose.rotation.transpose().cwiseAbs() * (0.5 * (world.upper - world.lower));
+  Aabb local;
+  local.lower = centre - half;
+  local.upper = centre + half;
+  const SurfaceSamples& samples = samples_[pair];
+  const std::size_t first = contacts_.size();
+  double stiffness_sum = 0.0;
+  for (std::size_t i = 0; i < samples.points.size(); ++i) {
+    const Vec3& q = samples.points[i];
+    if (!local.contains(q)) continue;
+    const Vec3 p = pose.to_world(q);
+    const SurfacePoint s = rigid_->signed_distance(d.b.index, p);
+    const double gap = s.distance - rp.thickness;
+    if (!(gap < 0.0)) continue;
+    ActiveContact a;
+    a.slave_body = slave;
+    a.slave_node = static_cast<fe::Index>(i);
+    a.master = master;
+    a.pair = pair;
+    a.normal = s.normal;
+    a.point = p;
+    a.gap = gap;
+    a.stiffness = rp.foundation_modulus * samples.areas[i];  // Winkler: k_i = K_f A_i
+    stiffness_sum += a.stiffness;
+    contacts_.push_back(a);
+  }
+  // m_eff,i = m k_i / sum k (header comment), m the dynamic bodies' reduced mass.
+  const double ma = rigid_->mass(d.a.index), mb = rigid_->mass(d.b.index);
+  const double m = ma > 0.0 && mb > 0.0 ? ma * mb / (ma + mb) : std::max(ma, mb);
+  for (std::size_t k = first; k < contacts_.size(); ++k)
+    contacts_[k].mass = m * contacts_[k].stiffness / stiffness_sum;
 }
 
 void ContactSolver::narrow_fe(int pair, int slave, int master, const std::vector<CandidatePair>& candidates) {
@@ -557,8 +638,10 @@ void ContactSolver::apply_forces(double dt, double dt_avg) {
     while (prev != previous_.end() && key_less(*prev, c)) ++prev;
     const bool has_history = prev != previous_.end() && !key_less(c, *prev);
     const ContactParameters& params = definitions_[c.pair].parameters;
-    const fe::Model& slave_model = *fe_[c.slave_body].model;
-    const Vec3 v_slave = slave_model.velocity(c.slave_node);
+    const bool rigid_slave = c.slave_body >= nfe;
+    const Vec3 v_slave = rigid_slave ? rigid_->point_velocity(c.slave_body - nfe, c.point)
+                                     : fe_[c.slave_body].model->velocity(c.slave_node);
+    c.slave_velocity = v_slave;
     Vec3 v_master = Vec3::Zero();
     if (c.master < nfe) {
       const fe::Model& m = *fe_[c.master].model;
@@ -589,13 +672,20 @@ void ContactSolver::apply_forces(double dt, double dt_avg) {
     step_friction_ += fr.dissipated;
 
     const Vec3 force = c.normal_force * c.normal + c.tangential.force;
-    add_node_force(c.slave_body, c.slave_node, force);
+    // Dynamic rigid bodies get F dt_avg / dt (see apply_forces in the header).
+    auto rigid_scale = [&](std::size_t rb) { return rigid_->motion(rb) == RigidMotion::Dynamic ? dt_avg / dt : 1.0; };
+    if (rigid_slave) {
+      const std::size_t rb = static_cast<std::size_t>(c.slave_body - nfe);
+      rigid_->add_force_at_point(rb, rigid_scale(rb) * force, c.point);
+      rigid_forces_.push_back({c.slave_body - nfe, force, c.point, v_slave});
+    } else {
+      add_node_force(c.slave_body, c.slave_node, force);
+    }
     if (c.master < nfe) {
       for (int i = 0; i < 3; ++i) add_node_force(c.master, c.master_nodes[i], -c.weights[i] * force);
     } else {
       const std::size_t rb = static_cast<std::size_t>(c.master - nfe);
-      const double scale = rigid_->motion(rb) == RigidMotion::Dynamic ? dt_avg / dt : 1.0;
-      rigid_->add_force_at_point(rb, -scale * force, c.point);
+      rigid_->add_force_at_point(rb, -rigid_scale(rb) * force, c.point);
       rigid_forces_.push_back({c.master - nfe, -force, c.point, v_master});
     }
 
@@ -607,7 +697,7 @@ void ContactSolver::apply_forces(double dt, double dt_avg) {
     ++(c.tangential.slipping ? o.slipping : o.sticking);
     o.normal_force += c.normal_force;
     o.tangential_force += c.tangential.force.norm();
-    o.force_on_a += c.slave_body == definitions_[c.pair].a.index ? force : Vec3(-force);
+    o.force_on_a += c.slave_body == body_id(definitions_[c.pair].a) ? force : Vec3(-force);
     o.max_penetration = std::max(o.max_penetration, -c.gap);
     o.min_time_step = std::min(o.min_time_step, 2.0 / std::sqrt(c.stiffness / c.mass));
   }
@@ -626,11 +716,12 @@ void ContactSolver::accumulate_work(double dt_avg) {
   // per-node buffers are reset.
   for (const ActiveContact& c : contacts_) {
     if (c.damping_force <= 0.0) continue;
-    const FeBody& s = fe_[c.slave_body];
     auto mid = [](const FeBody& b, fe::Index node) -> Vec3 {
       return 0.5 * (b.velocity_before[b.touched_index[node]] + b.model->velocity(node));
     };
-    Vec3 v_rel = mid(s, c.slave_node);
+    Vec3 v_rel = c.slave_body >= nfe
+                     ? Vec3(0.5 * (c.slave_velocity + rigid_->point_velocity(c.slave_body - nfe, c.point)))
+                     : mid(fe_[c.slave_body], c.slave_node);
     if (c.master < nfe) {
       for (int i = 0; i < 3; ++i) v_rel -= c.weights[i] * mid(fe_[c.master], c.master_nodes[i]);
     } else {

@@ -43,6 +43,28 @@
 // m_eff = m_s (rigid master) or m_s m_M / (m_s + m_M), m_M = sum_i w_i m_i (FE).
 // Stable step of each active contact: dt_c = 2 / sqrt(k / m_eff) (undamped
 // two-mass spring, Belytschko et al. 2000, eq. 6.2.9).
+// Rigid vs rigid (both bodies rigid, at least one dynamic; one pass): the slave `a`
+// is represented by sample points q_i on its surface (body frame) with area shares
+// A_i (coupling/surface_samples.hpp, about `sample_spacing` apart); a sample at
+// x_i = P_a q_i inside the master's inflated box and shape, g_i = d_M(x_i) - t < 0
+// (t the pair's contact thickness), is a spring of an elastic (Winkler) foundation,
+// pressure p = K_f (-g) (E. Winkler, Die Lehre von der Elasticitaet und Festigkeit,
+// 1867; K. L. Johnson, Contact Mechanics, 1985, the simple elastic foundation model):
+//   k_i = K_f A_i,  N_i = k_i (-g_i) + c_i max(0, -v_n)  (damping as above).
+// K_f (N/m^3) stands for the compliance of the bodies' surface layers: a layer of
+// modulus E and depth h on a rigid base gives K_f = E / h laterally free (a 6.1 MPa
+// rubber 60 mm deep: 1.0e8, the default). Force and reaction act at x_i on both
+// bodies, with the relative velocity v_a(x_i) - v_b(x_i) of the two bodies'
+// material points there, so that the rate of 1/2 k g^2 is exactly the pair's power.
+// m_eff,i = m k_i / sum_j k_j over the pair's active samples, m the reduced mass
+// of the dynamic bodies (the dynamic one's mass if the other is driven): the mass
+// shared in proportion to stiffness, so that dt_c = 2 sqrt(m / sum k) bounds the
+// body bouncing on all its springs at once (its normal translation mode; a uniform
+// body's rocking modes on a face are no stiffer), and the damping sums to
+// zeta_c 2 sqrt(m sum k), critical for that mode at zeta_c = 1. Limits: a master
+// edge or corner narrower than the spacing can slip between the slave's samples;
+// sample the body with the smoother, smaller surface (the scene does: the dynamic
+// one). The history key is (slave body, sample index, master).
 // Friction: see coulomb_friction_update below. The tangential history (stick spring
 // force and stick/slip state) is kept per pair (slave body, slave node, master
 // body) in a vector sorted by that key, merged with the new step's sorted contacts
@@ -179,12 +201,25 @@ struct BodyRef {
   static BodyRef rigid(int i) { return {Kind::Rigid, i}; }
 };
 
-// Which bodies interact and how. `a` must be an FE body; `b` an FE or rigid body.
+// Rigid-rigid pairs (see the header comment): the slave's sampling and the
+// foundation modulus.
+struct RigidRigidParameters {
+  double sample_spacing = 0.004;     // m, > 0: distance between the slave's samples
+  double foundation_modulus = 1e8;   // K_f (N/m^3), > 0: pressure per penetration
+  double thickness = 0.0;            // m, >= 0: gap at which contact starts
+  SampleHalf half;                   // half-symmetric model: the slave half sampled
+  void validate(const std::string& prefix) const;
+};
+
+// Which bodies interact and how. `a` is an FE body and `b` an FE or rigid body, or
+// both are rigid (a the sampled slave, b the master; at least one dynamic).
 struct ContactPairDefinition {
   std::string name;
   BodyRef a, b;
   ContactParameters parameters;
   bool two_way = true;  // FE-FE: also b's nodes against a's faces (symmetric)
+  RigidRigidParameters rigid_rigid;  // rigid-rigid pairs only
+  bool rigid_rigid_pair() const { return a.kind == BodyRef::Kind::Rigid && b.kind == BodyRef::Kind::Rigid; }
 };
 
 // Per-definition results of the last force evaluation.
@@ -215,15 +250,15 @@ struct ContactEnergy {
 
 // One active contact (slave node against a master) of the current step.
 struct ActiveContact {
-  std::int32_t slave_body = 0;   // FE body index
-  fe::Index slave_node = 0;      // mesh node of the slave body
+  std::int32_t slave_body = 0;   // broad-phase body id: FE index, or num_fe + rigid index
+  fe::Index slave_node = 0;      // mesh node of an FE slave, sample index of a rigid one
   std::int32_t master = 0;       // broad-phase body id: FE index, or num_fe + rigid index
   std::int32_t pair = 0;         // definition index
   std::int32_t face = -1;        // master face (FE master), -1 for rigid
   std::array<fe::Index, 3> master_nodes{};  // FE master triangle
   Vec3 weights = Vec3::Zero();               // barycentric weights on them
   Vec3 normal = Vec3::UnitZ();   // master outward unit normal
-  Vec3 point = Vec3::Zero();     // contact point on the master surface
+  Vec3 point = Vec3::Zero();     // contact point on the master surface (rigid slave: the sample)
   double gap = 0.0;              // < 0
   double stiffness = 0.0;        // k (N/m)
   double mass = 0.0;             // m_eff (kg)
@@ -231,6 +266,7 @@ struct ActiveContact {
   double damping_force = 0.0;    // its damping part (N)
   TangentialState tangential;
   Vec3 master_velocity = Vec3::Zero();
+  Vec3 slave_velocity = Vec3::Zero();  // rigid slave: its point velocity before the step
 
   // Pair key: history is matched on (slave body, slave node, master).
   std::int64_t key_hi() const { return (std::int64_t(slave_body) << 32) | std::uint32_t(slave_node); }
@@ -315,6 +351,8 @@ class ContactSolver {
 
   void narrow_rigid(int pair, int slave, int rigid_body, const std::vector<CandidatePair>& candidates);
   void narrow_fe(int pair, int slave, int master, const std::vector<CandidatePair>& candidates);
+  void narrow_rigid_rigid(int pair, const std::vector<CandidatePair>& candidates);
+  int body_id(const BodyRef& ref) const { return ref.kind == BodyRef::Kind::Fe ? ref.index : num_fe_bodies() + ref.index; }
   void add_node_force(int body, fe::Index node, const Vec3& f);
 
   std::vector<FeBody> fe_;
@@ -330,6 +368,7 @@ class ContactSolver {
   std::vector<std::int32_t> pass_nodes_;  // slave boundary nodes seen in a pass
   std::vector<std::pair<std::int32_t, std::int32_t>> pass_pairs_;  // (master patch, slave patch)
   std::vector<double> depth_scratch_;     // per FE body: search depth as a master
+  std::vector<SurfaceSamples> samples_;   // per definition: the rigid slave's samples (rigid-rigid)
   std::uint32_t stamp_ = 0, detect_stamp_ = 0;
   std::size_t candidates_ = 0;
   double min_dt_ = std::numeric_limits<double>::infinity();

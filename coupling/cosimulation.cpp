@@ -59,7 +59,11 @@ int CoSimulation::add_contact(const ContactPairDefinition& definition) {
 
 void CoSimulation::initialize() {
   require_setup("initialize");
-  if (bodies_.empty()) throw InvalidContactParameter("fe_bodies", "a co-simulation needs at least one FE body");
+  // Without FE bodies (rigid bodies in contact only) max_time_step is the step.
+  if (bodies_.empty() && !(rigid_ && std::isfinite(options_.max_time_step)))
+    throw InvalidContactParameter("fe_bodies",
+                                  "a co-simulation needs at least one FE body, or a rigid system and a finite "
+                                  "max_time_step");
   for (Body& b : bodies_) b.model->initialize();
   if (rigid_) rigid_->set_kinematics(0.0);
   contact_.initialize();

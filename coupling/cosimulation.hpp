@@ -54,7 +54,8 @@ struct CoSimulationOptions {
   ContactTimeStepLimit contact_time_step_limit = ContactTimeStepLimit::Off;
   double contact_time_step_scale = 0.9;   // a_c
   double contact_time_step_growth = 1.01; // max ratio of successive contact limits
-  double max_time_step = std::numeric_limits<double>::infinity();  // (s)
+  // (s); required (finite) for a co-simulation of rigid bodies only, without FE bodies
+  double max_time_step = std::numeric_limits<double>::infinity();
 };
 
 // Global energy statistics at t_n (J). The balance

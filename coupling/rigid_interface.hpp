@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace cosim::coupling {
 
@@ -62,6 +63,22 @@ struct SurfacePoint {
   Vec3 closest = Vec3::Zero();
 };
 
+// Points on a body's surface in its body frame, each with the area it stands for:
+// the sampled (slave) side of rigid-rigid contact (coupling/surface_samples.hpp).
+struct SampleHalf {  // which half of the surface (body frame) is sampled
+  int axis = -1;         // 0, 1, 2 = x, y, z; -1 = all of it
+  bool positive = true;  // keep axis >= 0 (true) or <= 0 (false)
+};
+struct SurfaceSamples {
+  std::vector<Vec3> points;   // body frame (m)
+  std::vector<double> areas;  // m^2, > 0
+  double total_area() const {
+    double a = 0.0;
+    for (double x : areas) a += x;
+    return a;
+  }
+};
+
 enum class RigidMotion {
   Static,     // never moves
   Kinematic,  // pose is a prescribed function of time; contact forces are reactions
@@ -86,6 +103,12 @@ class RigidSystem {
   virtual Pose pose_at(std::size_t body, double time) const = 0;
 
   virtual SurfacePoint signed_distance(std::size_t body, const Vec3& world_point) const = 0;
+  // Dynamic bodies: mass (kg); 0 for static and kinematic ones.
+  virtual double mass(std::size_t body) const = 0;
+  // Samples of the body's surface about `spacing` (m) apart, in its body frame
+  // (coupling/surface_samples.hpp). False when its shape cannot be sampled (a plane).
+  virtual bool sample_surface(std::size_t body, double spacing, const SampleHalf& half,
+                              SurfaceSamples& out) const = 0;
   virtual Aabb world_aabb(std::size_t body) const = 0;
 
   // Contact force (N) acting on the body at a world point (force and torque about

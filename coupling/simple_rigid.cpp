@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "coupling/surface_samples.hpp"
+
 namespace cosim::coupling {
 
 const char* to_string(RigidMotion motion) {
@@ -265,6 +267,18 @@ double SimpleRigidSystem::mechanical_energy() const {
     e -= b.mass * gravity_.dot(b.pose.translation);
   }
   return e;
+}
+
+bool SimpleRigidSystem::sample_surface(std::size_t body, double spacing, const SampleHalf& half,
+                                       SurfaceSamples& out) const {
+  const RigidShape& shape = at(body).shape;
+  if (const auto* s = std::get_if<SphereShape>(&shape))
+    return sample_shape_surface(rigid::Ellipsoid{Vec3::Constant(s->radius)}, spacing, half, out);
+  if (const auto* b = std::get_if<BoxShape>(&shape))
+    return sample_shape_surface(rigid::Box{b->half_extents}, spacing, half, out);
+  out.points.clear();
+  out.areas.clear();
+  return false;  // a half-space
 }
 
 }  // namespace cosim::coupling

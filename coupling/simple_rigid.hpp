@@ -75,6 +75,9 @@ class SimpleRigidSystem final : public RigidSystem {
   Vec3 point_velocity(std::size_t body, const Vec3& world_point) const override;
   Pose pose_at(std::size_t body, double time) const override;
   SurfacePoint signed_distance(std::size_t body, const Vec3& world_point) const override;
+  double mass(std::size_t body) const override { return at(body).motion == RigidMotion::Dynamic ? at(body).mass : 0.0; }
+  // Spheres as ellipsoids, boxes as boxes (coupling/surface_samples.hpp); planes: false.
+  bool sample_surface(std::size_t body, double spacing, const SampleHalf& half, SurfaceSamples& out) const override;
   Aabb world_aabb(std::size_t body) const override;
   void add_force_at_point(std::size_t body, const Vec3& force, const Vec3& world_point) override;
   void set_kinematics(double time) override;

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "coupling/surface_samples.hpp"
+
 namespace cosim::coupling {
 
 namespace {
@@ -56,6 +58,15 @@ SurfacePoint WorldRigidSystem::signed_distance(std::size_t body, const Vec3& wor
   out.normal = p.rotation * d.normal;
   out.closest = p.apply(d.closest);
   return out;
+}
+
+double WorldRigidSystem::mass(std::size_t body) const {
+  return motion(body) == RigidMotion::Dynamic ? world_.mass(id(body)) : 0.0;
+}
+
+bool WorldRigidSystem::sample_surface(std::size_t body, double spacing, const SampleHalf& half,
+                                      SurfaceSamples& out) const {
+  return sample_shape_surface(world_.shape(id(body)), spacing, half, out);
 }
 
 Aabb WorldRigidSystem::world_aabb(std::size_t body) const {

@@ -316,6 +316,13 @@ Mesh make_finger_mesh(const FingerMeshSpec& spec) {
   return mesh;
 }
 
+std::array<double, 3> cube_to_ball(double u, double v, double w) {
+  const double u2 = u * u, v2 = v * v, w2 = w * w;
+  return {u * std::sqrt(1.0 - 0.5 * v2 - 0.5 * w2 + v2 * w2 / 3.0),
+          v * std::sqrt(1.0 - 0.5 * w2 - 0.5 * u2 + w2 * u2 / 3.0),
+          w * std::sqrt(1.0 - 0.5 * u2 - 0.5 * v2 + u2 * v2 / 3.0)};
+}
+
 Mesh make_ellipsoid_mesh(const std::array<double, 3>& semi_axes, int divisions,
                          const std::array<double, 3>& centre) {
   require_positive_length("semi_axes[0]", semi_axes[0]);
@@ -338,15 +345,7 @@ Mesh make_ellipsoid_mesh(const std::array<double, 3>& semi_axes, int divisions,
   for (int k = 0; k <= n; ++k)
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) {
-        const double u = parent(i, n), v = parent(j, n), w = parent(k, n);
-        const double u2 = u * u, v2 = v * v, w2 = w * w;
-        // Cube-to-ball map (P. Nowell, "Mapping a cube to a sphere", 2005; also
-        // M. Lambers, "Mappings between sphere, disc, and square", JCGT 5(2) 2016):
-        // x = u sqrt(1 - v^2/2 - w^2/2 + v^2 w^2/3) and cyclic; the cube faces land on
-        // the unit sphere.
-        const double px = u * std::sqrt(1.0 - 0.5 * v2 - 0.5 * w2 + v2 * w2 / 3.0);
-        const double py = v * std::sqrt(1.0 - 0.5 * w2 - 0.5 * u2 + w2 * u2 / 3.0);
-        const double pz = w * std::sqrt(1.0 - 0.5 * u2 - 0.5 * v2 + u2 * v2 / 3.0);
+        const auto [px, py, pz] = cube_to_ball(parent(i, n), parent(j, n), parent(k, n));
         mesh.add_node(centre[0] + semi_axes[0] * px, centre[1] + semi_axes[1] * py,
                       centre[2] + semi_axes[2] * pz);
         if (i == 0 || i == n || j == 0 || j == n || k == 0 || k == n) surface.push_back(node(i, j, k));

@@ -48,9 +48,16 @@ struct FingerMeshSpec {
 // (x = length) and "tip_center" (the one tip node nearest (length, 0, 0)).
 Mesh make_finger_mesh(const FingerMeshSpec& spec);
 
+// Cube-to-ball map of [-1, 1]^3 onto the unit ball, the cube's faces onto the unit
+// sphere (P. Nowell, "Mapping a cube to a sphere", 2005; M. Lambers, "Mappings
+// between sphere, disc, and square", JCGT 5(2) 2016):
+// x = u sqrt(1 - v^2/2 - w^2/2 + v^2 w^2/3) and cyclic.
+std::array<double, 3> cube_to_ball(double u, double v, double w);
+
 // Hex8 solid ellipsoid with semi-axes (a, b, c) along x, y, z around `centre`, from a
 // divisions^3 grid on the cube [-1, 1]^3 mapped onto the unit ball; block "ellipsoid",
 // node set "surface".
+// The grid is mapped by cube_to_ball.
 Mesh make_ellipsoid_mesh(const std::array<double, 3>& semi_axes, int divisions,
                          const std::array<double, 3>& centre = {0.0, 0.0, 0.0});
 
