@@ -35,6 +35,7 @@
 #include "src/calculix.hpp"
 #include "src/commands.hpp"
 #include "src/json.hpp"
+#include "src/scene_body.hpp"
 #include "src/scene_parser.hpp"
 #include "src/scene_runtime.hpp"
 
@@ -317,26 +318,7 @@ ModalBody body_from_scene(const Options& o) {
       throw InvalidParameter(opt->get_name(), "not with --scene: the scene gives the body's mesh, material and "
                                               "constraints (change them with --set fe_bodies.N.KEY=VALUE)");
   const SceneSpec spec = load_scene(o.scene, o.overrides);
-  std::vector<std::string> names;
-  for (const FeBodySpec& b : spec.fe_bodies) names.push_back(b.name);
-  std::string listed;
-  for (const std::string& n : names) listed += (listed.empty() ? "" : ", ") + n;
-  int index = -1;
-  if (o.body.empty()) {
-    if (names.size() != 1)
-      throw InvalidParameter("--body", o.scene + " has " + std::to_string(names.size()) + " FE bodies" +
-                                           (names.empty() ? "" : " (" + listed + "); name one"));
-    index = 0;
-  } else {
-    for (std::size_t k = 0; k < names.size(); ++k)
-      if (names[k] == o.body) index = static_cast<int>(k);
-    if (index < 0) {
-      const std::string guess = did_you_mean(o.body, names);
-      throw InvalidParameter("--body", "no FE body '" + o.body + "' in " + o.scene +
-                                           (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
-                                           (names.empty() ? "; it has none" : "; FE bodies: " + listed));
-    }
-  }
+  const int index = select_fe_body(spec, o.body, o.scene);
   ModalBody body;
   body.scene = std::make_unique<SceneRuntime>(spec);
   body.model = &body.scene->fe_model(index);

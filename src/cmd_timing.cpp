@@ -48,6 +48,7 @@
 #include "src/finger_models.hpp"
 #include "src/json.hpp"
 #include "src/output_files.hpp"
+#include "src/scene_body.hpp"
 #include "src/scene_parser.hpp"
 #include "src/scene_runtime.hpp"
 
@@ -162,6 +163,16 @@ MeshLengths mesh_lengths(const fe::Model& model, double dt_scale, const fe::Bulk
   return out;
 }
 
+// The step keys both JSON forms share: Le (m), the solver's dt and Table 1's (s).
+void set_step_fields(Json& j, const MeshLengths& lengths, double dt, double stability_factor) {
+  j.set("mean_Le_m", lengths.mean_le)
+      .set("min_Le_m", lengths.min_le)
+      .set("dt_s", dt)
+      .set("dt_table1_s", lengths.dt_table1)
+      .set("dt_table1_compressed_s", lengths.dt_table1_compressed)
+      .set("stability_factor", stability_factor);
+}
+
 std::string element_type_of(const fe::Model& model) {
   bool hex = false, tet = false;
   for (const fe::ElementBlock& b : model.mesh().blocks) (b.type == fe::ElementType::Hex8 ? hex : tet) = true;
@@ -170,31 +181,33 @@ std::string element_type_of(const fe::Model& model) {
   return std::string("tet4 ") + fe::to_string(model.block_settings().front().tet_formulation);
 }
 
-// ---------------------------------------------------------------- the scene body
-
-// Index of the FE body the command works on: --body, or the only FE body.
-int body_index(const SceneSpec& spec, const Options& o) {
-  std::vector<std::string> names;
-  std::string listed;
-  for (const FeBodySpec& b : spec.fe_bodies) {
-    names.push_back(b.name);
-    listed += (listed.empty() ? "" : ", ") + b.name;
-  }
-  if (o.body.empty()) {
-    if (names.size() != 1)
-      throw InvalidParameter("--body", o.scene + " has " + std::to_string(names.size()) + " FE bodies" +
-                                           (names.empty() ? "" : " (" + listed + "); name one"));
-    return 0;
-  }
-  for (std::size_t k = 0; k < names.size(); ++k)
-    if (names[k] == o.body) return static_cast<int>(k);
-  const std::string guess = did_you_mean(o.body, names);
-  throw InvalidParameter("--body", "no FE body '" + o.body + "' in " + o.scene +
-                                       (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
-                                       (names.empty() ? "; it has none" : "; FE bodies: " + listed));
-}
+// ---------------------------------------------------------------- scene keys and output
 
 std::string body_key(int index, const std::string& rest) { return "fe_bodies." + std::to_string(index) + "." + rest; }
+
+// The end of both modes: with --out, DIR/<stem>.csv and .md and the plot script; then
+// `json` (completed with out and plot_skipped) with --json, else the markdown table and
+// `note` on stdout.
+void report(const Options& o, const std::string& stem, const std::string& csv, const std::string& md, Json json,
+            const std::string& note) {
+  std::string plot_note;
+  if (o.out_opt->count()) {
+    const fs::path dir = prepare_out_dir(o.out);
+    write_file_atomically(dir / (stem + ".csv"), csv);
+    write_file_atomically(dir / (stem + ".md"), md);
+    plot_note = run_plot_script("plot_timing.py", dir);
+  }
+  if (o.json) {
+    json.set("out", o.out_opt->count() ? Json(o.out) : Json())
+        .set("plot_skipped", plot_note.empty() ? Json() : Json(plot_note));
+    std::printf("%s\n", json.dump().c_str());
+    return;
+  }
+  std::printf("%s%s", md.c_str(), note.c_str());
+  if (!plot_note.empty()) std::printf("plot skipped: %s\n", plot_note.c_str());
+  const std::string png = plot_note.empty() ? ", " + stem + ".png" : "";
+  if (o.out_opt->count()) std::printf("wrote %s/%s.csv, %s.md%s\n", o.out.c_str(), stem.c_str(), stem.c_str(), png.c_str());
+}
 
 // ---------------------------------------------------------------- models
 
@@ -273,15 +286,10 @@ Json model_json(const ModelTiming& t) {
   j.set("model", t.model)
       .set("element_type", t.element_type)
       .set("mean_edge_m", t.lengths.mean_edge)
-      .set("mean_Le_m", t.lengths.mean_le)
-      .set("min_Le_m", t.lengths.min_le)
       .set("nodes", static_cast<long>(t.nodes))
-      .set("elements", static_cast<long>(t.elements))
-      .set("dt_s", t.dt)
-      .set("dt_table1_s", t.lengths.dt_table1)
-      .set("dt_table1_compressed_s", t.lengths.dt_table1_compressed)
-      .set("stability_factor", t.stability_factor)
-      .set("steps", t.steps)
+      .set("elements", static_cast<long>(t.elements));
+  set_step_fields(j, t.lengths, t.dt, t.stability_factor);
+  j.set("steps", t.steps)
       .set("step_ratio", t.step_ratio)
       .set("wall_per_step_s", t.wall_per_step)
       .set("wall_per_step_samples_s", Json::array_of(t.per_step_s))
@@ -353,35 +361,21 @@ void run_models(const Options& o, const SceneSpec& base, int body) {
           " |\n";
   }
 
-  std::string plot_note;
-  if (o.out_opt->count()) {
-    const fs::path dir = prepare_out_dir(o.out);
-    write_file_atomically(dir / "timing.csv", csv);
-    write_file_atomically(dir / "timing.md", md);
-    plot_note = run_plot_script("plot_timing.py", dir);
-  }
-  if (o.json) {
-    Json j = Json::object();
-    Json::Array list;
-    for (const ModelTiming& t : rows) list.push_back(model_json(t));
-    j.set("scene", o.scene)
-        .set("body", base.fe_bodies[static_cast<std::size_t>(body)].name)
-        .set("sim_time_s", o.sim_time)
-        .set("measure_steps", o.measure_steps)
-        .set("repeats", o.repeats)
-        .set("threads", base.simulation.threads)
-        .set("reference_model", rows[ref].model)
-        .set("models", Json(std::move(list)))
-        .set("out", o.out_opt->count() ? Json(o.out) : Json())
-        .set("plot_skipped", plot_note.empty() ? Json() : Json(plot_note));
-    std::printf("%s\n", j.dump().c_str());
-    return;
-  }
-  std::printf("%s", md.c_str());
-  std::printf("(wall: median of %d x %d co-simulation steps, %d thread(s); ratios relative to %s)\n", o.repeats,
-              o.measure_steps, base.simulation.threads, rows[ref].model.c_str());
-  if (!plot_note.empty()) std::printf("plot skipped: %s\n", plot_note.c_str());
-  if (o.out_opt->count()) std::printf("wrote %s/timing.csv, timing.md%s\n", o.out.c_str(), plot_note.empty() ? ", timing.png" : "");
+  Json j = Json::object();
+  Json::Array list;
+  for (const ModelTiming& t : rows) list.push_back(model_json(t));
+  j.set("scene", o.scene)
+      .set("body", base.fe_bodies[static_cast<std::size_t>(body)].name)
+      .set("sim_time_s", o.sim_time)
+      .set("measure_steps", o.measure_steps)
+      .set("repeats", o.repeats)
+      .set("threads", base.simulation.threads)
+      .set("reference_model", rows[ref].model)
+      .set("models", Json(std::move(list)));
+  char note[200];
+  std::snprintf(note, sizeof note, "(wall: median of %d x %d co-simulation steps, %d thread(s); ratios relative to %s)\n",
+                o.repeats, o.measure_steps, base.simulation.threads, rows[ref].model.c_str());
+  report(o, "timing", csv, md, std::move(j), note);
 }
 
 // ---------------------------------------------------------------- sweeps
@@ -525,43 +519,19 @@ void run_sweep(const Options& o, const SceneSpec& base, int body) {
           num(r.lengths.wave_speed, 4) + " | " + num(r.dt * 1e6, 4) + " | " + num(r.stability_factor, 4) + " | " +
           num(r.dt_ratio, 6) + " | " + num(r.predicted_ratio, 6) + " | " + num(r.dt_c_over_le, 6) + " |\n";
   }
-  std::string plot_note;
-  if (o.out_opt->count()) {
-    const fs::path dir = prepare_out_dir(o.out);
-    write_file_atomically(dir / ("sweep_" + s.key + ".csv"), csv);
-    write_file_atomically(dir / ("sweep_" + s.key + ".md"), md);
-    plot_note = run_plot_script("plot_timing.py", dir);
+  Json::Array list;
+  for (const SweepRow& r : rows) {
+    Json row = Json::object();
+    row.set("value", r.value).set("elements", static_cast<long>(r.elements)).set("wave_speed_m_s", r.lengths.wave_speed);
+    set_step_fields(row, r.lengths, r.dt, r.stability_factor);
+    row.set("dt_ratio", r.dt_ratio)
+        .set("predicted_ratio", r.predicted_ratio)
+        .set("dt_c_over_Le", r.dt_c_over_le);
+    list.push_back(std::move(row));
   }
-  if (o.json) {
-    Json::Array list;
-    for (const SweepRow& r : rows) {
-      Json j = Json::object();
-      j.set("value", r.value)
-          .set("elements", static_cast<long>(r.elements))
-          .set("min_Le_m", r.lengths.min_le)
-          .set("mean_Le_m", r.lengths.mean_le)
-          .set("wave_speed_m_s", r.lengths.wave_speed)
-          .set("dt_s", r.dt)
-          .set("dt_table1_s", r.lengths.dt_table1)
-          .set("dt_table1_compressed_s", r.lengths.dt_table1_compressed)
-          .set("stability_factor", r.stability_factor)
-          .set("dt_ratio", r.dt_ratio)
-          .set("predicted_ratio", r.predicted_ratio)
-          .set("dt_c_over_Le", r.dt_c_over_le);
-      list.push_back(std::move(j));
-    }
-    Json j = Json::object();
-    j.set("scene", o.scene)
-        .set("body", b.name)
-        .set("sweep", s.key)
-        .set("rows", Json(std::move(list)))
-        .set("out", o.out_opt->count() ? Json(o.out) : Json())
-        .set("plot_skipped", plot_note.empty() ? Json() : Json(plot_note));
-    std::printf("%s\n", j.dump().c_str());
-    return;
-  }
-  std::printf("%s", md.c_str());
-  if (!plot_note.empty()) std::printf("plot skipped: %s\n", plot_note.c_str());
+  Json j = Json::object();
+  j.set("scene", o.scene).set("body", b.name).set("sweep", s.key).set("rows", Json(std::move(list)));
+  report(o, "sweep_" + s.key, csv, md, std::move(j), "");
 }
 
 void run(const Options& o) {
@@ -572,7 +542,7 @@ void run(const Options& o) {
   if (o.sweep_opt->count() && o.models_opt->count())
     throw InvalidParameter("--sweep", "give either --models (model comparison) or --sweep, not both");
   const SceneSpec base = load_scene(o.scene, o.overrides);
-  const int body = body_index(base, o);
+  const int body = select_fe_body(base, o.body, o.scene);
   if (o.sweep_opt->count()) run_sweep(o, base, body);
   else run_models(o, base, body);
 }

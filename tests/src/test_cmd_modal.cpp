@@ -14,10 +14,12 @@
 
 #include "fe/mesh_generators.hpp"
 #include "fe/mesh_io.hpp"
+#include "tests/src/command_checks.hpp"
 #include "tests/src/run_command.hpp"
 
 using cosim::test::CommandResult;
 using cosim::test::describe;
+using cosim::test::expect_one_line_error;
 using cosim::test::run_command;
 using cosim::test::run_cosim;
 using cosim::test::TempDir;
@@ -69,15 +71,6 @@ std::vector<std::string> with(std::vector<std::string> base, const std::vector<s
 double euler_bernoulli() {
   const double L = 0.1, h = 0.01, E = 6.1e6, rho = 1000.0;
   return 1.87510407 * 1.87510407 / (2 * std::numbers::pi * L * L) * std::sqrt(E * h * h / 12.0 / rho);
-}
-
-// A failed run: non-zero exit, nothing on stdout, one line on stderr naming `name`.
-void expect_one_line_error(const CommandResult& r, const std::string& name) {
-  EXPECT_NE(r.exit_code, 0) << describe(r);
-  EXPECT_TRUE(r.out.empty()) << describe(r);
-  ASSERT_FALSE(r.err.empty()) << describe(r);
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line: " << describe(r);
-  EXPECT_NE(r.err.find(name), std::string::npos) << "stderr does not name " << name << ": " << describe(r);
 }
 
 }  // namespace

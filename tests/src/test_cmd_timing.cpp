@@ -13,10 +13,12 @@
 
 #include "fe/stable_time_step.hpp"
 #include "src/finger_models.hpp"
+#include "tests/src/command_checks.hpp"
 #include "tests/src/run_command.hpp"
 
 using cosim::test::CommandResult;
 using cosim::test::describe;
+using cosim::test::expect_one_line_error;
 using cosim::test::run_cosim;
 using cosim::test::TempDir;
 
@@ -26,14 +28,6 @@ const std::string kScene = std::string(COSIM_SOURCE_DIR) + "/scenes/finger_impul
 // The scene starts the finger moving; at rest every element's Table 1 step is Le / c
 // (no bulk viscosity without compression), which the checks below compute exactly.
 const std::string kAtRest = "fe_bodies.0.initial_velocity_m_s=[0,0,0]";
-
-void expect_one_line_error(const CommandResult& r, const std::string& name) {
-  EXPECT_NE(r.exit_code, 0) << describe(r);
-  EXPECT_TRUE(r.out.empty()) << describe(r);
-  ASSERT_FALSE(r.err.empty()) << describe(r);
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line: " << describe(r);
-  EXPECT_NE(r.err.find(name), std::string::npos) << "stderr does not name " << name << ": " << describe(r);
-}
 
 // Table 1 for the finger model's mesh, at rest: a min_e Le_e / c_d (hex Le = V / largest
 // face, tet Le = smallest altitude), rubber E = 6.1 MPa, nu = 0.49, rho = 1000.
