@@ -17,7 +17,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 cosim="${COSIM_BIN:-build/cosim}"
 command -v ccx > /dev/null || { echo "ccx not found: apt-get install -y calculix-ccx (or COSIM_WITH_PEERS=1 tools/setup.sh)" >&2; exit 1; }
 [ -x "$cosim" ] || { echo "$cosim not built (tools/build.sh, or set COSIM_BIN)" >&2; exit 1; }
-dir="${CCX_CHECK_DIR:-$(mktemp -d /tmp/ccx-modal-XXXXXX)}"
+dir="${CCX_CHECK_DIR:-$(mktemp -d -t ccx-modal-XXXXXX)}"
 mkdir -p "$dir"
 
 "$cosim" modal "$@" --json --export-inp "$dir/check.inp" > "$dir/cosim.json"
