@@ -209,6 +209,7 @@ rigid_bodies:
     pose: {translation_m: ["${football.x_m}", "${football.y_m}", "${football.z_m}"]}
     initial_velocity_m_s: ["${-pallet.speed_1_m_s}", 0, 0]
     locked_dofs: [uz, rx, ry]
+    sampled_half: -z                # its contact with pallet, drums and floor: the half z <= 0
 
   - name: pallet
     type: kinematic

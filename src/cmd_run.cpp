@@ -177,9 +177,14 @@ void run_scene(const RunOptions& o) {
                  {"wall_s", wall},
                  {"sim_time_s", rt.time()},
                  {"energy_error", s.energy_error()},
-                 {"hourglass_ratio", s.hourglass_ratio()}});
+                 {"hourglass_ratio", s.hourglass_ratio()},
+                 {"lift_rest_m", s.lift_rest_m}});
   if (fields) fields->close();
   if (vtu) vtu->close(rt);
+  if (spec.output.plots) {
+    const std::string note = run_plot_script("plot_run.py", file);
+    if (!note.empty()) std::fprintf(stderr, "cosim run: plots skipped: %s\n", note.c_str());
+  }
 
   // 4. Summary.
   Json::Array pairs;
@@ -199,8 +204,15 @@ void run_scene(const RunOptions& o) {
   Json stresses = Json::object();
   for (int b = 0; b < rt.num_fe_bodies(); ++b)
     stresses.set(rt.fe_name(b), s.peak_von_mises_Pa[static_cast<std::size_t>(b)] * 1e-6);
+  long elements = 0, nodes = 0;
+  for (int b = 0; b < rt.num_fe_bodies(); ++b) {
+    elements += rt.fe_model(b).num_elements();
+    nodes += rt.fe_model(b).num_nodes();
+  }
   Json summary = Json::object();
   summary.set("scene", o.scene)
+      .set("elements", elements)
+      .set("nodes", nodes)
       .set("steps", static_cast<long>(s.steps))
       .set("dt_s", s.initial_dt_s)
       .set("dt_min_s", s.min_dt_s)

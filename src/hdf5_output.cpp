@@ -239,10 +239,15 @@ std::vector<double> read_doubles(hid_t file, const std::string& path) {
 // ---- scene attributes ----------------------------------------------------------------------
 
 Attributes scene_attributes(const SceneSpec& spec) {
-  return {{"scene_file", spec.source_name},
-          {"scene_text", spec.source_text},
-          {"scene_description", spec.description},
-          {"overrides", spec.overrides}};
+  Attributes a{{"scene_file", spec.source_name},
+               {"scene_text", spec.source_text},
+               {"scene_description", spec.description},
+               {"overrides", spec.overrides}};
+  std::vector<std::string> parameters;
+  for (const auto& [name, value] : spec.parameters) parameters.push_back(name + "=" + value);
+  if (!parameters.empty()) a.emplace_back("parameters", parameters);
+  if (spec.analysis.lift) a.emplace_back("analysis_lift_body", spec.analysis.lift->body);
+  return a;
 }
 
 // ---- the writer ----------------------------------------------------------------------------
