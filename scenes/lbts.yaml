@@ -107,6 +107,7 @@ parameters:
   football.nu: 0.49
   football.alpha: 0
   football.divisions: 10
+  football.rigid_damping: 0.5     # rigid football: contact damping ratio on the pallet (its only damping)
   # conveyor (reading 4, 6)
   pallet.speed_1_m_s: 0.457
   pallet.slowdown_s: 1.19
@@ -253,7 +254,10 @@ contacts:
   - {name: C, pair: [finger_C, football], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}"}
   - {name: D, pair: [finger_D, football], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}"}
   - {name: E, pair: [finger_E, football], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}"}
-  - {name: pallet, pair: [football, pallet], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}"}
+  - {name: pallet, pair: [football, pallet], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}",
+     when: "${football.model} == deformable"}
+  - {name: pallet, pair: [football, pallet], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}",
+     damping_ratio: "${football.rigid_damping}", when: "${football.model} == rigid"}
   - {name: drum_upper, pair: [football, drum_upper], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}"}
   - {name: drum_lower, pair: [football, drum_lower], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}"}
   - {name: floor, pair: [football, floor], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}"}

@@ -488,6 +488,10 @@ std::vector<SchemaEntry> build_schema() {
   s.add(rb + ".locked_dofs", T::NameList, "", "[]",
         "dynamic bodies: world-axis translations (ux uy uz) and rotations (rx ry rz) held at zero velocity; a body "
         "cut by the symmetry plane z = const of a half model: [uz, rx, ry]");
+  s.add(rb + ".sampled_half", T::Enum, "", "none",
+        "half-symmetric model: only this half of the surface (body frame; -z: z <= 0) is sampled when the body "
+        "is the sampled side of a rigid-rigid contact")
+      .values({"none", "+x", "-x", "+y", "-y", "+z", "-z"});
   s.add(rb + ".motion", T::Map, "", "",
         "kinematic bodies: commanded motion x(t) = Rot(axis, theta(t)) (x0 - pivot) + pivot + direction s(t)");
   s.add(rb + ".motion.translation", T::Map, "", "", "translation s(t) along direction");
@@ -507,13 +511,21 @@ std::vector<SchemaEntry> build_schema() {
   const std::string ct = "contacts[]";
   s.add("contacts", T::MapList, "", "[]", "penalty contact pairs with Coulomb friction");
   s.add(ct + ".name", T::Name, "", "", "optional unique name; the summary's contact_impulse_Ns is keyed by it");
-  s.add(ct + ".pair", T::NamePair, "", "", "the two bodies (FE or rigid; at least one FE)").required();
+  s.add(ct + ".pair", T::NamePair, "", "",
+        "the two bodies (FE or rigid; two rigid bodies: at least one dynamic, the dynamic one is sampled)")
+      .required();
   s.add(ct + ".mu_static", T::Number, "-", "0.4", "static friction coefficient").ge(0);
   s.add(ct + ".mu_dynamic", T::Number, "-", "0.3", "dynamic friction coefficient, <= mu_static").ge(0);
   s.add(ct + ".decay", T::Number, "s/m", "0", "friction decay: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|)").ge(0);
   s.add(ct + ".penalty_scale", T::Number, "-", "0.1", "penalty stiffness scale factor").gt(0);
   s.add(ct + ".damping_ratio", T::Number, "-", "0", "contact damping ratio").ge(0);
   s.add(ct + ".thickness_m", T::Number, "m", "0", "contact thickness (gap at which contact starts)").ge(0);
+  s.add(ct + ".sample_spacing_m", T::Number, "m", "0.004",
+        "rigid-rigid pairs: spacing of the points sampled on the slave body's surface")
+      .gt(0);
+  s.add(ct + ".rigid_stiffness_N_m3", T::Number, "N/m^3", "1e8",
+        "rigid-rigid pairs: Winkler foundation modulus K_f (pressure per penetration; E / h of a surface layer)")
+      .gt(0);
   s.add(ct + ".when", T::String, "", "true", kWhenDoc);
 
   // probes
@@ -1449,6 +1461,10 @@ RigidBodySpec read_rigid_body(const Reader& r, const Level& m) {
     const std::size_t d = static_cast<std::size_t>(it - dof_names.begin());
     (d < 3 ? b.locked_translation[d] : b.locked_rotation[d - 3]) = true;
   }
+  if (const std::string half = r.string(m, "sampled_half"); half != "none") {
+    b.sampled_half_axis = half[1] - 'x';
+    b.sampled_half_positive = half[0] == '+';
+  }
   if (r.has(m, "motion")) {
     if (b.type != RigidBodyType::Kinematic)
       r.ctx().fail(m.path + ".motion", std::string("only kinematic bodies have a motion (this one is ") + type + ")");
@@ -1537,8 +1553,20 @@ SceneSpec read_scene(const Reader& r, const YAML::Node& root) {
                  "no body named '" + c.pair[k] + "'" + suggestion(c.pair[k], all_names));
     if (c.pair[0] == c.pair[1])
       ctx.fail(m.path + ".pair", "a body cannot be in contact with itself (self-contact is not supported)");
-    if (!is_in(c.pair[0], fe_names) && !is_in(c.pair[1], fe_names))
-      ctx.fail(m.path + ".pair", "rigid-rigid contact is not supported: at least one body must be an FE body");
+    const bool rigid_rigid = !is_in(c.pair[0], fe_names) && !is_in(c.pair[1], fe_names);
+    if (rigid_rigid) {
+      auto dynamic = [&](const std::string& n) {
+        for (const RigidBodySpec& b : spec.rigid_bodies)
+          if (b.name == n) return b.type == RigidBodyType::Dynamic;
+        return false;
+      };
+      if (!dynamic(c.pair[0]) && !dynamic(c.pair[1]))
+        ctx.fail(m.path + ".pair", "rigid-rigid contact needs a dynamic body: '" + c.pair[0] + "' and '" + c.pair[1] +
+                                       "' are both static or kinematic");
+    } else {
+      for (const char* key : {"sample_spacing_m", "rigid_stiffness_N_m3"})
+        if (r.has(m, key)) ctx.fail(m.path + "." + key, "applies to rigid-rigid pairs only");
+    }
     const auto key = std::minmax(c.pair[0], c.pair[1]);
     if (!pairs.insert({key.first, key.second}).second)
       ctx.fail(m.path + ".pair", "duplicate contact pair [" + c.pair[0] + ", " + c.pair[1] + "]");
@@ -1550,6 +1578,8 @@ SceneSpec read_scene(const Reader& r, const YAML::Node& root) {
     c.penalty_scale = r.number(m, "penalty_scale");
     c.damping_ratio = r.number(m, "damping_ratio");
     c.thickness_m = r.number(m, "thickness_m");
+    c.sample_spacing_m = r.number(m, "sample_spacing_m");
+    c.rigid_stiffness_N_m3 = r.number(m, "rigid_stiffness_N_m3");
     spec.contacts.push_back(c);
   }
 
@@ -2098,6 +2128,9 @@ Json scene_to_json(const SceneSpec& s) {
           locked.push_back(Json(std::string(d < 3 ? "u" : "r") + static_cast<char>('x' + d % 3)));
       j.set("locked_dofs", locked);
     }
+    if (b.sampled_half_axis >= 0)
+      j.set("sampled_half",
+            std::string(b.sampled_half_positive ? "+" : "-") + static_cast<char>('x' + b.sampled_half_axis));
     j.set("pose", placement_json(b.pose));
     if (b.motion) {
       Json mo = Json::object();
@@ -2130,6 +2163,11 @@ Json scene_to_json(const SceneSpec& s) {
         .set("penalty_scale", c.penalty_scale)
         .set("damping_ratio", c.damping_ratio)
         .set("thickness_m", c.thickness_m);
+    const auto rigid = [&](const std::string& n) {
+      return std::none_of(s.fe_bodies.begin(), s.fe_bodies.end(), [&](const FeBodySpec& f) { return f.name == n; });
+    };
+    if (rigid(c.pair[0]) && rigid(c.pair[1]))
+      j.set("sample_spacing_m", c.sample_spacing_m).set("rigid_stiffness_N_m3", c.rigid_stiffness_N_m3);
     contacts.push_back(j);
   }
   root.set("contacts", contacts);

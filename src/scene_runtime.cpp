@@ -441,11 +441,20 @@ SceneRuntime::SceneRuntime(const SceneSpec& spec) : spec_(spec) {
       a = fe_index(cs.pair[1]);
       other = cs.pair[0];
     }
-    if (a < 0) throw SceneRuntimeError(k, "a contact pair needs at least one FE body");
     coupling::ContactPairDefinition d;
     d.name = cs.pair[0] + "-" + cs.pair[1];
     d.a = coupling::BodyRef::fe(a);
-    if (const int fb = fe_index(other); fb >= 0) {
+    if (a < 0) {
+      // Rigid-rigid: the dynamic body is the sampled slave (the first one if both are).
+      const int r0 = rigid_index(cs.pair[0]), r1 = rigid_index(cs.pair[1]);
+      if (r0 < 0 || r1 < 0) throw SceneRuntimeError(k, "no body \"" + cs.pair[r0 < 0 ? 0 : 1] + "\"");
+      const bool first = spec_.rigid_bodies[static_cast<std::size_t>(r0)].type == RigidBodyType::Dynamic;
+      const RigidBodySpec& slave = spec_.rigid_bodies[static_cast<std::size_t>(first ? r0 : r1)];
+      d.a = coupling::BodyRef::rigid(first ? r0 : r1);
+      d.b = coupling::BodyRef::rigid(first ? r1 : r0);
+      d.rigid_rigid = {cs.sample_spacing_m, cs.rigid_stiffness_N_m3, cs.thickness_m,
+                       {slave.sampled_half_axis, slave.sampled_half_positive}};
+    } else if (const int fb = fe_index(other); fb >= 0) {
       d.b = coupling::BodyRef::fe(fb);
     } else if (const int rb = rigid_index(other); rb >= 0) {
       d.b = coupling::BodyRef::rigid(rb);

@@ -233,18 +233,27 @@ struct RigidBodySpec {
   // Dynamic: world-axis translations / rotations held at zero velocity (locked_dofs).
   std::array<bool, 3> locked_translation{false, false, false};
   std::array<bool, 3> locked_rotation{false, false, false};
+  // sampled_half: when the body is the sampled side of a rigid-rigid contact, only the
+  // half x_axis >= 0 (positive) or <= 0 of its surface (body frame) is sampled: the
+  // body of a half-symmetric model. -1 = all of it.
+  int sampled_half_axis = -1;
+  bool sampled_half_positive = true;
 };
 
 // ---- contacts ----------------------------------------------------------------------
 struct ContactSpec {
   std::string name;                 // optional, unique among contacts ("A": finger A on the football)
-  std::array<std::string, 2> pair;  // body names (FE or rigid), at least one FE, distinct
+  std::array<std::string, 2> pair;  // body names (FE or rigid), distinct; two rigid: one dynamic
   double mu_static = 0.4;           // (-), >= 0
   double mu_dynamic = 0.3;          // (-), >= 0, <= mu_static
   double decay = 0.0;               // s/m, >= 0: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|)
   double penalty_scale = 0.1;       // (-), > 0
   double damping_ratio = 0.0;       // (-), >= 0
   double thickness_m = 0.0;         // m, >= 0
+  // Rigid-rigid pairs only (coupling::RigidRigidParameters): spacing of the sampled
+  // body's surface points and the Winkler foundation modulus K_f (k_i = K_f A_i).
+  double sample_spacing_m = 0.004;       // m, > 0
+  double rigid_stiffness_N_m3 = 1e8;     // N/m^3, > 0
 };
 
 // ---- probes ------------------------------------------------------------------------
