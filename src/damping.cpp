@@ -118,6 +118,7 @@ ProbeHistory simulate_probe(SceneSpec spec, std::size_t probe, double end_time_s
   double next_sample = 0.0;
   const auto wall_start = std::chrono::steady_clock::now();
   try {
+    // Called every step; the probe is read (one small allocation) only at samples.
     runtime.run([&](const SceneRuntime& rt) {
       const double t = rt.time();
       if (t < next_sample * (1.0 - 1e-9) - 1e-15) return;
@@ -206,11 +207,13 @@ CriticalResult critical_alpha(const SceneSpec& spec, const CriticalOptions& o,
 
   // Bracket around the SDOF value 2 omega1, widening by 1.5 until it holds.
   double low = 0.8 * 2.0 * result.omega1, high = 1.25 * 2.0 * result.omega1;
+  bool high_known = false;  // high already seen not to oscillate
   while (!run(low)) {
     high = low;
+    high_known = true;
     low /= 1.5;
   }
-  while (run(high)) {
+  while (!high_known && run(high)) {
     low = high;
     high *= 1.5;
   }

@@ -14,7 +14,8 @@
 // interpolation through the three samples around it); crossings by linear
 // interpolation. Extremes below `threshold_fraction` of the largest |y| end the
 // usable part (noise).
-//   frequency  f = (N - 1) / (2 (t_N - t_1)) over the N usable zero crossings
+//   frequency  f = (N - 1) / (2 (t_N - t_1)) over the N zero crossings that end usable
+//              lobes after the skipped ones (N - 1 half periods between them)
 //   decrement  delta = -2 s, s the least-squares slope of ln|y_k| over the half-cycle
 //              index k of the usable extremes after the first (the first lobe is the
 //              release itself, which in a real rig is not instantaneous)
