@@ -201,9 +201,13 @@ void run_scene(const RunOptions& o) {
         .set("in_contact_at_end", static_cast<bool>(s.in_contact_at_end[c]));
     pairs.push_back(std::move(entry));
   }
-  Json stresses = Json::object();
-  for (int b = 0; b < rt.num_fe_bodies(); ++b)
-    stresses.set(rt.fe_name(b), s.peak_von_mises_Pa[static_cast<std::size_t>(b)] * 1e-6);
+  Json stresses = Json::object(), hourglass = Json::object();
+  for (int b = 0; b < rt.num_fe_bodies(); ++b) {
+    const std::size_t k = static_cast<std::size_t>(b);
+    stresses.set(rt.fe_name(b), s.peak_von_mises_Pa[k] * 1e-6);
+    hourglass.set(rt.fe_name(b), s.body_peak_internal_J[k] > 0.0 ? s.body_peak_hourglass_J[k] / s.body_peak_internal_J[k]
+                                                                 : 0.0);
+  }
   long elements = 0, nodes = 0;
   for (int b = 0; b < rt.num_fe_bodies(); ++b) {
     elements += rt.fe_model(b).num_elements();
@@ -225,7 +229,8 @@ void run_scene(const RunOptions& o) {
       .set("max_penetration_mm", s.max_penetration_m * 1e3)
       .set("contacts", Json(std::move(pairs)))
       .set("contact_impulse_Ns", std::move(named_impulses))
-      .set("max_von_mises_MPa", std::move(stresses));
+      .set("max_von_mises_MPa", std::move(stresses))
+      .set("hourglass_ratio_by_body", std::move(hourglass));
   if (s.has_lift) {
     summary.set("lift_rest_m", s.lift_rest_m)
         .set("lift_max_mm", s.lift_max_m * 1e3)

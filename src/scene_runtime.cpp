@@ -546,6 +546,8 @@ SceneRuntime::SceneRuntime(const SceneSpec& spec) : spec_(spec) {
   stats_.peak_normal_force_N.assign(spec_.contacts.size(), 0.0);
   stats_.in_contact_at_end.assign(spec_.contacts.size(), 0);
   stats_.peak_von_mises_Pa.assign(models_.size(), 0.0);
+  stats_.body_peak_internal_J.assign(models_.size(), 0.0);
+  stats_.body_peak_hourglass_J.assign(models_.size(), 0.0);
   if (spec_.analysis.lift) {
     const std::string& name = spec_.analysis.lift->body;
     lift_fe_ = fe_index(name);
@@ -695,6 +697,11 @@ void SceneRuntime::update_statistics() {
   stats_.peak_energy_J = E.peak;
   stats_.peak_internal_J = std::max(stats_.peak_internal_J, E.fe_internal);
   stats_.peak_hourglass_J = std::max(stats_.peak_hourglass_J, E.fe_hourglass);
+  for (std::size_t b = 0; b < models_.size(); ++b) {
+    const fe::EnergyReport& e = models_[b]->energies();
+    stats_.body_peak_internal_J[b] = std::max(stats_.body_peak_internal_J[b], e.internal);
+    stats_.body_peak_hourglass_J[b] = std::max(stats_.body_peak_hourglass_J[b], e.hourglass);
+  }
   const auto& outputs = s.pair_outputs();
   for (std::size_t c = 0; c < outputs.size() && c < stats_.contact_impulse_Ns.size(); ++c) {
     // The forces of step n act over that step's dt (they were applied before it).

@@ -68,6 +68,7 @@ struct RunStatistics {
   std::vector<double> peak_normal_force_N;   // per contact
   std::vector<char> in_contact_at_end;       // per contact: carrying load after the last step
   std::vector<double> peak_von_mises_Pa;     // per FE body, over the samples
+  std::vector<double> body_peak_internal_J, body_peak_hourglass_J;  // per FE body
   // analysis.lift (has_lift): rise of the body centre above its height at rest_time_s.
   bool has_lift = false;
   double lift_rest_m = 0.0;                    // the resting height (m)

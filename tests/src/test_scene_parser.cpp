@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <numbers>
 #include <set>
 #include <string>
@@ -789,4 +790,15 @@ TEST(SceneCommands, SceneSchemaPrintsMarkdown) {
   const auto j = cosim::test::run_command({COSIM_BINARY, "scene-schema", "--json"});
   ASSERT_EQ(j.exit_code, 0) << j.err;
   EXPECT_TRUE(contains(j.out, "\"key\": \"simulation.end_time_s\"")) << j.out;
+}
+
+// The README's scene file reference is the schema table itself: regenerate it with
+// `cosim scene-schema` when a key changes.
+TEST(SceneSchema, ReadmeHasTheCurrentTable) {
+  std::ifstream in(std::string(COSIM_TEST_DATA) + "/../../README.md");
+  ASSERT_TRUE(in) << "README.md not found";
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_TRUE(contains(text.str(), scene_schema_markdown()))
+      << "README.md's scene file reference differs from `cosim scene-schema`; paste its output there";
 }
