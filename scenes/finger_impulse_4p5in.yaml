@@ -2,20 +2,26 @@
 # (Table 5: 5 x 5 section, 29 axial hexes) clamped at its root, with the sensor magnet
 # (4 mm radius x 1.65 mm NdFeB, 0.62 g) as a point mass on the tip centre node.
 #
-# The "strike": scene files have no impulse-loading key, so the blow is modelled as an
-# initial velocity of the whole finger, -0.15 m/s along y (the bending direction); the
-# clamped root nodes start at rest. That momentum, 0.033 kg x 0.15 m/s = 0.005 N s, is
-# the impulse `cosim impulse` applies as a 1 ms half-sine tip pulse by default, but it
-# is spread over the finger instead of concentrated at the tip, so the response is
-# mostly the first bending mode (12.6 Hz) with less of the higher modes. For the
-# tip-pulse version use `cosim impulse --length-in 4.5`.
+# The strike: a half-sine tip pulse of 0.005 N s over 1 ms on the tip centre node along
+# -y (fe_bodies[].loads, as `cosim impulse`); parameters strike.* switch it to an initial
+# velocity of the whole finger (strike.impulse_N_s=0, strike.velocity_m_s=0.15), which
+# excites the first bending mode only. alpha_cr is the same for both (154.8 1/s for
+# the 4.5-in finger): with mass-proportional damping every mode decays at alpha / 2.
 #
 # Damping: alpha = 180 1/s (the paper's value above alpha_cr = 160 1/s, Table 6):
 # the tip should return without overshooting.
 #
 #   cosim run scenes/finger_impulse_4p5in.yaml --out out/finger_impulse --json
 #   cosim run scenes/finger_impulse_4p5in.yaml --set fe_bodies.0.damping.alpha=40
-description: clamped 4.5-in SM-A finger with a tip magnet, struck by an initial velocity (-y)
+description: clamped 4.5-in SM-A finger with a tip magnet, struck at the tip (-y)
+
+parameters:
+  # The strike: a 1 ms half-sine pulse of 0.005 N s on the tip centre node along -y
+  # (as `cosim impulse`), or, with strike.impulse_N_s=0 and strike.velocity_m_s=0.15, an
+  # initial velocity of the whole finger (which excites the first mode only).
+  strike.impulse_N_s: 0.005
+  strike.duration_s: 1.0e-3
+  strike.velocity_m_s: 0.0
 
 simulation:
   end_time_s: 0.3
@@ -31,7 +37,9 @@ fe_bodies:
       fixed: [root]
     point_masses:
       - {node_set: tip_center, mass_kg: 6.22e-4}
-    initial_velocity_m_s: [0, -0.15, 0]
+    loads:
+      - {node_set: tip_center, impulse_N_s: [0, "${-strike.impulse_N_s}", 0], duration_s: "${strike.duration_s}"}
+    initial_velocity_m_s: [0, "${-strike.velocity_m_s}", 0]
 
 probes:
   - {name: tip, kind: finger_tip, body: finger}

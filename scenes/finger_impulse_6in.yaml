@@ -5,16 +5,26 @@
 # 1.65 mm NdFeB, 0.62 g) as a point mass on the tip centre node. First bending mode
 # with the magnet: about 7.1 Hz.
 #
-# The "strike": as in finger_impulse_4p5in.yaml, an initial velocity of the whole finger,
-# -0.15 m/s along y (the bending direction; the clamped root nodes start at rest), i.e. a
-# momentum of 0.0437 kg x 0.15 m/s. It excites mostly the first bending mode.
+# The strike: a half-sine tip pulse of 0.005 N s over 1 ms on the tip centre node along
+# -y (fe_bodies[].loads, as `cosim impulse`); parameters strike.* switch it to an initial
+# velocity of the whole finger (strike.impulse_N_s=0, strike.velocity_m_s=0.15), which
+# excites the first bending mode only. alpha_cr is the same for both (154.8 1/s for
+# the 4.5-in finger): with mass-proportional damping every mode decays at alpha / 2.
 #
 # Damping: alpha = 15 1/s, the paper's identified value for this length (Table 6:
 # alpha_cr = 90 1/s, underdamped).
 #
 #   cosim run scenes/finger_impulse_6in.yaml --out out/finger_impulse_6in --json
 #   cosim damping critical --scene scenes/finger_impulse_6in.yaml --json
-description: clamped 6-in SM-A finger with a tip magnet, struck by an initial velocity (-y)
+description: clamped 6-in SM-A finger with a tip magnet, struck at the tip (-y)
+
+parameters:
+  # The strike: a 1 ms half-sine pulse of 0.005 N s on the tip centre node along -y
+  # (as `cosim impulse`), or, with strike.impulse_N_s=0 and strike.velocity_m_s=0.15, an
+  # initial velocity of the whole finger (which excites the first mode only).
+  strike.impulse_N_s: 0.005
+  strike.duration_s: 1.0e-3
+  strike.velocity_m_s: 0.0
 
 simulation:
   end_time_s: 0.6
@@ -30,7 +40,9 @@ fe_bodies:
       fixed: [root]
     point_masses:
       - {node_set: tip_center, mass_kg: 6.22e-4}
-    initial_velocity_m_s: [0, -0.15, 0]
+    loads:
+      - {node_set: tip_center, impulse_N_s: [0, "${-strike.impulse_N_s}", 0], duration_s: "${strike.duration_s}"}
+    initial_velocity_m_s: [0, "${-strike.velocity_m_s}", 0]
 
 probes:
   - {name: tip, kind: finger_tip, body: finger}

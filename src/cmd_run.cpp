@@ -112,11 +112,15 @@ void run_scene(const RunOptions& o) {
     }
   }
 
-  // 2. Output files.
-  const fs::path dir = prepare_out_dir(o.out);
-  const std::string stem = fs::path(o.scene).stem().string();
-  fs::path file = spec.output.file.empty() ? dir / (stem + ".h5") : fs::path(spec.output.file);
-  if (file.is_relative() && !spec.output.file.empty()) file = dir / file;
+  // 2. Output files. `--out FILE.h5` names the time history itself (its directory
+  // takes the fields and plots, its stem names them); any other --out is a directory.
+  const fs::path out_arg(o.out);
+  const bool out_is_file = out_arg.extension() == ".h5";
+  const fs::path dir =
+      prepare_out_dir(out_is_file ? (out_arg.has_parent_path() ? out_arg.parent_path().string() : ".") : o.out);
+  const std::string stem = out_is_file ? out_arg.stem().string() : fs::path(o.scene).stem().string();
+  fs::path file = out_is_file ? out_arg : spec.output.file.empty() ? dir / (stem + ".h5") : fs::path(spec.output.file);
+  if (!out_is_file && file.is_relative() && !spec.output.file.empty()) file = dir / file;
   if (!file.parent_path().empty()) fs::create_directories(file.parent_path());
   Attributes attributes = scene_attributes(spec);
   attributes.emplace_back("scene_stem", stem);
@@ -269,7 +273,9 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("scene", o->scene, "scene file (YAML)")->required();
   cmd->add_option("--set", o->overrides, "override a scene key: dotted.key=value (repeatable)")
       ->allow_extra_args(false);
-  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->add_option("--out", o->out,
+                  "output directory, or FILE.h5: the time history's path (fields and plots beside it)")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the summary as JSON on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->callback([o]() { run_scene(*o); });

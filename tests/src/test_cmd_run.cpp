@@ -169,6 +169,18 @@ TEST(CmdRun, OverrideChangesTheRun) {
   EXPECT_EQ(overrides[0], "simulation.end_time_s=0.01");
 }
 
+// `--out FILE.h5` names the time history; its directory is created.
+TEST(CmdRun, OutMayNameTheHdf5File) {
+  TempDir dir("cosim-run-file");
+  const fs::path target = dir.path() / "sub" / "drop_run.h5";
+  const CommandResult r = run_command({COSIM_BINARY, "run", kScene, "--set", "simulation.end_time_s=0.005", "--out",
+                                       target.string(), "--json", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_TRUE(fs::is_regular_file(target)) << describe(r);
+  EXPECT_FALSE(fs::exists(dir.path() / "sub" / "block_drop.h5"));
+  EXPECT_NE(r.out.find("drop_run.h5"), std::string::npos) << r.out;
+}
+
 // Problems only the built mesh can show are typed errors naming the scene key.
 TEST(SceneRuntime, RuntimeErrorsNameTheSceneKey) {
   const std::string base = R"(
