@@ -20,10 +20,12 @@
 #     from the drum's reference direction. The hand turns clockwise seen from above
 #     (about -Y), so its fingers sweep in towards the centre line and then along -X
 #     with the football; the negative angles (A, C) lead. The hand's initial position
-#     (the paper's Fig. 6a) is not given: the reference direction starts 30 degrees
-#     from +X, away from the conveyor, so that with Table 7's start time the fingers
-#     reach the football's side as it passes the drum. Started at 0 degrees they hit
-#     its front end and stop it; at 45 they strike its back and push it off the pallet.
+#     (the paper's Fig. 6a) is not given: the reference direction starts 35 degrees
+#     from +X, away from the conveyor, so that with Table 7's start time the first
+#     finger (C) reaches the football's side just after the pallet slows down (1.19 s).
+#     Earlier, the football still runs at 0.457 m/s, faster than the fingers, and their
+#     friction stops it (at 0 degrees they meet its front end; at 30 it falls off the
+#     pallet's back); at 45 they strike its back and push it off the front.
 #  3. "Finger x-axis" is a twist about the finger's own axis and "finger z-axis" an
 #     elevation (positive up), applied in that order to a finger whose thin (bending)
 #     direction is horizontal: the fingers bend as they sweep and carry the weight on
@@ -38,9 +40,8 @@
 #     paper; its Table 8 prints 275, which would make it 0.61 kg). The half model
 #     carries half of it: the rigid body 0.2125 kg with uz, rx, ry locked; the FE body
 #     the half ellipsoid z <= 0 (500 hexes) with the symmetry plane.
-#  6. Pallet: a kinematic box 200 x 50 mm (5 mm thick) under the football, its centre
-#     50 mm ahead (-X) of the football's (the fingers carry the football about 100 mm
-#     forward over the pallet before they put it down); drums:
+#  6. Pallet: a kinematic box 200 x 50 mm (5 mm thick) centred under the football
+#     (pallet.offset_x_m moves it along X); drums:
 #     kinematic cylinders, r = 83 mm at the A/B height and 108 mm at C/D/E; a static
 #     floor 25 mm under the pallet's top catches a football that misses the pallet.
 #  7. Damping: alpha = 180 1/s for the 4.5-in fingers A, B and 600 1/s for the 3-in
@@ -62,7 +63,7 @@ parameters:
   hand.axis_x_m: 0.0
   hand.axis_z_m: 0.0
   hand.height_origin_m: 0.0       # h_f is measured from this Y
-  hand.initial_angle_deg: 30.0    # drum reference direction at t = 0, from +X (reading 2)
+  hand.initial_angle_deg: 35.0    # drum reference direction at t = 0, from +X (reading 2)
   hand.start_s: 0.75
   hand.rpm: 20
   finger.base_twist_deg: 90       # local y (thin, bending) horizontal (reading 3)
@@ -118,7 +119,7 @@ parameters:
   pallet.slowdown_s: 1.19
   pallet.speed_2_m_s: 0.254
   pallet.top_m: ${football.y_m - football.b_m}
-  pallet.offset_x_m: -0.05        # pallet centre minus football centre along X at t = 0
+  pallet.offset_x_m: 0.0          # pallet centre minus football centre along X at t = 0
   friction.static: 0.4
   friction.dynamic: 0.3
 
