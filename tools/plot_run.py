@@ -110,35 +110,29 @@ def main(path):
         plt.close(fig)
         written.append(stem + "_fingers.png")
 
-    contacts = by_kind("contact_force")
-    if contacts:
+    def single_panel(name, curves, ylabel, title):
         fig, ax = plt.subplots(figsize=(8, 3.5))
-        for k, n in enumerate(contacts):
-            ax.plot(t, probes[n][:, 0], color="C%d" % k, label=n)
-        ax.set_ylabel("normal contact force (N)")
+        for k, (label, values) in enumerate(curves):
+            ax.plot(t, values, color="C%d" % k, label=label)
+        ax.set_ylabel(ylabel)
         ax.set_xlabel("time (s)")
-        ax.set_title("Contact force per pair")
+        ax.set_title(title)
         ax.legend(loc="best", fontsize=8, ncol=3)
         fig.tight_layout()
-        fig.savefig(stem + "_contacts.png", dpi=120)
+        fig.savefig(stem + "_" + name + ".png", dpi=120)
         plt.close(fig)
-        written.append(stem + "_contacts.png")
+        written.append(stem + "_" + name + ".png")
 
+    contacts = by_kind("contact_force")
+    if contacts:
+        single_panel("contacts", [(n, probes[n][:, 0]) for n in contacts], "normal contact force (N)",
+                     "Contact force per pair")
     energies = by_kind("energies")
     if energies:
         e = probes[energies[0]]
         labels = ["kinetic", "internal", "hourglass", "damping", "external work", "balance error"]
-        fig, ax = plt.subplots(figsize=(8, 3.5))
-        for k in range(min(len(labels), e.shape[1])):
-            ax.plot(t, e[:, k], label=labels[k], color="C%d" % k)
-        ax.set_ylabel("energy (J)")
-        ax.set_xlabel("time (s)")
-        ax.set_title("Energies (FE + rigid + contact)")
-        ax.legend(loc="best", fontsize=8, ncol=3)
-        fig.tight_layout()
-        fig.savefig(stem + "_energies.png", dpi=120)
-        plt.close(fig)
-        written.append(stem + "_energies.png")
+        single_panel("energies", [(labels[k], e[:, k]) for k in range(min(len(labels), e.shape[1]))], "energy (J)",
+                     "Energies (FE + rigid + contact)")
     for w in written:
         print("wrote " + w)
 
