@@ -71,14 +71,18 @@ void Mesh::validate() const {
                                "element set '" + name + "' refers to element " + std::to_string(i));
 }
 
-double element_volume(const Mesh& mesh, const ElementBlock& block, Index e) {
+void element_coordinates(const Mesh& mesh, const ElementBlock& block, Index e, double p[8][3]) {
   const Index* nodes = block.element_nodes(e);
-  double p[8][3];
   for (int a = 0; a < nodes_per_element(block.type); ++a) {
     p[a][0] = mesh.x[nodes[a]];
     p[a][1] = mesh.y[nodes[a]];
     p[a][2] = mesh.z[nodes[a]];
   }
+}
+
+double element_volume(const Mesh& mesh, const ElementBlock& block, Index e) {
+  double p[8][3];
+  element_coordinates(mesh, block, e, p);
   return block.type == ElementType::Hex8 ? hex8_volume(p) : tet4_volume(p);
 }
 

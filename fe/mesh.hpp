@@ -60,6 +60,9 @@ struct Mesh {
 };
 
 // Reference volume of element `e` of `block` (exact for trilinear hexes).
+// Reference coordinates of element `e` of `block`: p[a] for its nodes a (8 for a hex,
+// the first 4 rows for a tet).
+void element_coordinates(const Mesh& mesh, const ElementBlock& block, Index e, double p[8][3]);
 double element_volume(const Mesh& mesh, const ElementBlock& block, Index e);
 // Sum of all element volumes.
 double mesh_volume(const Mesh& mesh);

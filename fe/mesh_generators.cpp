@@ -487,15 +487,9 @@ Mesh split_hex_to_tets(const Mesh& mesh) {
 double min_scaled_jacobian(const Mesh& mesh) {
   double worst = std::numeric_limits<double>::infinity();
   for (const auto& block : mesh.blocks) {
-    const int npe = nodes_per_element(block.type);
     for (Index e = 0; e < block.num_elements(); ++e) {
-      const Index* nodes = block.element_nodes(e);
       double p[8][3];
-      for (int a = 0; a < npe; ++a) {
-        p[a][0] = mesh.x[nodes[a]];
-        p[a][1] = mesh.y[nodes[a]];
-        p[a][2] = mesh.z[nodes[a]];
-      }
+      element_coordinates(mesh, block, e, p);
       if (block.type == ElementType::Hex8) {
         worst = std::min(worst, hex8_scaled_jacobian(p));
       } else {

@@ -129,15 +129,9 @@ MeshLengths mesh_lengths(const fe::Model& model, double dt_scale, const fe::Bulk
     const fe::MaterialParameters& m = model.block_settings()[b].material;
     const double c = fe::dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
     const bool hex = block.type == fe::ElementType::Hex8;
-    const int npe = hex ? 8 : 4;
     for (Index e = 0; e < block.num_elements(); ++e) {
-      const Index* nodes = block.element_nodes(e);
       double p[8][3];
-      for (int a = 0; a < npe; ++a) {
-        p[a][0] = mesh.x[nodes[a]];
-        p[a][1] = mesh.y[nodes[a]];
-        p[a][2] = mesh.z[nodes[a]];
-      }
+      fe::element_coordinates(mesh, block, e, p);
       const double le = hex ? fe::hex_characteristic_length(p) : fe::tet_characteristic_length(p);
       auto edge = [&](int i, int j) {
         return std::hypot(p[i][0] - p[j][0], p[i][1] - p[j][1], p[i][2] - p[j][2]);
