@@ -5,7 +5,7 @@
 Usage: plot_fig8c.py [--cosim BINARY] [--scene SCENE] OUTDIR
 
 Runs `cosim run SCENE --set fe_bodies.0.damping.alpha=A` for each alpha (the impulse
-scene, scenes/finger_impulse_4p5in.yaml by default: the strike is an initial velocity
+scene, scenes/finger_impulse_4p5in.yaml by default, struck by an initial velocity
 of -0.15 m/s), reads OUTDIR/alpha_A/<scene>.h5 (/time, /probes/tip: ux, uy, uz) and
 writes OUTDIR/fig8c_tip_response.png and OUTDIR/fig8c_tip_response.csv (t_s, then the
 tip's y displacement in m for each alpha). Exits 3 when numpy, matplotlib or h5py is
@@ -29,9 +29,13 @@ ALPHAS = [70, 120, 160, 180, 200]  # 1/s, the paper's Fig. 8(c)
 
 
 def run(cosim, scene, alpha, out):
+    # The impulse scenes' velocity strike (their parameters strike.*), when the scene has them.
+    strike = []
+    if "strike.velocity_m_s" in open(scene).read():
+        strike = ["--set", "strike.velocity_m_s=0.15", "--set", "strike.impulse_N_s=0"]
     subprocess.run([cosim, "run", scene, "--set", "fe_bodies.0.damping.alpha=%g" % alpha,
-                    "--set", "output.fields.every_s=0", "--set", "output.plots=false",
-                    "--out", out, "--quiet"], check=True, stdout=subprocess.DEVNULL)
+                    "--set", "output.fields.every_s=0", "--set", "output.plots=false"] + strike +
+                   ["--out", out, "--quiet"], check=True, stdout=subprocess.DEVNULL)
     stem = os.path.splitext(os.path.basename(scene))[0]
     with h5py.File(os.path.join(out, stem + ".h5"), "r") as f:
         return np.array(f["time"]), np.array(f["probes/tip"])[:, 1]
