@@ -14,6 +14,12 @@ option(COSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COSIM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(COSIM_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 
+# ccache, when installed, makes rebuilds (and builds in several checkouts) cheap.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(COSIM_NATIVE)
   # AVX-512 off: Eigen 3.4 + GCC 12 warn falsely in its AVX-512 paths, and 256-bit
@@ -37,7 +43,8 @@ endif()
 find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsShiftSolver.h REQUIRED)
 
 # One library per top-level module; dependencies point one way:
-# fe (Eigen) <- coupling (fe + rigid + FCL) <- src (everything + HDF5, YAML, CLI).
+# fe (Eigen), rigid (Bullet) <- coupling (fe + rigid + FCL) <- src/ layers
+# (common <- scene <- model <- run <- io, studies <- cli; README: Architecture).
 add_subdirectory(fe)
 add_subdirectory(rigid)
 add_subdirectory(coupling)

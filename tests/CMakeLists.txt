@@ -1,30 +1,82 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per module; each test file is tests/<module>/test_<unit>.cpp.
-# Tests whose name ends in "Long" are verification runs labelled `long` and kept out
+# One executable per library; the tests mirror the tree: tests/<layer>/test_<unit>.cpp
+# tests the unit <layer>/<unit>.cpp (src/ layers drop the src/ prefix). Each suite
+# links only its own library, which keeps the dependency direction honest.
+# Tests whose name contains "Long" are verification runs labelled `long` and kept out
 # of the default suite (run them with tools/verify.sh).
-foreach(module fe rigid coupling src)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
-  if(NOT sources)
-    continue()
-  endif()
-  add_executable(test_${module} ${sources})
-  # Each suite links only its own module, which keeps the dependency direction honest.
-  if(module STREQUAL "src")
-    set(module_library cosim_app)
-  else()
-    set(module_library cosim_${module})
-  endif()
-  target_link_libraries(test_${module} PRIVATE ${module_library} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(test_${module} PRIVATE
+#
+# cosim_test_suite(NAME LIBRARY SOURCES...): test_NAME from SOURCES, linked to LIBRARY.
+function(cosim_test_suite name library)
+  add_executable(test_${name} ${ARGN})
+  target_link_libraries(test_${name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+  target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(test_${name} PRIVATE
     COSIM_BINARY="${PROJECT_BINARY_DIR}/cosim"
+    COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(test_${module} TEST_FILTER "-*Long*" PROPERTIES LABELS quick
+  gtest_discover_tests(test_${name} TEST_FILTER "-*Long*" PROPERTIES LABELS quick
                        DISCOVERY_TIMEOUT 60)
-  gtest_discover_tests(test_${module} TEST_FILTER "*Long*" TEST_SUFFIX ".long"
+  gtest_discover_tests(test_${name} TEST_FILTER "*Long*" TEST_SUFFIX ".long"
                        PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
-endforeach()
+endfunction()
+
+# Suites of the application layers run the built `cosim` as well (end-to-end checks),
+# so they are built after it.
+function(cosim_app_test_suite name library)
+  cosim_test_suite(${name} ${library} ${ARGN})
+  add_dependencies(test_${name} cosim)
+endfunction()
+
+cosim_test_suite(fe cosim_fe
+  fe/test_boundary.cpp
+  fe/test_mesh_generators.cpp
+  fe/test_mesh_io.cpp
+  fe/test_modal.cpp
+  fe/test_model.cpp
+  fe/test_solid_elements.cpp
+  fe/test_stable_time_step.cpp
+  fe/test_stiffness.cpp
+)
+cosim_test_suite(rigid cosim_rigid
+  rigid/test_motion_profile.cpp
+  rigid/test_shapes.cpp
+  rigid/test_world.cpp
+)
+cosim_test_suite(coupling cosim_coupling
+  coupling/test_broad_phase.cpp
+  coupling/test_contact.cpp
+  coupling/test_cosimulation.cpp
+  coupling/test_friction.cpp
+  coupling/test_rigid_contact.cpp
+  coupling/test_rotating_finger.cpp
+)
+cosim_app_test_suite(scene cosim_scene
+  scene/test_parameters.cpp
+  scene/test_parser.cpp
+)
+cosim_app_test_suite(model cosim_model
+  model/test_scene_runtime.cpp
+)
+cosim_app_test_suite(run cosim_run
+  run/test_progress.cpp
+)
+cosim_app_test_suite(io cosim_io
+  io/test_calculix.cpp
+  io/test_field_output.cpp
+  io/test_hdf5_output.cpp
+)
+cosim_app_test_suite(studies cosim_studies
+  studies/test_damping.cpp
+  studies/test_ring_down.cpp
+)
+cosim_app_test_suite(cli cosim_cli
+  cli/test_cmd_modal.cpp
+  cli/test_cmd_run.cpp
+  cli/test_cmd_timestep.cpp
+  cli/test_cmd_timing.cpp
+)
 
 if(COSIM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -1,13 +1,6 @@
 find_package(benchmark REQUIRED)
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
-foreach(source ${sources})
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
-  # bench_<module>_...: link the module the benchmark measures.
-  string(REGEX REPLACE "^bench_([a-z]+).*" "\\1" module ${name})
-  if(module STREQUAL "fe" OR module STREQUAL "rigid" OR module STREQUAL "coupling")
-    target_link_libraries(${name} PRIVATE cosim_${module} benchmark::benchmark)
-  else()
-    target_link_libraries(${name} PRIVATE cosim_app benchmark::benchmark)
-  endif()
-endforeach()
+# bench_<library>.cpp links the library it measures.
+add_executable(bench_fe bench_fe.cpp)
+target_link_libraries(bench_fe PRIVATE cosim_fe benchmark::benchmark)
+add_executable(bench_coupling bench_coupling.cpp)
+target_link_libraries(bench_coupling PRIVATE cosim_coupling benchmark::benchmark)

@@ -1,0 +1,352 @@
+#pragma once
+// A whole run as plain data: what a scene file (YAML) says, every value in SI units
+// with its default filled in by the parser (src/scene/parser.hpp), nothing built yet.
+// The runtime builder turns a SceneSpec into FE models, the rigid world, contact
+// pairs and outputs. The defaults written here in comments (and as member
+// initialisers) are those of the parser's schema table, which is the single source;
+// a test checks that the two agree.
+//
+// Frames: every FE body is built in its local frame (the generator's or the mesh
+// file's coordinates) and then placed: x_world = R x_local + t. Node predicates
+// ("x<=0") and `nearest_to_m` points are in that local frame; symmetry planes are in
+// the world frame (they are the scene's symmetry). Rigid shapes are in their body
+// frame, placed by `pose`.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fe/material.hpp"
+#include "fe/model.hpp"
+#include "fe/stable_time_step.hpp"
+#include "rigid/motion_profile.hpp"
+#include "src/model/finger_models.hpp"
+
+namespace cosim::app {
+
+using Vec3d = std::array<double, 3>;
+
+// ---- simulation -------------------------------------------------------------------
+struct SimulationSpec {
+  double end_time_s = 0.0;                // s, required, > 0
+  double dt_scale = 0.9;                  // a in dt = a min dt_i (-), (0, 1]
+  double mass_scaling_target_dt_s = 0.0;  // s, >= 0; 0 = no mass scaling
+  int threads = 1;                        // element-loop threads (-), >= 1
+  bool global_step_estimate = true;       // power-iteration max-frequency check at t = 0
+  Vec3d gravity{0.0, -9.81, 0.0};         // m/s^2
+  fe::BulkViscosity bulk_viscosity;       // linear C1 = 0.06, quadratic C0 = 1.5 (-)
+};
+
+// ---- placement (FE bodies) and pose (rigid bodies) --------------------------------
+// x_world = R x_local + translation. R is the identity, an axis-angle rotation, or
+// Euler angles applied in the order x, then y, then z about the fixed world axes
+// (R = Rz Ry Rx).
+struct PlacementSpec {
+  // Sequence: rotations[0] first, then rotations[1]... about the fixed world axes
+  // (R = R_n ... R_2 R_1).
+  enum class Rotation { None, AxisAngle, Euler, Sequence };
+  struct AxisAngle {
+    Vec3d axis{0.0, 0.0, 1.0};  // normalised
+    double angle_deg = 0.0;
+  };
+  Vec3d translation_m{0.0, 0.0, 0.0};  // m
+  Rotation rotation = Rotation::None;
+  Vec3d axis{0.0, 0.0, 1.0};       // rotation.axis (-), nonzero; normalised by the parser
+  double angle_deg = 0.0;          // rotation.angle_deg (deg)
+  Vec3d euler_deg{0.0, 0.0, 0.0};  // euler_deg [x, y, z] (deg)
+  std::vector<AxisAngle> sequence;  // rotations: [{axis, angle_deg}, ...]
+};
+
+// ---- node selection ----------------------------------------------------------------
+// A node set name of the mesh ("root", "tip", "xmin", a Gmsh physical group...) or a
+// coordinate predicate on the local reference coordinates: "x<=0", "y > 0.01",
+// "z==0" (axis x|y|z, operator <= >= < > ==, a number in m).
+struct NodeSelector {
+  enum class Kind { Set, Predicate };
+  enum class Op { Le, Ge, Lt, Gt, Eq };
+  Kind kind = Kind::Set;
+  std::string text;  // as written
+  std::string set;   // Kind::Set
+  int axis = 0;      // Kind::Predicate: 0 = x, 1 = y, 2 = z
+  Op op = Op::Le;
+  double value = 0.0;  // m
+
+  // Kind::Predicate: whether a node at local `p` is selected. <=, >= and == accept
+  // `tolerance` (m) of slack; < and > are strict.
+  bool matches(const Vec3d& p, double tolerance) const {
+    const double c = p[static_cast<std::size_t>(axis)];
+    switch (op) {
+      case Op::Le: return c <= value + tolerance;
+      case Op::Ge: return c >= value - tolerance;
+      case Op::Lt: return c < value;
+      case Op::Gt: return c > value;
+      case Op::Eq: return c >= value - tolerance && c <= value + tolerance;
+    }
+    return false;
+  }
+};
+
+// ---- FE bodies ---------------------------------------------------------------------
+struct BoxGeneratorSpec {
+  Vec3d lengths_m{0.0, 0.0, 0.0};         // m, required, each > 0
+  std::array<int, 3> divisions{1, 1, 1};  // elements along x, y, z, required, each >= 1
+  Vec3d origin_m{0.0, 0.0, 0.0};          // m, lower corner
+};
+
+// A finger of the paper (src/model/finger_models.hpp). Keys left out of the scene take the
+// model's recipe (finger_mesh_spec): the parser resolves them, so every value here is
+// what the mesh generator gets (fe::FingerMeshSpec). For DM, a rib width left out is
+// 2.5 axial elements of the resolved divisions_length.
+struct FingerGeneratorSpec {
+  FingerModel model = FingerModel::SmA;
+  double length_m = 0.1143;          // m (4.5 in), > 0
+  double semi_axis_y_m = 0.0076;     // m, > 0 (bending direction)
+  double semi_axis_z_m = 0.012;      // m, > 0
+  int divisions_section = 5;         // >= 1; recipe: 5 (SM-B: 9)
+  int divisions_length = 29;         // >= 1; recipe: round(length / 3.89 mm) (SM-B: / 1.97 mm), >= 4
+  double root_taper_length_m = 0.0;  // m, >= 0; recipe: 0 (DM: 0.2 length)
+  double root_taper_scale = 1.0;     // (-), > 0; recipe: 1 (DM: 1.4)
+  int rib_count = 0;                 // >= 0; recipe: 0 (DM: 4)
+  double rib_height_m = 0.0;         // m, >= 0; recipe: 0 (DM: 1.5 mm)
+  double rib_width_m = 0.0;          // m, >= 0; recipe: 0 (DM: 2.5 axial elements)
+};
+
+struct EllipsoidGeneratorSpec {
+  Vec3d semi_axes_m{0.0, 0.0, 0.0};  // m, required, each > 0
+  int divisions = 8;                 // cube-grid divisions (-), >= 1; even when half is set
+  // half: keep only the half x_axis >= 0 (positive) or <= 0 of a symmetric model;
+  // -1 = the whole ellipsoid. Node set "cut" holds the nodes on the cut plane.
+  int half_axis = -1;
+  bool half_positive = true;
+};
+
+struct MeshSourceSpec {
+  enum class Kind { Box, Finger, Ellipsoid, File };
+  Kind kind = Kind::Box;  // exactly one of mesh.box / .finger / .ellipsoid / .file
+  BoxGeneratorSpec box;
+  FingerGeneratorSpec finger;
+  EllipsoidGeneratorSpec ellipsoid;
+  std::string file;  // .msh or .inp; resolved against the scene file's directory
+};
+
+// Element choice: Auto = what the source gives (hex8 for the generators except
+// SM-C fingers, which are tets; a file's own elements). The parser resolves Auto for
+// generators, so Auto remains only for files. Tet4 on a hex source = hex-to-tet split.
+enum class ElementChoice { Auto, Hex8, Tet4 };
+
+struct SymmetryPlaneSpec {
+  int normal = 0;             // 0 = x, 1 = y, 2 = z (world axis)
+  double at_m = 0.0;          // m, plane position along the normal
+  double tolerance_m = 1e-6;  // m, >= 0: nodes this close to the plane are constrained
+};
+
+struct ConstraintSpec {
+  std::vector<NodeSelector> fixed;                 // all displacement components fixed
+  std::vector<SymmetryPlaneSpec> symmetry_planes;  // normal component fixed
+};
+
+// Nodes that follow a rigid body exactly (finger roots on a drum).
+struct AttachSpec {
+  std::string body;       // rigid body name
+  NodeSelector node_set;  // the attached nodes
+};
+
+struct PointMassSpec {
+  NodeSelector node_set;  // mass split equally over the selected nodes
+  double mass_kg = 0.0;   // kg, required, >= 0 (0 = none)
+};
+
+// An applied load on FE nodes, split equally over them, in the world frame. Its
+// history g(tau), tau = t - start_s in [0, T] (T = duration_s), scales `vector`:
+//   constant: g = 1;  half_sine: g = sin(pi tau / T);  ramp: g = tau / T, then 1.
+// Outside [start, start + T] the load is 0, except a constant or ramp force with
+// T = 0 (constant from start_s on) and a ramp, which stays at full value after T.
+// An impulse J becomes the force amplitude F = J / integral_0^T g: J / T (constant),
+// J pi / (2 T) (half_sine); a ramp impulse is not allowed (it never ends).
+struct LoadSpec {
+  enum class Shape { Constant, HalfSine, Ramp };
+  NodeSelector node_set;
+  bool impulse = false;          // vector is impulse_N_s (N s) rather than force_N (N)
+  Vec3d vector{0.0, 0.0, 0.0};
+  Shape shape = Shape::Constant;  // "auto" resolved: constant (force), half_sine (impulse)
+  double start_s = 0.0;           // s, >= 0
+  double duration_s = 0.0;        // s, >= 0; > 0 for impulses and half_sine
+
+  // Total force (N) at time t.
+  Vec3d force_at(double t) const;
+};
+
+struct FeBodySpec {
+  std::string name;  // required, unique among all bodies; [A-Za-z0-9_-]+
+  MeshSourceSpec mesh;
+  ElementChoice element = ElementChoice::Auto;
+  // Tet formulation: "auto" = nodal-pressure for Neo-Hookean, constant-strain for
+  // linear elastic; resolved by the parser.
+  fe::TetFormulation tet_formulation = fe::TetFormulation::NodalPressure;
+  fe::MaterialParameters material;  // model neo-hookean, E 6.1e6 Pa, nu 0.49, rho 1000 kg/m^3
+  fe::HourglassControl hourglass;   // stiffness 1.0, viscous 0.0 (-)
+  fe::RayleighDamping damping;      // alpha 0 1/s, beta 0 s
+  PlacementSpec placement;
+  ConstraintSpec constraints;
+  std::optional<AttachSpec> attach_to;
+  std::vector<PointMassSpec> point_masses;
+  std::vector<LoadSpec> loads;
+  Vec3d initial_velocity_m_s{0.0, 0.0, 0.0};  // m/s, all nodes
+};
+
+// ---- rigid bodies ------------------------------------------------------------------
+struct RigidShapeSpec {
+  enum class Kind { Box, Cylinder, Plane, Ellipsoid, Mesh };
+  Kind kind = Kind::Box;                // exactly one of shape.box / cylinder / plane / ellipsoid / mesh
+  Vec3d half_extents_m{0.0, 0.0, 0.0};  // box, m, each > 0
+  double radius_m = 0.0;                // cylinder, m, > 0 (axis = local y)
+  double half_height_m = 0.0;           // cylinder, m, > 0
+  Vec3d semi_axes_m{0.0, 0.0, 0.0};     // ellipsoid, m, each > 0
+  std::string mesh_file;                // mesh: surface file (.stl | .obj), resolved against the scene dir
+};
+
+enum class RigidBodyType { Static, Kinematic, Dynamic };
+
+// Profiles hold SI rates: m/s for translation, rad/s for rotation (levels_rpm are
+// converted); a_max in m/s^2 or rad/s^2, j_max in m/s^3 or rad/s^3.
+struct MotionSpec {
+  bool has_translation = false;
+  Vec3d direction{1.0, 0.0, 0.0};  // (-), nonzero, normalised by the parser
+  rigid::MotionProfileSpec translation;
+  bool has_rotation = false;
+  Vec3d axis{0.0, 1.0, 0.0};     // (-), nonzero, normalised by the parser
+  Vec3d pivot_m{0.0, 0.0, 0.0};  // m, world point of the axis at t = 0
+  rigid::MotionProfileSpec rotation;
+};
+
+struct RigidBodySpec {
+  std::string name;  // required, unique among all bodies
+  RigidShapeSpec shape;
+  RigidBodyType type = RigidBodyType::Static;
+  double mass_kg = 0.0;  // kg, required and > 0 for dynamic bodies, else unused
+  PlacementSpec pose;
+  std::optional<MotionSpec> motion;                     // kinematic bodies only (none = at rest)
+  Vec3d initial_velocity_m_s{0.0, 0.0, 0.0};            // dynamic: body-origin velocity (m/s)
+  Vec3d initial_angular_velocity_rad_s{0.0, 0.0, 0.0};  // dynamic (rad/s)
+  // Dynamic: world-axis translations / rotations held at zero velocity (locked_dofs).
+  std::array<bool, 3> locked_translation{false, false, false};
+  std::array<bool, 3> locked_rotation{false, false, false};
+  // sampled_half: when the body is the sampled side of a rigid-rigid contact, only the
+  // half x_axis >= 0 (positive) or <= 0 of its surface (body frame) is sampled: the
+  // body of a half-symmetric model. -1 = all of it.
+  int sampled_half_axis = -1;
+  bool sampled_half_positive = true;
+};
+
+// ---- contacts ----------------------------------------------------------------------
+struct ContactSpec {
+  std::string name;                 // optional, unique among contacts ("A": finger A on the football)
+  std::array<std::string, 2> pair;  // body names (FE or rigid), distinct; two rigid: one dynamic
+  double mu_static = 0.4;           // (-), >= 0
+  double mu_dynamic = 0.3;          // (-), >= 0, <= mu_static
+  double decay = 0.0;               // s/m, >= 0: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|)
+  double penalty_scale = 0.1;       // (-), > 0
+  double damping_ratio = 0.0;       // (-), >= 0
+  double thickness_m = 0.0;         // m, >= 0
+  // Rigid-rigid pairs only (coupling::RigidRigidParameters): spacing of the sampled
+  // body's surface points and the Winkler foundation modulus K_f (k_i = K_f A_i).
+  double sample_spacing_m = 0.004;       // m, > 0
+  double rigid_stiffness_N_m3 = 1e8;     // N/m^3, > 0
+};
+
+// ---- probes ------------------------------------------------------------------------
+enum class ProbeKind {
+  Point,         // displacement (x, y, z) of FE nodes (see ProbeSpec)
+  FingerTip,     // alias of Point; node_set defaults to "tip_center"
+  BodyCenter,    // position (x, y, z): rigid pose translation; FE centre of mass (current)
+  ContactForce,  // normal, tangential force, stick and slip node counts of a contact pair
+  MaxStress,     // max von Mises stress of an FE body
+  Energies,      // global energy statistics
+};
+
+struct ProbeSpec {
+  std::string name;  // required, unique among probes; [A-Za-z0-9_-]+
+  ProbeKind kind = ProbeKind::Point;
+  std::string body;  // Point, FingerTip, BodyCenter (FE or rigid), MaxStress
+  // Point / FingerTip: the mean displacement of the selected nodes (one node for
+  // "tip_center"), or of the one node nearest to nearest_to_m (local frame, m).
+  // Exactly one of the two is set after parsing (FingerTip: "tip_center" by default).
+  std::optional<NodeSelector> node_set;
+  std::optional<Vec3d> nearest_to_m;
+  std::array<std::string, 2> pair;  // ContactForce: as in a contacts[] entry (either order)
+};
+
+// ---- analysis (the run summary's derived measures) --------------------------------
+// Lift: the rise of a body's centre along `axis` above its height at rest_time_s (the
+// resting height, once it has settled); lift_max and the longest continuous interval
+// above threshold_m. Release: the last time any of release_contacts carried load.
+struct LiftAnalysisSpec {
+  std::string body;           // FE or rigid body
+  int axis = 1;               // 0 = x, 1 = y, 2 = z
+  double threshold_m = 0.005;  // m, > 0
+  double rest_time_s = 0.0;    // s, >= 0
+};
+
+struct AnalysisSpec {
+  std::optional<LiftAnalysisSpec> lift;
+  std::vector<std::string> release_contacts;  // contact names
+};
+
+// ---- output ------------------------------------------------------------------------
+enum class FieldFormat { Xdmf, Vtu };
+
+struct FieldOutputSpec {
+  double every_s = 0.0;                    // s, >= 0; 0 = no field snapshots
+  std::vector<std::string> bodies;         // FE body names; empty = all FE bodies
+  FieldFormat format = FieldFormat::Xdmf;  // xdmf (HDF5 + XDMF 3) | vtu (VTU + PVD)
+};
+
+struct OutputSpec {
+  std::string file;       // .h5 time history; "" = OUT/SCENE.h5 (--out dir, scene file stem); relative = to OUT
+  double every_s = 1e-4;  // s, > 0: time-history (probe) sampling interval
+  FieldOutputSpec fields;
+  bool plots = true;          // run the plot scripts after the run
+  bool keep_partial = false;  // keep the temporary .h5 of a run that failed
+};
+
+// ---- the whole run -----------------------------------------------------------------
+struct SceneSpec {
+  std::string description;  // free text
+  SimulationSpec simulation;
+  std::vector<FeBodySpec> fe_bodies;
+  std::vector<RigidBodySpec> rigid_bodies;
+  std::vector<ContactSpec> contacts;
+  std::vector<ProbeSpec> probes;
+  AnalysisSpec analysis;
+  OutputSpec output;
+
+  // Provenance (for the HDF5 root attributes).
+  std::string source_name;             // the scene file as given (or the name passed to parse_scene)
+  std::string source_dir;              // directory relative paths were resolved against
+  std::string source_text;             // the scene file's text, unmodified
+  std::vector<std::string> overrides;  // the --set arguments, in order
+  // The scene's parameters (src/scene/parameters.hpp) after overrides: name, value.
+  std::vector<std::pair<std::string, std::string>> parameters;
+
+  const FeBodySpec* find_fe_body(const std::string& name) const {
+    for (const auto& b : fe_bodies)
+      if (b.name == name) return &b;
+    return nullptr;
+  }
+  const RigidBodySpec* find_rigid_body(const std::string& name) const {
+    for (const auto& b : rigid_bodies)
+      if (b.name == name) return &b;
+    return nullptr;
+  }
+};
+
+const char* to_string(ElementChoice choice);
+const char* to_string(RigidBodyType type);
+const char* to_string(ProbeKind kind);
+const char* to_string(FieldFormat format);
+const char* to_string(MeshSourceSpec::Kind kind);
+const char* to_string(RigidShapeSpec::Kind kind);
+
+}  // namespace cosim::app

@@ -1,0 +1,9 @@
+# Experiments as library functions returning result structs: time-step study, timing,
+# modal, damping identification; a scene run with its output files.
+add_library(cosim_studies STATIC
+  damping.cpp
+  measured_record.cpp
+  ring_down.cpp
+)
+target_include_directories(cosim_studies PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cosim_studies PUBLIC cosim_run cosim_io cosim_model PRIVATE yaml-cpp)

@@ -1,0 +1,600 @@
+#include "src/studies/damping.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+#include <tuple>
+
+#include "fe/modal.hpp"
+#include "src/model/scene_runtime.hpp"
+
+namespace cosim::app {
+
+namespace {
+
+using std::numbers::pi;
+
+// Thrown from SceneRuntime::run's per-step callback to end a run early (the runtime
+// has no stop request; it owns no state that an early return would leave inconsistent).
+struct StopRun {};
+
+std::string fe_body_names(const SceneSpec& spec) {
+  std::string s;
+  for (const auto& b : spec.fe_bodies) s += (s.empty() ? "" : ", ") + b.name;
+  return s.empty() ? "none" : s;
+}
+
+bool is_displacement_probe(const ProbeSpec& p) { return p.kind == ProbeKind::Point || p.kind == ProbeKind::FingerTip; }
+
+double norm3(const std::array<double, 3>& u) { return std::hypot(u[0], u[1], u[2]); }
+
+// Linear interpolation of a sampled history at time t (before the first sample: the
+// state at rest, 0; after the last: the last sample).
+std::array<double, 3> displacement_at(const ProbeHistory& h, double t) {
+  if (t <= h.time_s.front()) return t < 0.0 ? std::array<double, 3>{0.0, 0.0, 0.0} : h.displacement_m.front();
+  if (t >= h.time_s.back()) return h.displacement_m.back();
+  const auto it = std::upper_bound(h.time_s.begin(), h.time_s.end(), t);
+  const std::size_t k = static_cast<std::size_t>(it - h.time_s.begin());
+  const double w = (t - h.time_s[k - 1]) / (h.time_s[k] - h.time_s[k - 1]);
+  std::array<double, 3> u;
+  for (int c = 0; c < 3; ++c) u[c] = (1.0 - w) * h.displacement_m[k - 1][c] + w * h.displacement_m[k][c];
+  return u;
+}
+
+// Two-sided standard normal quantile z with P(|Z| <= z) = p, by bisection on erf
+// (P(|Z| <= z) = erf(z / sqrt 2)); the chi-square(1) quantile is z^2.
+double chi_square_1_quantile(double p) {
+  double lo = 0.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (std::erf(mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+  }
+  const double z = 0.5 * (lo + hi);
+  return z * z;
+}
+
+}  // namespace
+
+ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const std::string& probe,
+                         const std::string& probe_where) {
+  ProbeChoice c;
+  int body_index = -1;
+  if (!body.empty()) {
+    for (std::size_t i = 0; i < spec.fe_bodies.size(); ++i)
+      if (spec.fe_bodies[i].name == body) body_index = static_cast<int>(i);
+    if (body_index < 0)
+      throw std::invalid_argument("--body: no FE body \"" + body + "\" (the scene has: " + fe_body_names(spec) + ")");
+  }
+  if (!probe.empty()) {
+    std::string names;
+    for (std::size_t p = 0; p < spec.probes.size(); ++p) {
+      const ProbeSpec& ps = spec.probes[p];
+      if (is_displacement_probe(ps)) names += (names.empty() ? "" : ", ") + ps.name;
+      if (ps.name != probe) continue;
+      if (!is_displacement_probe(ps))
+        throw std::invalid_argument(probe_where + ": probe \"" + probe + "\" is a " + to_string(ps.kind) +
+                                    " probe, not a displacement (point or finger_tip) probe");
+      const FeBodySpec* b = spec.find_fe_body(ps.body);
+      if (!b) throw std::invalid_argument(probe_where + ": probe \"" + probe + "\" is on \"" + ps.body + "\", not an FE body");
+      const int index = static_cast<int>(b - spec.fe_bodies.data());
+      if (body_index >= 0 && index != body_index)
+        throw std::invalid_argument(probe_where + ": probe \"" + probe + "\" is on body \"" + ps.body + "\", not on --body " + body);
+      c.body = index;
+      c.probe = p;
+      return c;
+    }
+    throw std::invalid_argument(probe_where + ": the scene has no probe \"" + probe + "\" (its displacement probes: " +
+                                (names.empty() ? "none" : names) + ")");
+  }
+  if (body_index < 0) {
+    if (spec.fe_bodies.size() != 1)
+      throw std::invalid_argument("--body: the scene has " + std::to_string(spec.fe_bodies.size()) +
+                                  " FE bodies (" + fe_body_names(spec) + "); name one");
+    body_index = 0;
+  }
+  c.body = body_index;
+  const std::string& name = spec.fe_bodies[static_cast<std::size_t>(body_index)].name;
+  for (ProbeKind kind : {ProbeKind::FingerTip, ProbeKind::Point})
+    for (std::size_t p = 0; p < spec.probes.size(); ++p)
+      if (spec.probes[p].kind == kind && spec.probes[p].body == name) {
+        c.probe = p;
+        return c;
+      }
+  throw std::invalid_argument("--probe: body \"" + name + "\" has no finger_tip or point probe; add one to the scene");
+}
+
+ProbeHistory simulate_probe(SceneSpec spec, std::size_t probe, double end_time_s, double every_s,
+                            const std::function<bool(double, const std::array<double, 3>&)>& keep_going) {
+  spec.simulation.end_time_s = end_time_s;
+  spec.output.fields.every_s = 0.0;
+  SceneRuntime runtime(spec);
+  ProbeHistory h;
+  h.time_s.reserve(static_cast<std::size_t>(end_time_s / every_s) + 2);
+  h.displacement_m.reserve(h.time_s.capacity());
+  double next_sample = 0.0;
+  const auto wall_start = std::chrono::steady_clock::now();
+  try {
+    // Called every step; the probe is read (one small allocation) only at samples.
+    runtime.run([&](const SceneRuntime& rt) {
+      const double t = rt.time();
+      if (t < next_sample * (1.0 - 1e-9) - 1e-15) return;
+      const std::vector<double> v = rt.probe_values(probe);
+      const std::array<double, 3> u{v[0], v[1], v[2]};
+      h.time_s.push_back(t);
+      h.displacement_m.push_back(u);
+      while (next_sample <= t * (1.0 + 1e-9) + 1e-15) next_sample += every_s;
+      if (keep_going && !keep_going(t, u)) throw StopRun{};
+    });
+  } catch (const StopRun&) {
+  }
+  h.steps = runtime.simulation().step_count();
+  h.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return h;
+}
+
+double first_bending_omega(const SceneSpec& spec, int body) {
+  SceneRuntime runtime(spec);
+  const fe::ModalResult modes = fe::compute_modes(runtime.fe_model(body), 6);
+  for (std::size_t m = 0; m < modes.kinds.size(); ++m)
+    if (modes.kinds[m] == fe::ModeKind::Bending) return modes.angular_frequencies[m];
+  throw std::invalid_argument("fe_bodies." + std::to_string(body) + ": none of the 6 lowest modes is a bending mode");
+}
+
+double sdof_detectable_zeta(double threshold, double periods) {
+  // exp(-pi z / sqrt(1 - z^2)) = threshold  <=>  z = L / sqrt(pi^2 + L^2), L = -ln threshold.
+  const double L = -std::log(threshold);
+  const double by_threshold = L / std::sqrt(pi * pi + L * L);
+  // Zero crossing of the SDOF free response at pi / omega_d within periods 2 pi / omega.
+  const double by_time = std::sqrt(std::max(0.0, 1.0 - 1.0 / (4.0 * periods * periods)));
+  return std::min(by_threshold, by_time);
+}
+
+CriticalResult critical_alpha(const SceneSpec& spec, const CriticalOptions& o,
+                              const std::function<void(const CriticalRun&)>& on_run) {
+  if (!(o.threshold > 0.0 && o.threshold < 1.0)) throw std::invalid_argument("--threshold: must be in (0, 1)");
+  if (!(o.periods >= 1.0 && o.periods <= 100.0)) throw std::invalid_argument("--periods: must be in [1, 100]");
+  if (!(o.relative_tolerance > 0.0 && o.relative_tolerance < 1.0))
+    throw std::invalid_argument("--tolerance: must be in (0, 1)");
+  const ProbeChoice choice = choose_probe(spec, o.body, o.probe);
+  const auto& g = spec.simulation.gravity;
+  if (g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0)
+    throw std::invalid_argument(
+        "simulation.gravity: the criterion needs a free vibration about the initial state (rest position u = 0), "
+        "but gravity is on; use an impulse scene or --set simulation.gravity=[0,0,0]");
+
+  CriticalResult result;
+  result.omega1 = first_bending_omega(spec, choice.body);
+  const double period = 2.0 * pi / result.omega1;
+  result.run_length_s = o.periods * period;
+  result.sdof_detectable_zeta = sdof_detectable_zeta(o.threshold, o.periods);
+  const double every = o.sample_every_s > 0.0 ? o.sample_every_s : period / 200.0;
+
+  auto run = [&](double alpha) {
+    SceneSpec s = spec;
+    s.fe_bodies[static_cast<std::size_t>(choice.body)].damping.alpha = alpha;
+    CriticalRun r;
+    r.alpha = alpha;
+    std::array<double, 3> e{0.0, 0.0, 0.0};
+    const ProbeHistory h = simulate_probe(s, choice.probe, result.run_length_s, every,
+                                          [&](double, const std::array<double, 3>& u) {
+                                            const double n = norm3(u);
+                                            if (n > r.peak_m) {  // a new peak: the overshoot is counted after it
+                                              r.peak_m = n;
+                                              for (int c = 0; c < 3; ++c) e[c] = u[c] / n;
+                                              r.overshoot = 0.0;
+                                              return true;
+                                            }
+                                            const double along = u[0] * e[0] + u[1] * e[1] + u[2] * e[2];
+                                            r.overshoot = std::max(r.overshoot, -along / r.peak_m);
+                                            r.oscillatory = r.overshoot > o.threshold;
+                                            return !r.oscillatory;
+                                          });
+    r.end_time_s = h.time_s.back();
+    r.steps = h.steps;
+    if (r.peak_m <= 0.0)
+      throw std::invalid_argument("the probe " + spec.probes[choice.probe].name +
+                                  " does not move: the scene needs an initial velocity or a load");
+    result.runs.push_back(r);
+    if (on_run) on_run(r);
+    if (static_cast<int>(result.runs.size()) > o.max_runs)
+      throw std::runtime_error("damping critical: no bracket within " + std::to_string(o.max_runs) + " runs");
+    return r.oscillatory;
+  };
+
+  // Bracket around the SDOF value 2 omega1, widening by 1.5 until it holds.
+  double low = 0.8 * 2.0 * result.omega1, high = 1.25 * 2.0 * result.omega1;
+  bool high_known = false;  // high already seen not to oscillate
+  while (!run(low)) {
+    high = low;
+    high_known = true;
+    low /= 1.5;
+  }
+  while (!high_known && run(high)) {
+    low = high;
+    high *= 1.5;
+  }
+  while (high - low > o.relative_tolerance * 0.5 * (low + high)) {
+    const double mid = 0.5 * (low + high);
+    (run(mid) ? low : high) = mid;
+  }
+  result.bracket_low = low;
+  result.bracket_high = high;
+  result.alpha_cr = 0.5 * (low + high);
+  return result;
+}
+
+// ---- fitting -------------------------------------------------------------------------
+
+const char* to_string(FitParameter p) {
+  switch (p) {
+    case FitParameter::Alpha: return "alpha";
+    case FitParameter::Beta: return "beta";
+    case FitParameter::E: return "E";
+    case FitParameter::TimeOffset: return "t0";
+  }
+  return "";
+}
+
+std::vector<FitParameter> parse_fit_parameters(const std::string& list) {
+  std::vector<FitParameter> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t end = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, end - start);
+    FitParameter p;
+    if (name == "alpha") p = FitParameter::Alpha;
+    else if (name == "beta") p = FitParameter::Beta;
+    else if (name == "E") p = FitParameter::E;
+    else if (name == "t0") p = FitParameter::TimeOffset;
+    else throw std::invalid_argument("--fit: \"" + name + "\" is not one of alpha, beta, E, t0");
+    if (std::find(out.begin(), out.end(), p) != out.end())
+      throw std::invalid_argument("--fit: " + name + " is listed twice");
+    out.push_back(p);
+    start = end + 1;
+  }
+  if (std::find(out.begin(), out.end(), FitParameter::Alpha) == out.end() &&
+      std::find(out.begin(), out.end(), FitParameter::Beta) == out.end())
+    throw std::invalid_argument("--fit: fit alpha or beta (a damping parameter)");
+  return out;
+}
+
+namespace {
+
+struct PhysicalValues {
+  double alpha, beta, E;
+  bool operator<(const PhysicalValues& o) const { return std::tie(alpha, beta, E) < std::tie(o.alpha, o.beta, o.E); }
+};
+
+void apply(SceneSpec& spec, int body, const PhysicalValues& v) {
+  FeBodySpec& b = spec.fe_bodies[static_cast<std::size_t>(body)];
+  b.damping.alpha = v.alpha;
+  b.damping.beta = v.beta;
+  b.material.youngs_modulus = v.E;
+}
+
+// Misfit of a simulated history against a measured channel, with the optional search
+// for the time offset t0 (simulated time = measured time + t0).
+class Misfit {
+ public:
+  Misfit(const MeasuredChannel& record, double before_release_s) : components_(record.components) {
+    for (std::size_t k = 0; k < record.time_s.size(); ++k)
+      if (record.time_s[k] >= -before_release_s) {
+        time_.push_back(record.time_s[k]);
+        measured_.push_back(record.displacement_m[k]);
+      }
+  }
+  std::size_t samples() const { return time_.size(); }
+  double end_time() const { return time_.back(); }
+
+  double rss(const ProbeHistory& h, double t0) const {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < time_.size(); ++k) {
+      const std::array<double, 3> s = simulated(h, time_[k] + t0);
+      for (int c = 0; c < 3; ++c) sum += (s[c] - measured_[k][c]) * (s[c] - measured_[k][c]);
+    }
+    return sum;
+  }
+  // Best t0 in [-t0_max, t0_max]: a grid at `step` (the misfit of an oscillation has a
+  // local minimum every period, so a local search alone could lock onto the wrong one),
+  // then golden-section search in the best grid cell.
+  std::pair<double, double> best_offset(const ProbeHistory& h, double t0_max, double step) const {
+    if (t0_max <= 0.0) return {0.0, rss(h, 0.0)};
+    double best_t = 0.0, best = rss(h, 0.0);
+    const int n = static_cast<int>(std::ceil(t0_max / step));
+    for (int i = -n; i <= n; ++i) {
+      const double t = std::clamp(i * step, -t0_max, t0_max);
+      if (const double f = rss(h, t); f < best) {
+        best = f;
+        best_t = t;
+      }
+    }
+    double a = std::max(-t0_max, best_t - step), b = std::min(t0_max, best_t + step);
+    const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
+    double c = b - ratio * (b - a), d = a + ratio * (b - a);
+    double fc = rss(h, c), fd = rss(h, d);
+    for (int i = 0; i < 30; ++i) {
+      if (fc < fd) {
+        b = d;
+        d = c;
+        fd = fc;
+        c = b - ratio * (b - a);
+        fc = rss(h, c);
+      } else {
+        a = c;
+        c = d;
+        fc = fd;
+        d = a + ratio * (b - a);
+        fd = rss(h, d);
+      }
+    }
+    const double t = fc < fd ? c : d, f = std::min(fc, fd);
+    return f < best ? std::pair{t, f} : std::pair{best_t, best};
+  }
+  ComparedRecord compare(const ProbeHistory& h, double t0, const RingDownOptions& ring) const {
+    ComparedRecord r;
+    r.time_s = time_;
+    r.measured_m = measured_;
+    r.t0_s = t0;
+    r.simulated_m.reserve(time_.size());
+    for (double t : time_) r.simulated_m.push_back(simulated(h, t + t0));
+    r.rms_m = std::sqrt(rss(h, t0) / static_cast<double>(time_.size()));
+    r.measured_ring_down = analyse_ring_down(r.time_s, r.measured_m, ring);
+    r.simulated_ring_down = analyse_ring_down(r.time_s, r.simulated_m, ring);
+    return r;
+  }
+  // Lag-1 autocorrelation of the residual vectors, sum r_k . r_{k+1} / sum |r_k|^2.
+  double lag1_autocorrelation(const ProbeHistory& h, double t0) const {
+    double num = 0.0, den = 0.0;
+    std::array<double, 3> previous{};
+    for (std::size_t k = 0; k < time_.size(); ++k) {
+      const std::array<double, 3> s = simulated(h, time_[k] + t0);
+      std::array<double, 3> r;
+      for (int c = 0; c < 3; ++c) r[c] = s[c] - measured_[k][c];
+      den += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+      if (k > 0) num += r[0] * previous[0] + r[1] * previous[1] + r[2] * previous[2];
+      previous = r;
+    }
+    return den > 0.0 ? num / den : 0.0;
+  }
+
+ private:
+  // The simulated displacement in the compared components (0 in the others, as measured).
+  std::array<double, 3> simulated(const ProbeHistory& h, double t) const {
+    std::array<double, 3> u = displacement_at(h, t);
+    for (std::size_t c = 0; c < 3; ++c)
+      if (!components_[c]) u[c] = 0.0;
+    return u;
+  }
+  std::array<bool, 3> components_;
+  std::vector<double> time_;
+  std::vector<std::array<double, 3>> measured_;
+};
+
+}  // namespace
+
+FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredChannel& record,
+                      const FitOptions& o, const SceneSpec* validation_spec, const MeasuredChannel* validation_record,
+                      const std::function<void(const FitProgress&)>& on_evaluation) {
+  if (o.parameters.empty()) throw std::invalid_argument("--fit: nothing to fit");
+  if (!(o.sample_every_s > 0.0)) throw std::invalid_argument("sample interval must be > 0 s");
+  if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw std::invalid_argument("--confidence: must be in (0, 1)");
+  const ProbeChoice choice = choose_probe(spec, o.body, spec.probes.at(probe).name);
+  const int body = choice.body;
+  auto fitted = [&](FitParameter p) { return std::find(o.parameters.begin(), o.parameters.end(), p) != o.parameters.end(); };
+  const bool fit_t0 = fitted(FitParameter::TimeOffset);
+  const double t0_max = fit_t0 ? o.bounds.t0_max_s : 0.0;
+
+  const FeBodySpec& b0 = spec.fe_bodies[static_cast<std::size_t>(body)];
+  const double E0 = b0.material.youngs_modulus;
+  // Physical parameters searched by Nelder-Mead, on log scales mapped to [0, 1].
+  struct Axis {
+    FitParameter p;
+    double log_min, log_max;
+  };
+  std::vector<Axis> axes;
+  for (FitParameter p : o.parameters) {
+    if (p == FitParameter::Alpha) axes.push_back({p, std::log(o.bounds.alpha_min), std::log(o.bounds.alpha_max)});
+    if (p == FitParameter::Beta) axes.push_back({p, std::log(o.bounds.beta_min), std::log(o.bounds.beta_max)});
+    if (p == FitParameter::E) axes.push_back({p, std::log(E0 / o.bounds.E_factor), std::log(E0 * o.bounds.E_factor)});
+  }
+
+  const Misfit misfit(record, o.before_release_s);
+  if (misfit.samples() < 8) throw std::invalid_argument(record.file + ": fewer than 8 samples to fit after the release");
+  const double end_time = misfit.end_time() + t0_max + o.sample_every_s;
+
+  FitResult result;
+  result.fitted = o.parameters;
+  std::map<PhysicalValues, std::pair<ProbeHistory, std::pair<double, double>>> cache;  // -> history, (t0, rss)
+  const char* stage = "fit";
+  auto evaluate = [&](const PhysicalValues& v) -> const std::pair<ProbeHistory, std::pair<double, double>>& {
+    if (const auto it = cache.find(v); it != cache.end()) return it->second;
+    SceneSpec s = spec;
+    apply(s, body, v);
+    ProbeHistory h = simulate_probe(s, probe, end_time, o.sample_every_s);
+    const auto offset = misfit.best_offset(h, t0_max, o.sample_every_s);
+    ++result.evaluations;
+    if (on_evaluation)
+      on_evaluation({result.evaluations, v.alpha, v.beta, v.E, offset.first,
+                     std::sqrt(offset.second / static_cast<double>(misfit.samples())), stage});
+    return cache.emplace(v, std::pair{std::move(h), offset}).first->second;
+  };
+  PhysicalValues start{b0.damping.alpha, b0.damping.beta, E0};
+  // Start alpha from the record's own log decrement, alpha = 2 zeta omega (beta = 0).
+  {
+    const RingDown rd = analyse_ring_down(record.time_s, record.displacement_m, o.ring_down);
+    if (fitted(FitParameter::Alpha) && rd.zeta > 0.0 && rd.frequency_hz > 0.0)
+      start.alpha = 2.0 * rd.zeta * 2.0 * pi * rd.frequency_hz;
+    if (fitted(FitParameter::Alpha) && start.alpha <= 0.0) start.alpha = 1.0;
+    if (fitted(FitParameter::Beta) && start.beta <= 0.0) start.beta = 1e-5;
+  }
+  auto to_values = [&](const std::vector<double>& x) {
+    PhysicalValues v = start;
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      const double value = std::exp(axes[i].log_min + std::clamp(x[i], 0.0, 1.0) * (axes[i].log_max - axes[i].log_min));
+      (axes[i].p == FitParameter::Alpha ? v.alpha : axes[i].p == FitParameter::Beta ? v.beta : v.E) = value;
+    }
+    return v;
+  };
+  std::vector<double> x0(axes.size());
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    const double value = axes[i].p == FitParameter::Alpha ? start.alpha : axes[i].p == FitParameter::Beta ? start.beta : start.E;
+    x0[i] = std::clamp((std::log(value) - axes[i].log_min) / (axes[i].log_max - axes[i].log_min), 0.0, 1.0);
+  }
+
+  // Nelder-Mead (Nelder & Mead 1965; coefficients 1, 2, 1/2, 1/2 as in Lagarias et al.
+  // 1998) on the unit box, points clamped into it.
+  const std::size_t n = axes.size();
+  auto f = [&](const std::vector<double>& x) { return evaluate(to_values(x)).second.second; };
+  std::vector<std::vector<double>> simplex{x0};
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<double> x = x0;
+    x[i] += x[i] + 0.08 <= 1.0 ? 0.08 : -0.08;
+    simplex.push_back(x);
+  }
+  std::vector<double> fx;
+  for (const auto& x : simplex) fx.push_back(f(x));
+  auto clamp_unit = [](std::vector<double> x) {
+    for (double& v : x) v = std::clamp(v, 0.0, 1.0);
+    return x;
+  };
+  // The iteration cap also ends a simplex collapsed onto a bound, whose clamped points
+  // are all cached (no new evaluations).
+  for (int iteration = 0; result.evaluations < o.max_evaluations && iteration < 4 * o.max_evaluations; ++iteration) {
+    std::vector<std::size_t> order(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t c) { return fx[a] < fx[c]; });
+    std::vector<std::vector<double>> ps;
+    std::vector<double> fs;
+    for (std::size_t i : order) {
+      ps.push_back(simplex[i]);
+      fs.push_back(fx[i]);
+    }
+    simplex = ps;
+    fx = fs;
+    double size = 0.0;
+    for (std::size_t i = 1; i <= n; ++i)
+      for (std::size_t j = 0; j < n; ++j) size = std::max(size, std::abs(simplex[i][j] - simplex[0][j]));
+    if (size < 2e-3 && fx[n] - fx[0] <= 1e-4 * fx[0]) break;
+    std::vector<double> centroid(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) centroid[j] += simplex[i][j] / static_cast<double>(n);
+    auto along = [&](double t) {
+      std::vector<double> x(n);
+      for (std::size_t j = 0; j < n; ++j) x[j] = centroid[j] + t * (simplex[n][j] - centroid[j]);
+      return clamp_unit(x);
+    };
+    const std::vector<double> xr = along(-1.0);
+    const double fr = f(xr);
+    if (fr < fx[0]) {
+      const std::vector<double> xe = along(-2.0);
+      const double fe = f(xe);
+      if (fe < fr) {
+        simplex[n] = xe;
+        fx[n] = fe;
+      } else {
+        simplex[n] = xr;
+        fx[n] = fr;
+      }
+    } else if (fr < fx[n - 1]) {
+      simplex[n] = xr;
+      fx[n] = fr;
+    } else {
+      const std::vector<double> xc = fr < fx[n] ? along(-0.5) : along(0.5);
+      const double fc = f(xc);
+      if (fc < std::min(fr, fx[n])) {
+        simplex[n] = xc;
+        fx[n] = fc;
+      } else {
+        for (std::size_t i = 1; i <= n; ++i) {
+          for (std::size_t j = 0; j < n; ++j) simplex[i][j] = simplex[0][j] + 0.5 * (simplex[i][j] - simplex[0][j]);
+          fx[i] = f(simplex[i]);
+        }
+      }
+    }
+  }
+  const std::size_t best = static_cast<std::size_t>(std::min_element(fx.begin(), fx.end()) - fx.begin());
+  const PhysicalValues fit = to_values(simplex[best]);
+  const auto& [history, offset] = evaluate(fit);
+  result.alpha = fit.alpha;
+  result.beta = fit.beta;
+  result.E = fit.E;
+  result.t0_s = offset.first;
+  result.rss_m2 = offset.second;
+  result.samples = misfit.samples();
+  result.fit = misfit.compare(history, offset.first, o.ring_down);
+  result.lag1_autocorrelation = std::clamp(misfit.lag1_autocorrelation(history, offset.first), 0.0, 0.999);
+  const double observations =
+      static_cast<double>(std::count(record.components.begin(), record.components.end(), true) * result.samples);
+  result.effective_samples =
+      observations * (1.0 - result.lag1_autocorrelation) / (1.0 + result.lag1_autocorrelation);
+
+  // Profile interval on alpha (the other physical parameters at their optimum, t0
+  // re-optimised at each point): alpha with RSS(alpha) <= RSS_min (1 + q / (n_eff - k)),
+  // q the chi-square(1) quantile, the likelihood-ratio region of a least-squares fit
+  // (Bates & Watts 1988, sec. 6.1) with the residuals' AR(1) effective sample count.
+  if (o.confidence_interval && fitted(FitParameter::Alpha)) {
+    stage = "interval";
+    const double k = static_cast<double>(o.parameters.size());
+    const double dof = std::max(1.0, result.effective_samples - k);
+    result.rss_threshold_m2 = result.rss_m2 * (1.0 + chi_square_1_quantile(o.confidence) / dof);
+    auto rss_at = [&](double alpha) {
+      PhysicalValues v = fit;
+      v.alpha = alpha;
+      return evaluate(v).second.second;
+    };
+    for (int side : {-1, 1}) {
+      double inside = std::log(fit.alpha), step = 0.05, outside = 0.0;
+      const double limit = side < 0 ? std::log(o.bounds.alpha_min) : std::log(o.bounds.alpha_max);
+      bool bounded = false;
+      while (true) {
+        const double trial = inside + side * step;
+        if ((side < 0 && trial <= limit) || (side > 0 && trial >= limit)) break;
+        if (rss_at(std::exp(trial)) > result.rss_threshold_m2) {
+          outside = trial;
+          bounded = true;
+          break;
+        }
+        inside = trial;
+        step *= 2.0;
+      }
+      double edge = limit;
+      if (bounded) {
+        for (int i = 0; i < 5; ++i) {
+          const double mid = 0.5 * (inside + outside);
+          (rss_at(std::exp(mid)) > result.rss_threshold_m2 ? outside : inside) = mid;
+        }
+        edge = 0.5 * (inside + outside);
+      }
+      (side < 0 ? result.ci_low : result.ci_high) = std::exp(edge);
+    }
+  }
+
+  SceneSpec fitted_spec = spec;
+  apply(fitted_spec, body, fit);
+  result.omega1 = first_bending_omega(fitted_spec, body);
+  // Rayleigh: zeta = (alpha / omega + beta omega) / 2 (paper Sec. II.B).
+  result.zeta1 = 0.5 * (fit.alpha / result.omega1 + fit.beta * result.omega1);
+
+  if (validation_spec && validation_record) {
+    stage = "validation";
+    const ProbeChoice vc = choose_probe(*validation_spec, o.body, spec.probes[probe].name);
+    SceneSpec v = *validation_spec;
+    apply(v, vc.body, fit);
+    const Misfit vm(*validation_record, o.before_release_s);
+    const ProbeHistory h = simulate_probe(v, vc.probe, vm.end_time() + t0_max + o.sample_every_s, o.sample_every_s);
+    ++result.evaluations;
+    // The validation record's own release time is aligned the same way (t0 is a time
+    // origin, not a model parameter).
+    const auto voffset = vm.best_offset(h, t0_max, o.sample_every_s);
+    result.validation = vm.compare(h, voffset.first, o.ring_down);
+    if (on_evaluation)
+      on_evaluation({result.evaluations, fit.alpha, fit.beta, fit.E, voffset.first, result.validation->rms_m, stage});
+  }
+  return result;
+}
+
+}  // namespace cosim::app

@@ -1,0 +1,184 @@
+// `cosim run` end to end on scenes/block_drop.yaml (a 4 g rubber box dropped 2 mm onto
+// a static plane, 0.2 s), and the SceneRuntime's typed errors.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <variant>
+#include <string>
+#include <vector>
+
+#include "fe/mesh_io.hpp"
+#include "src/io/hdf5_output.hpp"
+#include "src/scene/parser.hpp"
+#include "src/model/scene_runtime.hpp"
+#include "tests/support/run_command.hpp"
+
+namespace fs = std::filesystem;
+using namespace cosim::app;
+namespace fe = cosim::fe;
+using cosim::test::CommandResult;
+using cosim::test::describe;
+using cosim::test::run_command;
+using cosim::test::TempDir;
+
+namespace {
+
+const std::string kScene = std::string(COSIM_TEST_DATA) + "/../../scenes/block_drop.yaml";
+
+bool has_key(const std::string& json, const std::string& key) {
+  return json.find("\"" + key + "\"") != std::string::npos;
+}
+
+double json_number(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\"\\s*:\\s*([-+0-9.eE]+)");
+  std::smatch m;
+  if (!std::regex_search(json, m, re)) {
+    ADD_FAILURE() << "no number \"" << key << "\" in " << json;
+    return std::nan("");
+  }
+  return std::stod(m[1].str());
+}
+
+// One run of the scene shared by the tests of the suite.
+class CmdRunBlockDrop : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("cosim-run");
+    result_ = new CommandResult(run_command({COSIM_BINARY, "run", kScene, "--out", dir_->path().string(), "--json"}));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete dir_;
+  }
+  static fs::path h5_path() { return dir_->path() / "block_drop.h5"; }
+  static TempDir* dir_;
+  static CommandResult* result_;
+};
+TempDir* CmdRunBlockDrop::dir_ = nullptr;
+CommandResult* CmdRunBlockDrop::result_ = nullptr;
+
+TEST_F(CmdRunBlockDrop, JsonSummaryHasTheKeys) {
+  ASSERT_EQ(result_->exit_code, 0) << describe(*result_);
+  for (const char* k : {"steps", "dt_s", "wall_s", "energy_error", "hourglass_ratio", "max_penetration_mm",
+                        "contacts", "contact_impulse_Ns"})
+    EXPECT_TRUE(has_key(result_->out, k)) << k << " missing in " << result_->out;
+  EXPECT_GT(json_number(result_->out, "steps"), 100);
+  EXPECT_GT(json_number(result_->out, "dt_s"), 0.0);
+  // The ground carries the box: over 0.2 s the normal impulse is of the order of
+  // m g t (4 g, 9.81 m/s^2, the ~0.15 s the box has been down) and below m g t + the
+  // impact momentum.
+  const double impulse = json_number(result_->out, "contact_impulse_Ns");
+  EXPECT_GT(impulse, 0.004 * 9.81 * 0.1);
+  EXPECT_LT(impulse, 0.004 * 9.81 * 0.2 * 1.1);
+  RecordProperty("contact_impulse_Ns", std::to_string(impulse));
+  RecordProperty("wall_s", std::to_string(json_number(result_->out, "wall_s")));
+}
+
+TEST_F(CmdRunBlockDrop, WritesTimeAndProbeDatasets) {
+  ASSERT_EQ(result_->exit_code, 0) << describe(*result_);
+  ASSERT_TRUE(fs::exists(h5_path()));
+  EXPECT_FALSE(fs::exists(h5_path().string() + ".partial"));
+  h5::silence_errors();
+  h5::Handle file = h5::open_file_read(h5_path());
+  const std::vector<double> t = h5::read_doubles(file.get(), "/time");
+  ASSERT_GE(t.size(), 200u);  // every 1 ms over 0.2 s, plus t = 0
+  EXPECT_DOUBLE_EQ(t.front(), 0.0);
+  EXPECT_NEAR(t.back(), 0.2, 1e-9);
+  EXPECT_TRUE(std::is_sorted(t.begin(), t.end()));
+  const struct {
+    const char* path;
+    hsize_t columns;
+  } series[] = {{"/probes/box_center", 3}, {"/probes/top_corner", 3}, {"/probes/ground_force", 5},
+                {"/probes/box_stress", 1}, {"/probes/energy", 6},     {"/energies", 13}};
+  for (const auto& s : series) {
+    const std::vector<hsize_t> shape = h5::dataset_shape(file.get(), s.path);
+    ASSERT_EQ(shape.size(), 2u) << s.path;
+    EXPECT_EQ(shape[0], t.size()) << s.path;
+    EXPECT_EQ(shape[1], s.columns) << s.path;
+  }
+  EXPECT_FALSE(h5::read_string_attribute(file.get(), "scene_text").empty());
+  EXPECT_GT(h5::read_number_attribute(file.get(), "steps"), 100.0);
+  EXPECT_GT(h5::read_number_attribute(file.get(), "dt_s"), 0.0);
+}
+
+TEST_F(CmdRunBlockDrop, BoxComesToRestOnThePlane) {
+  ASSERT_EQ(result_->exit_code, 0) << describe(*result_);
+  h5::silence_errors();
+  h5::Handle file = h5::open_file_read(h5_path());
+  const std::vector<double> centre = h5::read_doubles(file.get(), "/probes/box_center");
+  const std::vector<double> force = h5::read_doubles(file.get(), "/probes/ground_force");
+  ASSERT_GE(centre.size(), 6u);
+  const std::size_t n = centre.size() / 3;
+  const double y_final = centre[3 * (n - 1) + 1];
+  const double y_start = centre[1];
+  const double penetration = force[5 * (n - 1) + 4];
+  const double rest = 0.005 - penetration;  // half the height, less the penalty penetration
+  EXPECT_NEAR(y_start, 0.007, 1e-9) << "released 2 mm above the plane";
+  EXPECT_NEAR(y_final, rest, 0.05 * rest);
+  // At rest: over the last 20 ms the centre moves by less than a micrometre and the
+  // ground carries the box's weight (4 g) within 5%.
+  const std::size_t last20 = n - 21;
+  EXPECT_LT(std::abs(centre[3 * (n - 1) + 1] - centre[3 * last20 + 1]), 1e-6);
+  double mean_force = 0.0;
+  for (std::size_t i = last20; i < n; ++i) mean_force += force[5 * i] / 21.0;
+  EXPECT_NEAR(mean_force / (0.004 * 9.81), 1.0, 0.05);
+  RecordProperty("final_centre_height_m", std::to_string(y_final));
+  RecordProperty("mean_force_over_weight", std::to_string(mean_force / (0.004 * 9.81)));
+}
+
+TEST_F(CmdRunBlockDrop, EnergyErrorBelowTwoPercent) {
+  ASSERT_EQ(result_->exit_code, 0) << describe(*result_);
+  const double error = json_number(result_->out, "energy_error");
+  EXPECT_GE(error, 0.0);
+  EXPECT_LT(error, 0.02);
+  EXPECT_LT(json_number(result_->out, "hourglass_ratio"), 0.5);  // measured 0.15: a resting box stores almost no internal energy
+  EXPECT_LT(json_number(result_->out, "max_penetration_mm"), 0.1);
+  RecordProperty("energy_error", std::to_string(error));
+  RecordProperty("hourglass_ratio", std::to_string(json_number(result_->out, "hourglass_ratio")));
+}
+
+TEST(CmdRun, UnknownSetKeyFailsNamingSetAndWritesNoFile) {
+  TempDir dir("cosim-run-bad");
+  const CommandResult r = run_command(
+      {COSIM_BINARY, "run", kScene, "--set", "simulation.end_tme_s=0.1", "--out", dir.path().string(), "--json"});
+  EXPECT_NE(r.exit_code, 0) << describe(r);
+  EXPECT_NE(r.err.find("--set"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(fs::exists(dir.path() / "block_drop.h5"));
+  EXPECT_FALSE(fs::exists(dir.path() / "block_drop.h5.partial"));
+}
+
+TEST(CmdRun, OverrideChangesTheRun) {
+  TempDir dir("cosim-run-set");
+  const CommandResult r = run_command({COSIM_BINARY, "run", kScene, "--set", "simulation.end_time_s=0.01", "--set",
+                                       "output.every_s=0.005", "--out", dir.path().string(), "--json", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  h5::silence_errors();
+  h5::Handle file = h5::open_file_read(dir.path() / "block_drop.h5");
+  const std::vector<double> t = h5::read_doubles(file.get(), "/time");
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_NEAR(t.back(), 0.01, 1e-12);
+  const std::vector<std::string> overrides = h5::read_string_list_attribute(file.get(), "overrides");
+  ASSERT_EQ(overrides.size(), 2u);
+  EXPECT_EQ(overrides[0], "simulation.end_time_s=0.01");
+}
+
+// `--out FILE.h5` names the time history; its directory is created.
+TEST(CmdRun, OutMayNameTheHdf5File) {
+  TempDir dir("cosim-run-file");
+  const fs::path target = dir.path() / "sub" / "drop_run.h5";
+  const CommandResult r = run_command({COSIM_BINARY, "run", kScene, "--set", "simulation.end_time_s=0.005", "--out",
+                                       target.string(), "--json", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_TRUE(fs::is_regular_file(target)) << describe(r);
+  EXPECT_FALSE(fs::exists(dir.path() / "sub" / "block_drop.h5"));
+  EXPECT_NE(r.out.find("drop_run.h5"), std::string::npos) << r.out;
+}
+
+}  // namespace
