@@ -52,15 +52,13 @@ cosim_test_suite(coupling cosim_coupling
   coupling/test_rigid_contact.cpp
   coupling/test_rotating_finger.cpp
 )
-cosim_app_test_suite(scene cosim_scene
+cosim_app_test_suite(scene cosim_run  # TEMPORARY: SceneLoads tests run scenes; they move to tests/run
   scene/test_parameters.cpp
   scene/test_parser.cpp
 )
-cosim_app_test_suite(model cosim_model
-  model/test_scene_runtime.cpp
-)
 cosim_app_test_suite(run cosim_run
   run/test_progress.cpp
+  run/test_scene_runtime.cpp
 )
 cosim_app_test_suite(io cosim_io
   io/test_calculix.cpp

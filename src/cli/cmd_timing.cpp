@@ -50,7 +50,7 @@
 #include "src/io/output_files.hpp"
 #include "src/model/scene_body.hpp"
 #include "src/scene/parser.hpp"
-#include "src/model/scene_runtime.hpp"
+#include "src/run/scene_runtime.hpp"
 
 namespace cosim::app {
 namespace {

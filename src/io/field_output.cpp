@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "fe/model.hpp"
+#include "src/io/hdf5_support.hpp"
 #include "src/io/output_files.hpp"
 
 namespace cosim::app {

@@ -1,3 +1,4 @@
+#include "src/io/hdf5_support.hpp"
 #include "src/io/hdf5_output.hpp"
 
 #include <algorithm>

@@ -17,8 +17,6 @@
 //
 // append() copies one row into the chunk buffer: no allocation, no HDF5 call except
 // when a chunk is full or a flush is due.
-#include <hdf5.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -28,6 +26,8 @@
 #include <utility>
 #include <variant>
 #include <vector>
+
+#include "src/run/time_history.hpp"
 
 namespace cosim::app {
 
@@ -39,10 +39,6 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct Column {
-  std::string name;  // "ux"
-  std::string unit;  // "m"
-};
 
 using AttributeValue = std::variant<std::string, double, std::int64_t, std::vector<std::string>, std::vector<double>>;
 using Attributes = std::vector<std::pair<std::string, AttributeValue>>;
@@ -57,31 +53,31 @@ struct TimeHistoryOptions {
   bool keep_partial = false;      // keep <path>.partial when destroyed without close()
 };
 
-class TimeHistoryWriter {
+class TimeHistoryWriter : public TimeHistorySink {
  public:
-  using SeriesId = int;
+  using SeriesId = TimeHistorySink::SeriesId;
 
   // Creates <path>.partial (replacing a stale one) with /time and the root attributes.
   // The directory must exist. Throws OutputError.
   explicit TimeHistoryWriter(std::filesystem::path path, const Attributes& attributes = {},
                              TimeHistoryOptions options = {});
-  ~TimeHistoryWriter();
+  ~TimeHistoryWriter() override;
   TimeHistoryWriter(const TimeHistoryWriter&) = delete;
   TimeHistoryWriter& operator=(const TimeHistoryWriter&) = delete;
 
   // Adds the dataset /<group>/<name> (group "" = the root) with one column per entry;
   // only before the first append. Names are non-empty without '/'; group may be nested
   // ("contact/finger_A"). Throws OutputError on duplicates or bad names.
-  SeriesId add_series(const std::string& name, const std::vector<Column>& columns, const std::string& group = "probes");
+  SeriesId add_series(const std::string& name, const std::vector<Column>& columns, const std::string& group = "probes") override;
   std::size_t num_series() const;
   std::size_t num_columns(SeriesId id) const;
   std::size_t total_columns() const;  // over all series
 
   // Staging: the values of series `id` for the next append(time) (kept until changed).
-  void set(SeriesId id, std::span<const double> values);
+  void set(SeriesId id, std::span<const double> values) override;
   double* row(SeriesId id);  // the staging row itself, num_columns(id) values
   // Appends one sample: time and every series' staged row.
-  void append(double time);
+  void append(double time) override;
   // Appends one sample from a flat row: all series' columns in the order added.
   void append(double time, std::span<const double> row);
 
@@ -100,73 +96,5 @@ class TimeHistoryWriter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// ---- small HDF5 helpers shared by the writers -------------------------------------
-namespace h5 {
-
-// An owned hid_t closed with the matching H5?close.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle() = default;
-  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  ~Handle() { reset(); }
-  Handle(Handle&& o) noexcept : id_(o.id_), closer_(o.closer_) { o.id_ = H5I_INVALID_HID; }
-  Handle& operator=(Handle&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = o.id_;
-      closer_ = o.closer_;
-      o.id_ = H5I_INVALID_HID;
-    }
-    return *this;
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  hid_t get() const { return id_; }
-  explicit operator bool() const { return id_ >= 0; }
-  // Closes now; returns false if the close failed.
-  bool reset() {
-    bool ok = true;
-    if (id_ >= 0 && closer_) ok = closer_(id_) >= 0;
-    id_ = H5I_INVALID_HID;
-    return ok;
-  }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  Closer closer_ = nullptr;
-};
-
-// Turns off HDF5's printing of its error stack (we report errors ourselves).
-void silence_errors();
-// The innermost message of HDF5's current error stack ("" if none); clears it.
-std::string error_message();
-// Throws OutputError("<file>: <what> failed: <HDF5 message>") when id < 0.
-hid_t check(hid_t id, const std::string& file, const std::string& what);
-
-Handle create_file(const std::filesystem::path& path);  // truncates
-Handle open_file_read(const std::filesystem::path& path);
-// Creates the group path ("a/b") below `parent` with intermediate groups; an existing
-// group is opened.
-Handle require_group(hid_t parent, const std::string& path, const std::string& file);
-// A contiguous float64 / int64 dataset of the given shape (1-D or 2-D), written at once.
-void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims, const double* data,
-                   const std::string& file);
-void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims, const std::int64_t* data,
-                   const std::string& file);
-// Writes (replacing) an attribute: strings as variable-length UTF-8, string lists as
-// 1-D arrays of them, numbers as float64 / int64 scalars or 1-D arrays.
-void write_attribute(hid_t object, const std::string& name, const AttributeValue& value, const std::string& file);
-void write_attributes(hid_t object, const Attributes& attributes, const std::string& file);
-// Reading back (tests, tools): a string / string-list / number attribute.
-std::string read_string_attribute(hid_t object, const std::string& name);
-std::vector<std::string> read_string_list_attribute(hid_t object, const std::string& name);
-double read_number_attribute(hid_t object, const std::string& name);
-// Shape and float64 contents of a dataset.
-std::vector<hsize_t> dataset_shape(hid_t file, const std::string& path);
-std::vector<double> read_doubles(hid_t file, const std::string& path);
-
-}  // namespace h5
 
 }  // namespace cosim::app

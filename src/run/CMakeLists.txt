@@ -1,6 +1,11 @@
-# The one run loop, its observers (probes, samplers, analysis), stop token, progress.
+# The one run loop, its observers (statistics and analysis, probe recorder, sampled
+# outputs), the stop token, progress. Writes through the TimeHistorySink interface.
 add_library(cosim_run STATIC
+  probe_recorder.cpp
   progress.cpp
+  run_loop.cpp
+  scene_runtime.cpp
+  statistics.cpp
 )
 target_include_directories(cosim_run PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cosim_run PUBLIC cosim_model)

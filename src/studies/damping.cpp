@@ -10,7 +10,7 @@
 #include <tuple>
 
 #include "fe/modal.hpp"
-#include "src/model/scene_runtime.hpp"
+#include "src/run/scene_runtime.hpp"
 
 namespace cosim::app {
 

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "fe/mesh_io.hpp"
-#include "src/io/hdf5_output.hpp"
+#include "src/io/hdf5_support.hpp"
 #include "src/scene/parser.hpp"
-#include "src/model/scene_runtime.hpp"
+#include "src/run/scene_runtime.hpp"
 #include "tests/support/run_command.hpp"
 
 namespace fs = std::filesystem;

@@ -19,6 +19,7 @@
 #include "fe/mesh_generators.hpp"
 #include "fe/model.hpp"
 #include "src/io/field_output.hpp"
+#include "src/io/hdf5_support.hpp"
 #include "tests/support/run_command.hpp"
 
 namespace fs = std::filesystem;

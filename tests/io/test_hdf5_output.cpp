@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "src/io/hdf5_output.hpp"
+#include "src/io/hdf5_support.hpp"
 #include "src/scene/parser.hpp"
 #include "tests/support/run_command.hpp"
 

@@ -11,7 +11,7 @@
 
 #include "src/scene/parameters.hpp"
 #include "src/scene/parser.hpp"
-#include "src/model/scene_runtime.hpp"
+#include "src/run/scene_runtime.hpp"
 
 using namespace cosim::app;
 

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "src/scene/parser.hpp"
-#include "src/model/scene_runtime.hpp"
+#include "src/run/scene_runtime.hpp"
 #include "fe/mesh_io.hpp"
 #include "tests/support/run_command.hpp"
 

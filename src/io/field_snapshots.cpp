@@ -1,0 +1,105 @@
+#include "src/io/field_snapshots.hpp"
+
+#include <cstdio>
+#include <map>
+#include <system_error>
+
+#include "fe/mesh_io.hpp"
+
+namespace cosim::app {
+
+namespace fs = std::filesystem;
+
+std::vector<int> field_output_bodies(const SceneModel& model) {
+  const FieldOutputSpec& fields = model.spec().output.fields;
+  std::vector<int> bodies;
+  if (fields.bodies.empty()) {
+    for (int b = 0; b < model.num_fe_bodies(); ++b) bodies.push_back(b);
+    return bodies;
+  }
+  for (std::size_t k = 0; k < fields.bodies.size(); ++k) {
+    const int found = model.fe_index(fields.bodies[k]);
+    if (found < 0)
+      throw SceneRuntimeError("output.fields.bodies." + std::to_string(k), "no FE body \"" + fields.bodies[k] + "\"");
+    bodies.push_back(found);
+  }
+  return bodies;
+}
+
+// VTU + PVD snapshots of the selected FE bodies (output.fields.format: vtu).
+class FieldSnapshots::VtuSeries {
+ public:
+  VtuSeries(fs::path dir, std::string stem) : dir_(std::move(dir)), stem_(std::move(stem)) {}
+  ~VtuSeries() {
+    if (done_) return;
+    std::error_code ignored;
+    fs::remove_all(dir_ / (stem_ + "_fields"), ignored);
+  }
+  void write(const SceneModel& model, const std::vector<int>& bodies) {
+    const fs::path sub = dir_ / (stem_ + "_fields");
+    fs::create_directories(sub);
+    for (int b : bodies) {
+      const fe::Model& body = model.fe_model(b);
+      const fe::Mesh& m = body.mesh();
+      std::vector<double> u(static_cast<std::size_t>(m.num_nodes()) * 3), v(u.size());
+      for (fe::Index i = 0; i < m.num_nodes(); ++i) {
+        const fe::Vec3 d = body.displacement(i), w = body.velocity(i);
+        for (int c = 0; c < 3; ++c) {
+          u[3 * static_cast<std::size_t>(i) + c] = d[c];
+          v[3 * static_cast<std::size_t>(i) + c] = w[c];
+        }
+      }
+      char name[256];
+      std::snprintf(name, sizeof name, "%s_%05zu.vtu", model.fe_name(b).c_str(), count_);
+      const auto& x = body.positions();
+      fe::write_vtu((sub / name).string(), m, x[0], x[1], x[2], {{"displacement", u}, {"velocity", v}},
+                    {{"von_mises", body.element_von_mises()}});
+      series_[b].emplace_back(model.time(), stem_ + "_fields/" + name);
+    }
+    ++count_;
+  }
+  void close(const SceneModel& model) {
+    for (auto& [b, s] : series_) fe::write_pvd((dir_ / (stem_ + "_" + model.fe_name(b) + ".pvd")).string(), s);
+    done_ = true;
+  }
+
+ private:
+  fs::path dir_;
+  std::string stem_;
+  std::size_t count_ = 0;
+  std::map<int, std::vector<std::pair<double, std::string>>> series_;
+  bool done_ = false;
+};
+
+FieldSnapshots::FieldSnapshots(const SceneModel& model, std::vector<int> bodies, const fs::path& dir,
+                               const std::string& stem, const Attributes& attributes)
+    : SampledObserver(model.spec().output.fields.every_s), bodies_(std::move(bodies)) {
+  const OutputSpec& output = model.spec().output;
+  if (output.fields.format == FieldFormat::Xdmf) {
+    FieldWriterOptions options;
+    options.keep_partial = output.keep_partial;
+    xdmf_ = std::make_unique<FieldWriter>(dir, stem, attributes, options);
+    for (int b : bodies_) xdmf_ids_.push_back(xdmf_->add_body(model.fe_name(b), model.fe_model(b).mesh()));
+  } else {
+    vtu_ = std::make_unique<VtuSeries>(dir, stem);
+  }
+}
+
+FieldSnapshots::~FieldSnapshots() = default;
+
+void FieldSnapshots::sample(const SceneModel& model, StopToken& /*stop*/) {
+  if (xdmf_) {
+    xdmf_->begin_snapshot(model.time());
+    for (std::size_t k = 0; k < bodies_.size(); ++k) xdmf_->write_model(xdmf_ids_[k], model.fe_model(bodies_[k]));
+    xdmf_->end_snapshot();
+  } else {
+    vtu_->write(model, bodies_);
+  }
+}
+
+void FieldSnapshots::finish(const SceneModel& model) {
+  if (xdmf_) xdmf_->close();
+  if (vtu_) vtu_->close(model);
+}
+
+}  // namespace cosim::app

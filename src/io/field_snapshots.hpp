@@ -1,0 +1,42 @@
+#pragma once
+// The run's field snapshots (output.fields): every output.fields.every_s, the chosen
+// FE bodies' current coordinates, displacement, velocity and von Mises stress, as
+//   xdmf  DIR/<stem>_fields.h5 + DIR/<stem>.xdmf (src/io/field_output.hpp), or
+//   vtu   DIR/<stem>_fields/<body>_<k>.vtu + DIR/<stem>_<body>.pvd (fe/mesh_io.hpp).
+// A run observer (src/run/sampled_observer.hpp): the initial state, the sample times
+// and the final state. finish() completes the files; destroyed before, the snapshots
+// written so far are removed (unless output.keep_partial keeps the HDF5 .partial).
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "src/io/field_output.hpp"
+#include "src/run/sampled_observer.hpp"
+
+namespace cosim::app {
+
+// The FE bodies of output.fields.bodies (all when empty), as model indices; throws
+// SceneRuntimeError ("output.fields.bodies.K") for a name that is not an FE body.
+std::vector<int> field_output_bodies(const SceneModel& model);
+
+class FieldSnapshots : public SampledObserver {
+ public:
+  FieldSnapshots(const SceneModel& model, std::vector<int> bodies, const std::filesystem::path& dir,
+                 const std::string& stem, const Attributes& attributes);
+  ~FieldSnapshots() override;
+  // Completes the files (PVD / XDMF); call after the run.
+  void finish(const SceneModel& model);
+
+ protected:
+  void sample(const SceneModel& model, StopToken& stop) override;
+
+ private:
+  class VtuSeries;
+  std::vector<int> bodies_;
+  std::unique_ptr<FieldWriter> xdmf_;
+  std::vector<FieldWriter::BodyId> xdmf_ids_;
+  std::unique_ptr<VtuSeries> vtu_;
+};
+
+}  // namespace cosim::app

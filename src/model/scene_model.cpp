@@ -1,0 +1,404 @@
+#include "src/model/scene_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "fe/error.hpp"
+#include "rigid/error.hpp"
+#include "src/model/fe_mesh_builder.hpp"
+#include "src/model/model_error.hpp"
+#include "src/model/node_selection.hpp"
+#include "src/model/placement.hpp"
+#include "src/model/rigid_shapes.hpp"
+
+namespace cosim::app {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+std::string list_key(const std::string& list, std::size_t index, const std::string& rest) {
+  return list + "." + std::to_string(index) + (rest.empty() ? "" : "." + rest);
+}
+
+SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
+  const SimulationSpec& sim_spec = spec_.simulation;
+
+  // ---- rigid world ----
+  rigid::WorldOptions wo;
+  wo.gravity = to_vector(sim_spec.gravity);
+  world_ = std::make_unique<rigid::World>(wo);
+  std::vector<std::optional<rigid::KinematicMotion>> motions;
+  for (std::size_t r = 0; r < spec_.rigid_bodies.size(); ++r) {
+    const RigidBodySpec& b = spec_.rigid_bodies[r];
+    const std::string k = list_key("rigid_bodies", r);
+    const rigid::Shape shape = make_rigid_shape(b.shape, k);
+    const rigid::Pose pose{rotation_of(b.pose), to_vector(b.pose.translation_m)};
+    try {
+      switch (b.type) {
+        case RigidBodyType::Static:
+          world_->add_static_body(shape, pose);
+          motions.emplace_back(std::nullopt);
+          break;
+        case RigidBodyType::Kinematic: {
+          rigid::KinematicMotion m;
+          if (b.motion) {
+            if (b.motion->has_translation) {
+              m.translation = rigid::MotionProfile(b.motion->translation);
+              m.direction = to_vector(b.motion->direction);
+            }
+            if (b.motion->has_rotation) {
+              m.rotation = rigid::MotionProfile(b.motion->rotation);
+              m.axis = to_vector(b.motion->axis);
+              m.pivot = to_vector(b.motion->pivot_m);
+            }
+          }
+          world_->add_kinematic_body(shape, pose, m);
+          motions.emplace_back(m);
+          break;
+        }
+        case RigidBodyType::Dynamic: {
+          rigid::BodyVelocity v{to_vector(b.initial_velocity_m_s), to_vector(b.initial_angular_velocity_rad_s)};
+          const rigid::BodyId id = world_->add_dynamic_body(shape, b.mass_kg, pose, std::nullopt, v);
+          if (std::count(b.locked_translation.begin(), b.locked_translation.end(), true) +
+                  std::count(b.locked_rotation.begin(), b.locked_rotation.end(), true) >
+              0)
+            world_->set_locked_dofs(id, b.locked_translation, b.locked_rotation);
+          motions.emplace_back(std::nullopt);
+          break;
+        }
+      }
+    } catch (const rigid::InvalidParameter& e) {
+      throw SceneRuntimeError(k + (b.motion ? ".motion" : ".shape"), e.what());
+    }
+  }
+  rigid_ = std::make_unique<coupling::WorldRigidSystem>(*world_);
+  // ---- contact thickness per FE body (see the header) ----
+  std::vector<double> thickness(spec_.fe_bodies.size(), 0.0);
+  for (std::size_t c = 0; c < spec_.contacts.size(); ++c) {
+    const ContactSpec& cs = spec_.contacts[c];
+    const int a = fe_index(cs.pair[0]), b = fe_index(cs.pair[1]);
+    const bool fe_fe = a >= 0 && b >= 0;
+    for (int f : {a, b})
+      if (f >= 0)
+        thickness[static_cast<std::size_t>(f)] =
+            std::max(thickness[static_cast<std::size_t>(f)], fe_fe ? 0.5 * cs.thickness_m : cs.thickness_m);
+  }
+
+  // ---- FE bodies ----
+  sim_ = std::make_unique<coupling::CoSimulation>(coupling::CoSimulationOptions{
+      coupling::ContactTimeStepLimit::Combined, 0.9, 1.01, std::numeric_limits<double>::infinity()});
+  sim_->set_rigid_system(*rigid_);
+  for (std::size_t f = 0; f < spec_.fe_bodies.size(); ++f) {
+    const FeBodySpec& b = spec_.fe_bodies[f];
+    const std::string k = list_key("fe_bodies", f);
+    fe::Mesh mesh = build_fe_mesh(b, k);
+    std::array<std::vector<double>, 3> local{mesh.x, mesh.y, mesh.z};
+    // Placement: x_world = R x_local + t.
+    const Matrix3d R = rotation_of(b.placement);
+    const Vector3d t = to_vector(b.placement.translation_m);
+    for (fe::Index i = 0; i < mesh.num_nodes(); ++i) {
+      const Vector3d x = R * Vector3d(mesh.x[i], mesh.y[i], mesh.z[i]) + t;
+      mesh.x[i] = x.x();
+      mesh.y[i] = x.y();
+      mesh.z[i] = x.z();
+    }
+    // Node selections on the local coordinates, before the mesh moves into the model.
+    std::vector<std::vector<fe::Index>> fixed;
+    for (std::size_t s = 0; s < b.constraints.fixed.size(); ++s)
+      fixed.push_back(select_nodes(mesh, local, b.constraints.fixed[s], k + ".constraints.fixed." + std::to_string(s)));
+    std::vector<std::pair<std::vector<fe::Index>, unsigned>> symmetric;
+    for (std::size_t s = 0; s < b.constraints.symmetry_planes.size(); ++s) {
+      const SymmetryPlaneSpec& p = b.constraints.symmetry_planes[s];
+      const std::vector<double>& c = p.normal == 0 ? mesh.x : p.normal == 1 ? mesh.y : mesh.z;
+      std::vector<fe::Index> nodes;
+      for (fe::Index i = 0; i < mesh.num_nodes(); ++i)
+        if (std::abs(c[i] - p.at_m) <= p.tolerance_m) nodes.push_back(i);
+      if (nodes.empty())
+        throw SceneRuntimeError(k + ".constraints.symmetry_planes." + std::to_string(s),
+                                "no node lies within tolerance_m of the plane " + std::string(1, "xyz"[p.normal]) +
+                                    " = " + std::to_string(p.at_m) + " m (world frame)");
+      symmetric.emplace_back(std::move(nodes), 1u << p.normal);
+    }
+    std::vector<fe::Index> attached;
+    int attach_body = -1;
+    if (b.attach_to) {
+      attach_body = rigid_index(b.attach_to->body);
+      if (attach_body < 0)
+        throw SceneRuntimeError(k + ".attach_to.body", "no rigid body \"" + b.attach_to->body + "\"");
+      attached = select_nodes(mesh, local, b.attach_to->node_set, k + ".attach_to.node_set");
+    }
+    std::vector<std::pair<std::vector<fe::Index>, double>> masses;
+    for (std::size_t s = 0; s < b.point_masses.size(); ++s)
+      masses.emplace_back(select_nodes(mesh, local, b.point_masses[s].node_set,
+                                       k + ".point_masses." + std::to_string(s) + ".node_set"),
+                          b.point_masses[s].mass_kg);
+
+    for (std::size_t s = 0; s < b.loads.size(); ++s)
+      loads_.push_back({static_cast<int>(f),
+                        select_nodes(mesh, local, b.loads[s].node_set, k + ".loads." + std::to_string(s) + ".node_set"),
+                        b.loads[s]});
+
+    fe::ModelOptions options;
+    options.time_step_scale = sim_spec.dt_scale;
+    options.bulk_viscosity = sim_spec.bulk_viscosity;
+    options.rayleigh = b.damping;
+    options.mass_scaling_target_step = sim_spec.mass_scaling_target_dt_s;
+    options.gravity = to_vector(sim_spec.gravity);
+    options.global_step_estimate = sim_spec.global_step_estimate;
+    options.threads = sim_spec.threads;
+    fe::BlockSettings block{b.material, b.tet_formulation, b.hourglass};
+    const fe::Index n = mesh.num_nodes();
+    try {
+      models_.push_back(std::make_unique<fe::Model>(std::move(mesh), std::vector<fe::BlockSettings>{block}, options));
+    } catch (const fe::Error& e) {
+      throw SceneRuntimeError(k, e.what());
+    }
+    local_.push_back(std::move(local));
+    fe::Model& model = *models_.back();
+    std::vector<unsigned char> mask(static_cast<std::size_t>(n), 0);
+    for (const auto& nodes : fixed) {
+      model.fix_nodes(nodes);
+      for (fe::Index i : nodes) mask[i] = 7;
+    }
+    for (const auto& [nodes, m] : symmetric) {
+      model.fix_nodes(nodes, m);
+      for (fe::Index i : nodes) mask[i] |= static_cast<unsigned char>(m);
+    }
+    for (fe::Index i : attached) mask[i] = 7;
+    for (const auto& [nodes, m] : masses)
+      for (fe::Index i : nodes) model.add_point_mass(i, m / static_cast<double>(nodes.size()));
+    // Initial velocity on the free components only (fixed and attached nodes start at rest).
+    const Vector3d v0 = to_vector(b.initial_velocity_m_s);
+    if (v0.squaredNorm() > 0.0)
+      for (fe::Index i = 0; i < n; ++i) {
+        Vector3d v = v0;
+        for (int c = 0; c < 3; ++c)
+          if (mask[i] & (1u << c)) v[c] = 0.0;
+        model.set_initial_velocity(i, v);
+      }
+    const int id = sim_->add_fe_body(model, {b.name, thickness[f], 16});
+    if (attach_body >= 0) {
+      try {
+        sim_->attach_nodes(id, attached, attach_body);
+      } catch (const coupling::ContactError& e) {
+        throw SceneRuntimeError(k + ".attach_to.body", e.what());
+      }
+      // Alpha damping relative to the carrying body's rigid velocity field (LS-DYNA
+      // *DAMPING_RELATIVE): it damps the finger's bending, not its carried motion.
+      if (b.damping.alpha > 0.0) {
+        rigid::World* world = world_.get();
+        const rigid::BodyId body{attach_body};
+        const std::optional<rigid::KinematicMotion> motion = motions[static_cast<std::size_t>(attach_body)];
+        model.set_damping_reference([world, body, motion](double time) {
+          fe::RigidVelocity v;
+          const rigid::Pose p = world->pose_at(body, time);
+          v.centre = p.translation;
+          if (motion) {
+            v.linear = world->point_velocity_at(body, p.translation, time);
+            v.angular = motion->angular_velocity_at(time);
+          }
+          return v;
+        });
+      }
+    }
+  }
+
+  // ---- contacts ----
+  for (std::size_t c = 0; c < spec_.contacts.size(); ++c) {
+    const ContactSpec& cs = spec_.contacts[c];
+    const std::string k = list_key("contacts", c, "pair");
+    int a = fe_index(cs.pair[0]);
+    std::string other = cs.pair[1];
+    if (a < 0) {
+      a = fe_index(cs.pair[1]);
+      other = cs.pair[0];
+    }
+    coupling::ContactPairDefinition d;
+    d.name = cs.pair[0] + "-" + cs.pair[1];
+    d.a = coupling::BodyRef::fe(a);
+    if (a < 0) {
+      // Rigid-rigid: the dynamic body is the sampled slave (the first one if both are).
+      const int r0 = rigid_index(cs.pair[0]), r1 = rigid_index(cs.pair[1]);
+      if (r0 < 0 || r1 < 0) throw SceneRuntimeError(k, "no body \"" + cs.pair[r0 < 0 ? 0 : 1] + "\"");
+      const bool first = spec_.rigid_bodies[static_cast<std::size_t>(r0)].type == RigidBodyType::Dynamic;
+      const RigidBodySpec& slave = spec_.rigid_bodies[static_cast<std::size_t>(first ? r0 : r1)];
+      d.a = coupling::BodyRef::rigid(first ? r0 : r1);
+      d.b = coupling::BodyRef::rigid(first ? r1 : r0);
+      d.rigid_rigid = {cs.sample_spacing_m, cs.rigid_stiffness_N_m3, cs.thickness_m,
+                       {slave.sampled_half_axis, slave.sampled_half_positive}};
+    } else if (const int fb = fe_index(other); fb >= 0) {
+      d.b = coupling::BodyRef::fe(fb);
+    } else if (const int rb = rigid_index(other); rb >= 0) {
+      d.b = coupling::BodyRef::rigid(rb);
+    } else {
+      throw SceneRuntimeError(k, "no body \"" + other + "\"");
+    }
+    d.parameters.penalty_scale = cs.penalty_scale;
+    d.parameters.damping_ratio = cs.damping_ratio;
+    d.parameters.friction = {cs.mu_static, cs.mu_dynamic, cs.decay};
+    try {
+      sim_->add_contact(d);
+    } catch (const coupling::ContactError& e) {
+      throw SceneRuntimeError(list_key("contacts", c), e.what());
+    }
+  }
+
+  // ---- probes ----
+  for (std::size_t p = 0; p < spec_.probes.size(); ++p) {
+    const ProbeSpec& ps = spec_.probes[p];
+    const std::string k = list_key("probes", p);
+    ProbeDefinition probe;
+    probe.kind = ps.kind;
+    switch (ps.kind) {
+      case ProbeKind::Point:
+      case ProbeKind::FingerTip: {
+        probe.fe_body = fe_index(ps.body);
+        if (probe.fe_body < 0) throw SceneRuntimeError(k + ".body", "no FE body \"" + ps.body + "\"");
+        const fe::Mesh& mesh = models_[static_cast<std::size_t>(probe.fe_body)]->mesh();
+        const auto& local = local_[static_cast<std::size_t>(probe.fe_body)];
+        if (ps.nearest_to_m) {
+          const Vector3d q = to_vector(*ps.nearest_to_m);
+          fe::Index best = 0;
+          double best_d = std::numeric_limits<double>::infinity();
+          for (fe::Index i = 0; i < mesh.num_nodes(); ++i) {
+            const double d = (Vector3d(local[0][i], local[1][i], local[2][i]) - q).squaredNorm();
+            if (d < best_d) {
+              best_d = d;
+              best = i;
+            }
+          }
+          probe.nodes = {best};
+        } else if (ps.node_set) {
+          probe.nodes = select_nodes(mesh, local, *ps.node_set, k + ".node_set");
+        } else {
+          throw SceneRuntimeError(k, "needs node_set or nearest_to_m");
+        }
+        probe.columns = {{"ux", "m"}, {"uy", "m"}, {"uz", "m"}};
+        break;
+      }
+      case ProbeKind::BodyCenter:
+        probe.fe_body = fe_index(ps.body);
+        if (probe.fe_body < 0) probe.rigid_body = rigid_index(ps.body);
+        if (probe.fe_body < 0 && probe.rigid_body < 0)
+          throw SceneRuntimeError(k + ".body", "no body \"" + ps.body + "\"");
+        probe.columns = {{"x", "m"}, {"y", "m"}, {"z", "m"}};
+        break;
+      case ProbeKind::ContactForce:
+        for (std::size_t c = 0; c < spec_.contacts.size(); ++c) {
+          const auto& q = spec_.contacts[c].pair;
+          if ((q[0] == ps.pair[0] && q[1] == ps.pair[1]) || (q[0] == ps.pair[1] && q[1] == ps.pair[0]))
+            probe.pair = static_cast<int>(c);
+        }
+        if (probe.pair < 0)
+          throw SceneRuntimeError(k + ".pair", "no contacts entry for [" + ps.pair[0] + ", " + ps.pair[1] + "]");
+        probe.columns = {{"normal", "N"},  {"tangential", "N"}, {"sticking", "-"},
+                         {"slipping", "-"}, {"max_penetration", "m"}};
+        break;
+      case ProbeKind::MaxStress:
+        probe.fe_body = fe_index(ps.body);
+        if (probe.fe_body < 0) throw SceneRuntimeError(k + ".body", "no FE body \"" + ps.body + "\"");
+        probe.columns = {{"von_mises", "Pa"}};
+        break;
+      case ProbeKind::Energies:
+        probe.columns = {{"kinetic", "J"}, {"internal", "J"},      {"hourglass", "J"},
+                         {"damping", "J"}, {"external_work", "J"}, {"balance_error", "J"}};
+        break;
+    }
+    probes_.push_back(std::move(probe));
+  }
+
+  try {
+    sim_->initialize();
+  } catch (const fe::Error& e) {
+    throw SceneRuntimeError("fe_bodies", e.what());
+  } catch (const coupling::ContactError& e) {
+    throw SceneRuntimeError("contacts", e.what());
+  }
+}
+
+SceneModel::~SceneModel() = default;
+
+int SceneModel::fe_index(const std::string& name) const {
+  for (std::size_t f = 0; f < spec_.fe_bodies.size(); ++f)
+    if (spec_.fe_bodies[f].name == name) return static_cast<int>(f);
+  return -1;
+}
+
+int SceneModel::rigid_index(const std::string& name) const {
+  for (std::size_t r = 0; r < spec_.rigid_bodies.size(); ++r)
+    if (spec_.rigid_bodies[r].name == name) return static_cast<int>(r);
+  return -1;
+}
+
+void SceneModel::advance(double end_time) {
+  apply_loads(sim_->time());
+  sim_->step(std::min(sim_->next_time_step(), end_time - sim_->time()));
+}
+
+Vector3d SceneModel::body_center(int fe_body, int rigid_body) const {
+  if (rigid_body >= 0) return world_->pose(rigid::BodyId{rigid_body}).translation;
+  const fe::Model& m = *models_[static_cast<std::size_t>(fe_body)];
+  const auto& x = m.positions();
+  const auto& mass = m.nodal_mass();
+  double c[3] = {0, 0, 0}, total = 0.0;
+  for (fe::Index i = 0; i < m.num_nodes(); ++i) {
+    total += mass[i];
+    for (int k = 0; k < 3; ++k) c[k] += mass[i] * x[k][i];
+  }
+  return {c[0] / total, c[1] / total, c[2] / total};
+}
+
+std::vector<double> SceneModel::probe_values(std::size_t index) const {
+  const ProbeDefinition& p = probes_.at(index);
+  const coupling::CoSimEnergy& E = sim_->energies();
+  switch (p.kind) {
+    case ProbeKind::Point:
+    case ProbeKind::FingerTip: {
+      const fe::Model& m = *models_[static_cast<std::size_t>(p.fe_body)];
+      Vector3d u = Vector3d::Zero();
+      for (fe::Index i : p.nodes) u += m.displacement(i);
+      u /= static_cast<double>(p.nodes.size());
+      return {u.x(), u.y(), u.z()};
+    }
+    case ProbeKind::BodyCenter: {
+      const Vector3d c = body_center(p.fe_body, p.rigid_body);
+      return {c.x(), c.y(), c.z()};
+    }
+    case ProbeKind::ContactForce: {
+      const coupling::ContactPairOutput& o = sim_->pair_outputs().at(static_cast<std::size_t>(p.pair));
+      return {o.normal_force, o.tangential_force, static_cast<double>(o.sticking), static_cast<double>(o.slipping),
+              o.max_penetration};
+    }
+    case ProbeKind::MaxStress: return {models_[static_cast<std::size_t>(p.fe_body)]->max_von_mises()};
+    case ProbeKind::Energies:
+      return {E.fe_kinetic + E.rigid_mechanical,
+              E.fe_internal + E.contact.stored(),
+              E.fe_hourglass,
+              E.fe_damping + E.contact.friction_work + E.contact.damping_work,
+              E.external_work(),
+              E.balance_error()};
+  }
+  return {};
+}
+
+// Applied loads at t_n, the time of the force evaluation of the coming step (central
+// difference uses f_n to advance v_{n-1/2} to v_{n+1/2}).
+void SceneModel::apply_loads(double time) {
+  if (loads_.empty()) return;
+  for (const AppliedLoad& load : loads_) {
+    auto& f = models_[static_cast<std::size_t>(load.body)]->applied_forces();
+    for (fe::Index i : load.nodes)
+      for (int c = 0; c < 3; ++c) f[c][i] = 0.0;
+  }
+  for (const AppliedLoad& load : loads_) {
+    auto& f = models_[static_cast<std::size_t>(load.body)]->applied_forces();
+    const Vec3d total = load.spec.force_at(time);
+    const double share = 1.0 / static_cast<double>(load.nodes.size());
+    for (fe::Index i : load.nodes)
+      for (int c = 0; c < 3; ++c) f[c][i] += total[static_cast<std::size_t>(c)] * share;
+  }
+}
+
+}  // namespace cosim::app

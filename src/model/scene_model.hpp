@@ -1,0 +1,85 @@
+#pragma once
+// A validated SceneSpec (src/scene/spec.hpp) built into runtime objects: FE models
+// (generated or read meshes, hex-to-tet split, placement, constraints, attachments,
+// point masses, initial velocities), a rigid::World with its WorldRigidSystem adapter,
+// a coupling::CoSimulation with every contact pair, the applied loads and the probes.
+// It knows nothing of run loops, sampling or files: src/run/ steps it and observes it.
+//
+// Conventions (SceneSpec's): node selectors and nearest_to_m are evaluated on the
+// local (unplaced) mesh coordinates, symmetry planes on the placed (world) ones.
+// Contact thickness is a property of an FE body's contact surface in the contact
+// layer: a body takes the largest thickness_m of the pairs it is in (FE-FE pairs give
+// each side half, since the gap subtracts both sides' thicknesses).
+//
+// Runtime problems the parser cannot see (a node set the mesh lacks, a selector that
+// selects nothing, a probe naming a missing body, a mesh file that fails to read) are
+// SceneRuntimeError naming the scene key in --set syntax ("fe_bodies.0.constraints.fixed.1").
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coupling/cosimulation.hpp"
+#include "coupling/world_rigid_system.hpp"
+#include "fe/model.hpp"
+#include "rigid/world.hpp"
+#include "src/model/model_error.hpp"
+#include "src/model/probes.hpp"
+#include "src/scene/spec.hpp"
+
+namespace cosim::app {
+
+class SceneModel {
+ public:
+  // Builds everything and initializes the co-simulation. Throws SceneRuntimeError.
+  explicit SceneModel(const SceneSpec& spec);
+  ~SceneModel();
+  SceneModel(const SceneModel&) = delete;
+  SceneModel& operator=(const SceneModel&) = delete;
+
+  // One explicit step: the applied loads at the current time t_n (central difference
+  // uses f_n to advance v_{n-1/2} to v_{n+1/2}), then a step of the stable dt, cut
+  // short so that no step passes end_time.
+  void advance(double end_time);
+
+  const SceneSpec& spec() const { return spec_; }
+  coupling::CoSimulation& simulation() { return *sim_; }
+  const coupling::CoSimulation& simulation() const { return *sim_; }
+  rigid::World& world() { return *world_; }
+  const rigid::World& world() const { return *world_; }
+  double time() const { return sim_->time(); }
+
+  int num_fe_bodies() const { return static_cast<int>(models_.size()); }
+  const fe::Model& fe_model(int i) const { return *models_.at(static_cast<std::size_t>(i)); }
+  const std::string& fe_name(int i) const { return spec_.fe_bodies.at(static_cast<std::size_t>(i)).name; }
+  // Index of the FE / rigid body of that name, -1 if there is none.
+  int fe_index(const std::string& name) const;
+  int rigid_index(const std::string& name) const;
+
+  // Centre of a body (one of the two indices >= 0): the rigid pose translation, or the
+  // FE body's current centre of mass.
+  Eigen::Vector3d body_center(int fe_body, int rigid_body) const;
+
+  // The probes, in spec order, and their values now (the columns of each series).
+  const std::vector<ProbeDefinition>& probes() const { return probes_; }
+  std::vector<double> probe_values(std::size_t probe) const;
+
+ private:
+  struct AppliedLoad {
+    int body;                      // FE body index
+    std::vector<fe::Index> nodes;  // the load is split equally over them
+    LoadSpec spec;
+  };
+  void apply_loads(double time);
+
+  SceneSpec spec_;
+  std::vector<std::unique_ptr<fe::Model>> models_;
+  std::vector<std::array<std::vector<double>, 3>> local_;  // local (unplaced) coordinates per FE body
+  std::unique_ptr<rigid::World> world_;
+  std::unique_ptr<coupling::WorldRigidSystem> rigid_;
+  std::unique_ptr<coupling::CoSimulation> sim_;
+  std::vector<ProbeDefinition> probes_;
+  std::vector<AppliedLoad> loads_;
+};
+
+}  // namespace cosim::app
