@@ -50,6 +50,15 @@ add_subdirectory(rigid)
 add_subdirectory(coupling)
 add_subdirectory(src)
 
+# The plots package (python/cosim_plots) beside the executable, where cosim looks for
+# it (src/io/output_files.hpp): a link in the build tree, a copy when installed.
+include(GNUInstallDirs)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/cosim/python)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/python/cosim_plots ${PROJECT_BINARY_DIR}/share/cosim/python/cosim_plots
+     SYMBOLIC)
+install(DIRECTORY python/cosim_plots DESTINATION ${CMAKE_INSTALL_DATADIR}/cosim/python
+        PATTERN __pycache__ EXCLUDE)
+
 if(COSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -64,6 +64,7 @@ cosim_app_test_suite(io cosim_io
   io/test_calculix.cpp
   io/test_field_output.cpp
   io/test_hdf5_output.cpp
+  io/test_output_files.cpp
 )
 cosim_app_test_suite(studies cosim_studies
   studies/test_damping.cpp

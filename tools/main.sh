@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds (tools/build.sh) and runs the main job: the paper's live-bird transfer grasp
 # (scenes/lbts.yaml, deformable football, 3 s simulated) into out/lbts, with its
-# plots (out/lbts/lbts_*.png, drawn by tools/plot_run.py) and the JSON summary in
+# plots (out/lbts/lbts_*.png, drawn by python/cosim_plots/run.py) and the JSON summary in
 # out/lbts/summary.json. Extra arguments go to `cosim run` (e.g. --set
 # football.model=rigid). COSIM_BUILD_DIR overrides the build directory (default:
 # build); COSIM_THREADS the element-loop threads (default: all cores, at most 8).

@@ -14,3 +14,4 @@ target_link_libraries(cosim_cli PUBLIC cosim_studies cosim_run cosim_io cosim_mo
 add_executable(cosim main.cpp)
 target_link_libraries(cosim PRIVATE cosim_cli)
 set_target_properties(cosim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS cosim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

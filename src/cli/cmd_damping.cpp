@@ -152,7 +152,7 @@ void run_fit(FitCommand& c) {
     throw fe::InvalidParameter("--validate-set", "needs --validate-on");
   }
   fs::path dir;
-  if (!c.out.empty()) dir = prepare_out_dir(c.out);
+  if (!c.out.empty()) dir = prepare_out_dir(c.out, "--out");
 
   // 2. The fit.
   const FitResult r = fit_damping(spec, choice.probe, record, c.options, validation_spec ? &*validation_spec : nullptr,
@@ -227,7 +227,7 @@ void run_fit(FitCommand& c) {
     write_file_atomically(dir / "fit.csv", compared_csv(r.fit));
     if (r.validation) write_file_atomically(dir / "validation.csv", compared_csv(*r.validation));
     write_file_atomically(dir / "fit.json", out.dump() + "\n");
-    const std::string note = run_plot_script("plot_damping_fit.py", dir);
+    const std::string note = run_plots("damping_fit", dir);
     if (!note.empty()) std::fprintf(stderr, "cosim damping fit: plots skipped: %s\n", note.c_str());
     out.set("out", dir.string());
   }

@@ -98,7 +98,7 @@ void run_impulse(const ImpulseOptions& o) {
   model.add_point_mass(tip_center, o.magnet_mass);
   model.initialize();
 
-  const fs::path dir = prepare_out_dir(o.out);
+  const fs::path dir = prepare_out_dir(o.out, "--out");
   WrittenFiles written;
 
   // Tip pulse F(t) = F0 sin(pi t / T) for t < T, impulse = 2 F0 T / pi, spread over
@@ -189,7 +189,7 @@ void run_impulse(const ImpulseOptions& o) {
     written.paths.push_back(dir / "finger.pvd");
     fe::write_pvd((dir / "finger.pvd").string(), series);
   }
-  const std::string plot_note = run_plot_script("plot_impulse.py", dir);
+  const std::string plot_note = run_plots("impulse", dir);
   if (!plot_note.empty()) std::fprintf(stderr, "cosim impulse: plots skipped: %s\n", plot_note.c_str());
   written.keep = true;
 

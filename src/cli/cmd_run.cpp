@@ -52,6 +52,7 @@ void run_command(const RunOptions& o) {
   options.out = o.out;
   options.stem = fs::path(o.scene).stem().string();
   options.progress = !o.quiet;
+  options.out_setting = "--out";
   const SceneRunResult result = run_scene(spec, options);
   if (o.json)
     std::printf("%s\n", scene_run_summary(spec, result, o.scene).dump().c_str());

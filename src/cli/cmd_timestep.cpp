@@ -277,7 +277,7 @@ Json run_table3(const fs::path& dir, bool json) {
     names.emplace_back(path.string());
     if (!json) std::printf("wrote %s\n", path.c_str());
   }
-  const std::string skipped = run_plot_script("plot_timestep_study.py", dir);
+  const std::string skipped = run_plots("timestep_study", dir);
   Json::Array plots;
   if (skipped.empty()) {
     const fs::path png = dir / "fig2_timestep_study.png";
@@ -301,7 +301,7 @@ void run_study(const Options& o) {
   if (o.study != "table2" && o.study != "table3")
     throw InvalidParameter("--study", "unknown study '" + o.study + "' (expected table2 or table3)");
   if (!o.out_opt->count()) throw InvalidParameter("--out", "required with --study (output directory)");
-  const fs::path dir = prepare_out_dir(o.out);
+  const fs::path dir = prepare_out_dir(o.out, "--out");
   Json result = o.study == "table2" ? run_table2(dir, o.json) : run_table3(dir, o.json);
   if (o.json) std::printf("%s\n", result.dump().c_str());
 }

@@ -30,7 +30,7 @@
 // proportional to Le / c_d).
 //
 // Files (--out DIR): timing.csv, timing.md, timing.png, or sweep_<key>.csv / .md / .png
-// (tools/plot_timing.py; the plot is skipped with a note when matplotlib is missing).
+// (python/cosim_plots/timing.py; the plot is skipped with a note when matplotlib is missing).
 // Wall times are measurements on whatever else the machine runs: medians, and nothing
 // in the tests depends on them.
 #include <algorithm>
@@ -186,10 +186,10 @@ void report(const Options& o, const std::string& stem, const std::string& csv, c
             const std::string& note) {
   std::string plot_note;
   if (o.out_opt->count()) {
-    const fs::path dir = prepare_out_dir(o.out);
+    const fs::path dir = prepare_out_dir(o.out, "--out");
     write_file_atomically(dir / (stem + ".csv"), csv);
     write_file_atomically(dir / (stem + ".md"), md);
-    plot_note = run_plot_script("plot_timing.py", dir);
+    plot_note = run_plots("timing", dir);
   }
   if (o.json) {
     json.set("out", o.out_opt->count() ? Json(o.out) : Json())

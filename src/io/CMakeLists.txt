@@ -10,4 +10,4 @@ add_library(cosim_io STATIC
 )
 target_include_directories(cosim_io PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(cosim_io PUBLIC cosim_run cosim_scene cosim_fe ${HDF5_C_LIBRARIES})
-target_compile_definitions(cosim_io PRIVATE COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(cosim_io PUBLIC cosim_common)

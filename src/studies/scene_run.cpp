@@ -38,7 +38,8 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   const fs::path out_arg(o.out);
   const bool out_is_file = out_arg.extension() == ".h5";
   const fs::path dir =
-      prepare_out_dir(out_is_file ? (out_arg.has_parent_path() ? out_arg.parent_path().string() : ".") : o.out);
+      prepare_out_dir(out_is_file ? (out_arg.has_parent_path() ? out_arg.parent_path().string() : ".") : o.out,
+                      o.out_setting);
   const std::string stem = out_is_file ? out_arg.stem().string() : o.stem;
   fs::path file = out_is_file ? out_arg : spec.output.file.empty() ? dir / (stem + ".h5") : fs::path(spec.output.file);
   if (!out_is_file && file.is_relative() && !spec.output.file.empty()) file = dir / file;
@@ -82,7 +83,7 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
                  {"lift_rest_m", s.lift_rest_m}});
   if (fields) fields->finish(rt.model());
   if (spec.output.plots) {
-    const std::string note = run_plot_script("plot_run.py", file);
+    const std::string note = run_plots("run", file);
     if (!note.empty()) std::fprintf(stderr, "cosim run: plots skipped: %s\n", note.c_str());
   }
   for (int b = 0; b < rt.num_fe_bodies(); ++b) {

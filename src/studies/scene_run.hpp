@@ -9,7 +9,7 @@
 //     step), dt_min_s, dt_max_s, steps, wall_s, sim_time_s, energy_error,
 //     hourglass_ratio, lift_rest_m;
 //   * field snapshots every output.fields.every_s (> 0; src/io/field_snapshots.hpp);
-//   * the plots of tools/plot_run.py when output.plots is set;
+//   * the plots of python/cosim_plots/run.py when output.plots is set;
 //   * a progress bar on stderr (terminals only).
 // `out` is a directory, or FILE.h5: the time history's own path (its directory takes
 // the fields and plots, its stem names them).
@@ -27,6 +27,7 @@ struct SceneRunOptions {
   std::string out = "out";  // directory, or FILE.h5
   std::string stem;         // names the files when `out` is a directory (e.g. the scene file's stem)
   bool progress = true;     // the progress bar (terminals only)
+  std::string out_setting = "out";  // what names `out` in errors (the flag, e.g. "--out")
 };
 
 struct SceneRunResult {

@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """Plots of `cosim timing`.
 
-Usage: plot_timing.py DIR
+Usage: python3 -m cosim_plots.timing DIR
   DIR/timing.csv      -> DIR/timing.png: step and wall-time ratios of the finger models
                          beside the paper's Table 5 step ratios, and dt per model
   DIR/sweep_KEY.csv   -> DIR/sweep_KEY.png: the solver's dt against the swept parameter
@@ -12,13 +11,7 @@ import glob
 import os
 import sys
 
-try:
-    import numpy as np
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    sys.exit(3)
+from ._deps import np, plt
 
 
 def read_rows(path):

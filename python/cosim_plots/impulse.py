@@ -1,18 +1,11 @@
-#!/usr/bin/python3
 """Plots of `cosim impulse`: tip response (cf. the paper's Fig. 8) and energies.
 
-Usage: plot_impulse.py DIR   (reads DIR/tip.csv, writes DIR/tip_response.png and
+Usage: python3 -m cosim_plots.impulse DIR   (reads DIR/tip.csv, writes DIR/tip_response.png and
 DIR/energies.png). Exits 3 when numpy or matplotlib is missing."""
 import os
 import sys
 
-try:
-    import numpy as np
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    sys.exit(3)
+from ._deps import np, plt
 
 
 def main(directory):

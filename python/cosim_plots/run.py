@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """Plots of a `cosim run` time history (the HDF5 file it wrote).
 
-Usage: plot_run.py FILE.h5   (writes FILE_<plot>.png beside it). Exits 3 when numpy,
+Usage: python3 -m cosim_plots.run FILE.h5   (writes FILE_<plot>.png beside it). Exits 3 when numpy,
 h5py or matplotlib is missing. What is drawn depends on the probes the scene has:
 
   bodies    body_center probes: the lift body's rise above its resting height
@@ -16,19 +15,9 @@ h5py or matplotlib is missing. What is drawn depends on the probes the scene has
 import os
 import sys
 
-try:
-    import numpy as np
-    import h5py
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    sys.exit(3)
+from ._deps import np, plt, require_h5py, text
 
-
-def text(attrs, name, default=""):
-    value = attrs.get(name, default)
-    return value.decode() if isinstance(value, bytes) else str(value)
+h5py = require_h5py()
 
 
 def kinds_of(f):

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Plots the Table 3 time-step sweeps like the paper's Fig. 2.
 
-Usage: plot_timestep_study.py DIR
+Usage: python3 -m cosim_plots.timestep_study DIR
 
 Reads DIR/table3_{E,rho,Le,nu}.csv, written by `cosim timestep --study table3 --out DIR`
 (columns E_Pa, rho_kg_m3, Le_over_L1, nu, Le_m, c_m_s, dt_c_us, steps_1ms), and writes
@@ -16,15 +15,7 @@ import csv
 import os
 import sys
 
-try:
-    import numpy as np
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError as exc:  # reported by `cosim timestep` as "plots skipped"
-    print(f"plot_timestep_study.py: {exc}", file=sys.stderr)
-    sys.exit(3)
+from ._deps import np, plt
 
 # (file suffix, x column, x scale, x label, nominal x in plotted units)
 PANELS = [
@@ -55,7 +46,7 @@ def main(argv):
                 if col not in data[name]:
                     raise ValueError(f"table3_{name}.csv: missing column {col}")
     except (OSError, ValueError, KeyError) as exc:
-        print(f"plot_timestep_study.py: {exc}", file=sys.stderr)
+        print(f"python3 -m cosim_plots.timestep_study: {exc}", file=sys.stderr)
         return 2
 
     fig, axes = plt.subplots(2, 2, figsize=(9, 7), constrained_layout=True)
@@ -80,7 +71,7 @@ def main(argv):
         fig.savefig(tmp, dpi=120, format="png")
         os.replace(tmp, target)
     except OSError as exc:
-        print(f"plot_timestep_study.py: cannot write {target}: {exc}", file=sys.stderr)
+        print(f"python3 -m cosim_plots.timestep_study: cannot write {target}: {exc}", file=sys.stderr)
         if os.path.exists(tmp):
             os.remove(tmp)
         return 2

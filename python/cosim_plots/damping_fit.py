@@ -1,8 +1,7 @@
-#!/usr/bin/python3
 """Plot of `cosim damping fit --out DIR`: measured vs simulated channel for the fitted
 record and, when present, the validation record.
 
-Usage: plot_damping_fit.py DIR   (reads DIR/fit.csv, DIR/validation.csv if present and
+Usage: python3 -m cosim_plots.damping_fit DIR   (reads DIR/fit.csv, DIR/validation.csv if present and
 DIR/fit.json; writes DIR/fit.png). Each panel shows the compared displacement
 component(s) in the scene frame (mm) against time from the release. Exits 3 when
 numpy or matplotlib is missing."""
@@ -10,13 +9,7 @@ import json
 import os
 import sys
 
-try:
-    import numpy as np
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    sys.exit(3)
+from ._deps import np, plt
 
 
 def panel(ax, data, title):
@@ -59,5 +52,5 @@ def main(directory):
 
 if __name__ == "__main__":
     if len(sys.argv) != 2:
-        sys.exit("usage: plot_damping_fit.py DIR")
+        sys.exit("usage: python3 -m cosim_plots.damping_fit DIR")
     main(sys.argv[1])
