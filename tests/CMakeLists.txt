@@ -58,6 +58,7 @@ cosim_app_test_suite(scene cosim_run  # TEMPORARY: SceneLoads tests run scenes; 
 )
 cosim_app_test_suite(run cosim_run
   run/test_progress.cpp
+  run/test_run_loop.cpp
   run/test_scene_runtime.cpp
 )
 cosim_app_test_suite(io cosim_io

@@ -1,0 +1,38 @@
+#pragma once
+// The record of one three-column probe (a point or finger_tip displacement) at the
+// sample times of `every_s`, kept in memory for the studies that analyse a response
+// (ring-downs, fits). Only the regular grid is sampled (no extra sample of the final
+// state). A predicate may end the run once the record holds enough: it is asked after
+// every sample, and a false answer requests a stop.
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "src/run/sampled_observer.hpp"
+
+namespace cosim::app {
+
+struct ProbeRecord {
+  std::vector<double> time_s;
+  std::vector<std::array<double, 3>> values;  // the probe's three columns (m)
+};
+
+class ProbeSampler : public SampledObserver {
+ public:
+  using KeepGoing = std::function<bool(double time_s, const std::array<double, 3>& values)>;
+  // `end_time_s` sizes the record up front, so sampling allocates nothing.
+  ProbeSampler(std::size_t probe, double every_s, double end_time_s, KeepGoing keep_going = {});
+  const ProbeRecord& record() const { return record_; }
+  ProbeRecord take_record() { return std::move(record_); }
+
+ protected:
+  void sample(const SceneModel& model, StopToken& stop) override;
+
+ private:
+  std::size_t probe_;
+  KeepGoing keep_going_;
+  ProbeRecord record_;
+};
+
+}  // namespace cosim::app
