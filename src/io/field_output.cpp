@@ -275,15 +275,8 @@ void FieldWriter::close() {
   std::vector<double> times;
   for (const auto& s : m.snapshots) times.push_back(s.time);
   h5::write_dataset(m.file.get(), "times", {times.size()}, times.data(), m.name);
-  if (!m.file.reset()) throw OutputError(m.name + ": closing the HDF5 file failed: " + h5::error_message());
   m.open = false;
-  std::error_code ec;
-  fs::rename(m.partial, m.h5_path, ec);
-  if (ec) {
-    std::error_code ignored;
-    if (!m.options.keep_partial) fs::remove(m.partial, ignored);
-    throw OutputError(m.name + ": renaming " + m.partial.string() + " failed: " + ec.message());
-  }
+  h5::close_and_publish(m.file, m.partial, m.h5_path, m.options.keep_partial, m.name);
 
   // The XDMF: a temporal collection of spatial collections, one grid per body.
   const std::string h5_name = m.h5_path.filename().string();

@@ -73,6 +73,18 @@ void write_dataset_impl(hid_t parent, const std::string& name, const std::vector
 }
 }  // namespace
 
+void close_and_publish(Handle& file, const fs::path& partial, const fs::path& path, bool keep_partial,
+                       const std::string& name) {
+  if (!file.reset()) throw OutputError(name + ": closing the HDF5 file failed: " + error_message());
+  std::error_code ec;
+  fs::rename(partial, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    if (!keep_partial) fs::remove(partial, ignored);
+    throw OutputError(name + ": renaming " + partial.string() + " failed: " + ec.message());
+  }
+}
+
 Handle create_file(const fs::path& path) {
   silence_errors();
   return Handle(
@@ -485,15 +497,8 @@ void TimeHistoryWriter::close(const Attributes& final_attributes) {
   }
   for (auto& s : m.series) s.dataset.reset();
   m.time_dataset.reset();
-  if (!m.file.reset()) throw OutputError(m.name + ": closing the HDF5 file failed: " + h5::error_message());
   m.open = false;
-  std::error_code ec;
-  fs::rename(m.partial, m.path, ec);
-  if (ec) {
-    std::error_code ignored;
-    if (!m.options.keep_partial) fs::remove(m.partial, ignored);
-    throw OutputError(m.name + ": renaming " + m.partial.string() + " failed: " + ec.message());
-  }
+  h5::close_and_publish(m.file, m.partial, m.path, m.options.keep_partial, m.name);
 }
 
 std::size_t TimeHistoryWriter::samples() const { return impl_->written + impl_->buffered; }
