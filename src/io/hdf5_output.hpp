@@ -27,6 +27,7 @@
 #include <variant>
 #include <vector>
 
+#include "src/common/error.hpp"
 #include "src/run/time_history.hpp"
 
 namespace cosim::app {
@@ -34,9 +35,10 @@ namespace cosim::app {
 struct SceneSpec;
 
 // An HDF5 or file-system failure, naming the file and the operation.
-class OutputError : public std::runtime_error {
+// (The message starts with the file; the context carries no second copy of it.)
+class OutputError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit OutputError(const std::string& message) : Error({}, message) {}
 };
 
 
