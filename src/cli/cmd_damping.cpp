@@ -20,6 +20,7 @@
 
 #include "fe/error.hpp"
 #include "src/cli/commands.hpp"
+#include "src/cli/study_flags.hpp"
 #include "src/studies/damping.hpp"
 #include "src/common/json.hpp"
 #include "src/io/output_files.hpp"
@@ -273,7 +274,7 @@ void register_damping_command(CLI::App& app) {
   critical->add_option("--tolerance", cr->options.relative_tolerance, "final bracket width relative to alpha_cr")
       ->capture_default_str();
   critical->add_flag("--json", cr->json, "print only JSON on stdout");
-  critical->callback([cr]() { run_critical(*cr); });
+  critical->callback([cr]() { with_flag_names([&] { run_critical(*cr); }, {{"relative_tolerance", "--tolerance"}}); });
 
   auto fc = std::make_shared<FitCommand>();
   CLI::App* fit = damping->add_subcommand(
@@ -295,7 +296,11 @@ void register_damping_command(CLI::App& app) {
   fit->add_option("--body", fc->options.body, "FE body (default: the probe's)");
   fit->add_option("--out", fc->out, "write fit.csv, validation.csv, fit.json and fit.png here");
   fit->add_flag("--json", fc->json, "print only JSON on stdout");
-  fit->callback([fc]() { run_fit(*fc); });
+  fit->callback([fc]() {
+    with_flag_names([&] { run_fit(*fc); }, {{"parameters", "--fit"},
+                                            {"sample_every_s", "--sample-every"},
+                                            {"max_evaluations", "--max-evals"}});
+  });
 }
 
 }  // namespace cosim::app

@@ -3,7 +3,10 @@
 add_library(cosim_studies STATIC
   damping.cpp
   measured_record.cpp
+  modal.cpp
   ring_down.cpp
+  timing.cpp
+  timestep.cpp
 )
 target_include_directories(cosim_studies PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cosim_studies PUBLIC cosim_run cosim_io cosim_model PRIVATE yaml-cpp)

@@ -11,6 +11,7 @@
 
 #include "fe/modal.hpp"
 #include "src/model/scene_runtime.hpp"
+#include "src/studies/study_input.hpp"
 
 namespace cosim::app {
 
@@ -67,7 +68,7 @@ ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const s
     for (std::size_t i = 0; i < spec.fe_bodies.size(); ++i)
       if (spec.fe_bodies[i].name == body) body_index = static_cast<int>(i);
     if (body_index < 0)
-      throw std::invalid_argument("--body: no FE body \"" + body + "\" (the scene has: " + fe_body_names(spec) + ")");
+      throw InvalidStudyInput("body", "no FE body \"" + body + "\" (the scene has: " + fe_body_names(spec) + ")");
   }
   if (!probe.empty()) {
     std::string names;
@@ -76,23 +77,23 @@ ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const s
       if (is_displacement_probe(ps)) names += (names.empty() ? "" : ", ") + ps.name;
       if (ps.name != probe) continue;
       if (!is_displacement_probe(ps))
-        throw std::invalid_argument(probe_where + ": probe \"" + probe + "\" is a " + to_string(ps.kind) +
+        throw InvalidStudyInput(probe_where, "probe \"" + probe + "\" is a " + to_string(ps.kind) +
                                     " probe, not a displacement (point or finger_tip) probe");
       const FeBodySpec* b = spec.find_fe_body(ps.body);
-      if (!b) throw std::invalid_argument(probe_where + ": probe \"" + probe + "\" is on \"" + ps.body + "\", not an FE body");
+      if (!b) throw InvalidStudyInput(probe_where, "probe \"" + probe + "\" is on \"" + ps.body + "\", not an FE body");
       const int index = static_cast<int>(b - spec.fe_bodies.data());
       if (body_index >= 0 && index != body_index)
-        throw std::invalid_argument(probe_where + ": probe \"" + probe + "\" is on body \"" + ps.body + "\", not on --body " + body);
+        throw InvalidStudyInput(probe_where, "probe \"" + probe + "\" is on body \"" + ps.body + "\", not on body \"" + body + "\"");
       c.body = index;
       c.probe = p;
       return c;
     }
-    throw std::invalid_argument(probe_where + ": the scene has no probe \"" + probe + "\" (its displacement probes: " +
+    throw InvalidStudyInput(probe_where, "the scene has no probe \"" + probe + "\" (its displacement probes: " +
                                 (names.empty() ? "none" : names) + ")");
   }
   if (body_index < 0) {
     if (spec.fe_bodies.size() != 1)
-      throw std::invalid_argument("--body: the scene has " + std::to_string(spec.fe_bodies.size()) +
+      throw InvalidStudyInput("body", "the scene has " + std::to_string(spec.fe_bodies.size()) +
                                   " FE bodies (" + fe_body_names(spec) + "); name one");
     body_index = 0;
   }
@@ -104,7 +105,7 @@ ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const s
         c.probe = p;
         return c;
       }
-  throw std::invalid_argument("--probe: body \"" + name + "\" has no finger_tip or point probe; add one to the scene");
+  throw InvalidStudyInput("probe", "body \"" + name + "\" has no finger_tip or point probe; add one to the scene");
 }
 
 ProbeHistory simulate_probe(SceneSpec spec, std::size_t probe, double end_time_s, double every_s,
@@ -155,10 +156,10 @@ double sdof_detectable_zeta(double threshold, double periods) {
 
 CriticalResult critical_alpha(const SceneSpec& spec, const CriticalOptions& o,
                               const std::function<void(const CriticalRun&)>& on_run) {
-  if (!(o.threshold > 0.0 && o.threshold < 1.0)) throw std::invalid_argument("--threshold: must be in (0, 1)");
-  if (!(o.periods >= 1.0 && o.periods <= 100.0)) throw std::invalid_argument("--periods: must be in [1, 100]");
+  if (!(o.threshold > 0.0 && o.threshold < 1.0)) throw InvalidStudyInput("threshold", "must be in (0, 1)");
+  if (!(o.periods >= 1.0 && o.periods <= 100.0)) throw InvalidStudyInput("periods", "must be in [1, 100]");
   if (!(o.relative_tolerance > 0.0 && o.relative_tolerance < 1.0))
-    throw std::invalid_argument("--tolerance: must be in (0, 1)");
+    throw InvalidStudyInput("relative_tolerance", "must be in (0, 1)");
   const ProbeChoice choice = choose_probe(spec, o.body, o.probe);
   const auto& g = spec.simulation.gravity;
   if (g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0)
@@ -250,15 +251,15 @@ std::vector<FitParameter> parse_fit_parameters(const std::string& list) {
     else if (name == "beta") p = FitParameter::Beta;
     else if (name == "E") p = FitParameter::E;
     else if (name == "t0") p = FitParameter::TimeOffset;
-    else throw std::invalid_argument("--fit: \"" + name + "\" is not one of alpha, beta, E, t0");
+    else throw InvalidStudyInput("parameters", "\"" + name + "\" is not one of alpha, beta, E, t0");
     if (std::find(out.begin(), out.end(), p) != out.end())
-      throw std::invalid_argument("--fit: " + name + " is listed twice");
+      throw InvalidStudyInput("parameters", name + " is listed twice");
     out.push_back(p);
     start = end + 1;
   }
   if (std::find(out.begin(), out.end(), FitParameter::Alpha) == out.end() &&
       std::find(out.begin(), out.end(), FitParameter::Beta) == out.end())
-    throw std::invalid_argument("--fit: fit alpha or beta (a damping parameter)");
+    throw InvalidStudyInput("parameters", "fit alpha or beta (a damping parameter)");
   return out;
 }
 
@@ -379,9 +380,9 @@ class Misfit {
 FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredChannel& record,
                       const FitOptions& o, const SceneSpec* validation_spec, const MeasuredChannel* validation_record,
                       const std::function<void(const FitProgress&)>& on_evaluation) {
-  if (o.parameters.empty()) throw std::invalid_argument("--fit: nothing to fit");
-  if (!(o.sample_every_s > 0.0)) throw std::invalid_argument("sample interval must be > 0 s");
-  if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw std::invalid_argument("--confidence: must be in (0, 1)");
+  if (o.parameters.empty()) throw InvalidStudyInput("parameters", "nothing to fit");
+  if (!(o.sample_every_s > 0.0)) throw InvalidStudyInput("sample_every_s", "sample interval must be > 0 s");
+  if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw InvalidStudyInput("confidence", "must be in (0, 1)");
   const ProbeChoice choice = choose_probe(spec, o.body, spec.probes.at(probe).name);
   const int body = choice.body;
   auto fitted = [&](FitParameter p) { return std::find(o.parameters.begin(), o.parameters.end(), p) != o.parameters.end(); };

@@ -25,14 +25,14 @@ namespace cosim::app {
 
 // The FE body and displacement probe a damping experiment looks at. Empty names pick
 // the defaults: the only FE body (an error when there are several), and its first
-// finger_tip probe (else its first point probe). Throws std::invalid_argument naming
-// the option ("--body", "--probe") or the map key (`probe_where`) that is wrong.
+// finger_tip probe (else its first point probe). Throws InvalidStudyInput naming the
+// input ("body", "probe") or the map key (`probe_where`) that is wrong.
 struct ProbeChoice {
   int body = 0;            // index into spec.fe_bodies
   std::size_t probe = 0;   // index into spec.probes
 };
 ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const std::string& probe,
-                         const std::string& probe_where = "--probe");
+                         const std::string& probe_where = "probe");
 
 // A probe's displacement (m, scene frame) sampled at the first step end at or after
 // each multiple of `every_s`.
@@ -43,7 +43,9 @@ struct ProbeHistory {
   double wall_s = 0.0;
 };
 // Runs `spec` (its end_time_s replaced by `end_time_s`). `keep_going(t, u)`, when
-// given, is called at each sample and stops the run when it returns false.
+// given, is called at each sample and stops the run when it returns false. This is
+// the one place where the studies sample a simulated run (every damping evaluation
+// goes through it); it is to be replaced by the run layer's sampler (src/run/).
 ProbeHistory simulate_probe(SceneSpec spec, std::size_t probe, double end_time_s, double every_s,
                             const std::function<bool(double, const std::array<double, 3>&)>& keep_going = {});
 
@@ -100,7 +102,7 @@ double sdof_detectable_zeta(double threshold, double periods);
 // ---- fitting to a measured record ----------------------------------------------------
 enum class FitParameter { Alpha, Beta, E, TimeOffset };
 const char* to_string(FitParameter p);
-// "alpha,E,t0" -> parameters (std::invalid_argument naming --fit otherwise).
+// "alpha,E,t0" -> parameters (InvalidStudyInput naming "parameters" otherwise).
 std::vector<FitParameter> parse_fit_parameters(const std::string& list);
 
 struct FitBounds {
