@@ -9,4 +9,4 @@ add_library(cosim_studies STATIC
   timestep.cpp
 )
 target_include_directories(cosim_studies PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cosim_studies PUBLIC cosim_run cosim_io cosim_model PRIVATE yaml-cpp)
+target_link_libraries(cosim_studies PUBLIC cosim_run cosim_io cosim_model)

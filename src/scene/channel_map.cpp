@@ -1,0 +1,196 @@
+#include "src/scene/channel_map.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+
+#include "src/common/error.hpp"
+
+namespace cosim::app {
+
+namespace {
+
+std::string location(const std::string& file, int line, int column) {
+  std::string s = file;
+  if (line > 0) s.append(":").append(std::to_string(line));
+  if (column > 0) s.append(":").append(std::to_string(column));
+  return s;
+}
+
+// An error at FILE:LINE:COLUMN (1-based, 0 = unknown) about `key`.
+Error map_error(const std::string& file, int line, int column, const std::string& key, const std::string& message) {
+  ErrorContext context;
+  context.file = file;
+  context.line = line;
+  context.column = column;
+  context.key = key;
+  return Error(context, message);
+}
+
+// ---- map file ------------------------------------------------------------------------
+struct MapReader {
+  std::string file;
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& message) const {
+    const YAML::Mark m = node.Mark();
+    throw map_error(file, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0, key, message);
+  }
+  std::string where(const YAML::Node& node) const {
+    const YAML::Mark m = node.Mark();
+    return location(file, m.line + 1, m.column + 1);
+  }
+  void only_keys(const YAML::Node& map, const std::string& key, const std::set<std::string>& allowed) const {
+    if (!map.IsMap()) fail(map, key, "must be a mapping");
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(kv.first, key.empty() ? k : key + "." + k, "unknown key (allowed: " + list + ")");
+      }
+    }
+  }
+  YAML::Node required(const YAML::Node& map, const std::string& parent, const std::string& k) const {
+    const YAML::Node n = map[k];
+    if (!n) fail(map, parent.empty() ? k : parent + "." + k, "missing");
+    return n;
+  }
+  std::string string(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "must be a string");
+    return n.as<std::string>();
+  }
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "must be a number");
+    const std::string text = n.as<std::string>();
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+      fail(n, key, "must be a finite number, got \"" + text + "\"");
+    return v;
+  }
+  std::array<double, 3> vec3(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence() || n.size() != 3) fail(n, key, "must be a list of 3 numbers");
+    return {number(n[0], key + ".0"), number(n[1], key + ".1"), number(n[2], key + ".2")};
+  }
+};
+
+}  // namespace
+
+const MarkerColumns* ChannelMap::find_marker(const std::string& name) const {
+  for (const auto& m : markers)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+ChannelMap load_channel_map(const std::string& path) {
+  MapReader r{path};
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw map_error(path, 0, 0, "", "cannot read the file");
+  } catch (const YAML::Exception& e) {
+    throw map_error(path, e.mark.line + 1, e.mark.column + 1, "", e.msg);
+  }
+  ChannelMap m;
+  m.file = path;
+  r.only_keys(root, "", {"time_column", "markers", "channel", "frame", "release"});
+  if (const YAML::Node n = root["time_column"]) {
+    m.time_column = r.string(n, "time_column");
+    m.time_where = r.where(n);
+  } else {
+    m.time_where = path + " (default time_column)";
+  }
+  const YAML::Node markers = r.required(root, "", "markers");
+  if (!markers.IsMap() || markers.size() == 0) r.fail(markers, "markers", "must be a mapping of marker names to [x, y, z] columns");
+  for (const auto& kv : markers) {
+    const std::string name = kv.first.as<std::string>();
+    const std::string key = "markers." + name;
+    if (!kv.second.IsSequence() || kv.second.size() != 3) r.fail(kv.second, key, "must be a list of 3 column names");
+    MarkerColumns mc{name, {}, r.where(kv.second)};
+    for (int c = 0; c < 3; ++c) mc.columns[c] = r.string(kv.second[c], key + "." + std::to_string(c));
+    m.markers.push_back(mc);
+  }
+  const YAML::Node channel = r.required(root, "", "channel");
+  r.only_keys(channel, "channel", {"marker", "probe", "components"});
+  const YAML::Node marker = r.required(channel, "channel", "marker");
+  m.channel_marker = r.string(marker, "channel.marker");
+  if (!m.find_marker(m.channel_marker)) r.fail(marker, "channel.marker", "no marker \"" + m.channel_marker + "\" under markers");
+  const YAML::Node probe = r.required(channel, "channel", "probe");
+  m.channel_probe = r.string(probe, "channel.probe");
+  m.channel_probe_where = r.where(probe);
+  if (const YAML::Node list = channel["components"]) {
+    if (!list.IsSequence() || list.size() == 0) r.fail(list, "channel.components", "must be a list of x, y, z");
+    m.components = {false, false, false};
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string c = r.string(list[i], "channel.components." + std::to_string(i));
+      if (c != "x" && c != "y" && c != "z")
+        r.fail(list[i], "channel.components." + std::to_string(i), "\"" + c + "\" is not one of: x, y, z");
+      m.components[static_cast<std::size_t>(c[0] - 'x')] = true;
+    }
+  }
+
+  const YAML::Node frame = r.required(root, "", "frame");
+  r.only_keys(frame, "frame", {"fit", "markers", "nominal", "frames", "capture_gravity"});
+  const YAML::Node fit = r.required(frame, "frame", "fit");
+  const std::string fit_kind = r.string(fit, "frame.fit");
+  if (fit_kind == "rigid") {
+    m.frame = ChannelMap::Frame::Rigid;
+  } else if (fit_kind == "identity") {
+    m.frame = ChannelMap::Frame::Identity;
+  } else {
+    r.fail(fit, "frame.fit", "\"" + fit_kind + "\" is not one of: rigid, identity");
+  }
+  if (m.frame == ChannelMap::Frame::Rigid) {
+    const YAML::Node list = r.required(frame, "frame", "markers");
+    const YAML::Node nominal = r.required(frame, "frame", "nominal");
+    if (!list.IsSequence() || list.size() < 3) r.fail(list, "frame.markers", "must list at least 3 markers");
+    if (!nominal.IsMap()) r.fail(nominal, "frame.nominal", "must map marker names to [x, y, z] (m)");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string name = r.string(list[i], "frame.markers." + std::to_string(i));
+      if (!m.find_marker(name)) r.fail(list[i], "frame.markers." + std::to_string(i), "no marker \"" + name + "\" under markers");
+      const YAML::Node p = nominal[name];
+      if (!p) r.fail(nominal, "frame.nominal." + name, "missing (every frame marker needs its nominal position)");
+      m.frame_markers.push_back(name);
+      m.nominal_m.push_back(r.vec3(p, "frame.nominal." + name));
+    }
+  }
+  if (const YAML::Node n = frame["frames"]) {
+    const double v = r.number(n, "frame.frames");
+    if (v < 1 || v != std::floor(v)) r.fail(n, "frame.frames", "must be an integer >= 1");
+    m.frame_fit_frames = static_cast<int>(v);
+  }
+  if (const YAML::Node n = frame["capture_gravity"]) {
+    const std::array<double, 3> g = r.vec3(n, "frame.capture_gravity");
+    const double norm = std::hypot(g[0], g[1], g[2]);
+    if (norm == 0.0) r.fail(n, "frame.capture_gravity", "must not be the zero vector");
+    m.capture_gravity = std::array<double, 3>{g[0] / norm, g[1] / norm, g[2] / norm};
+  }
+
+  const YAML::Node release = r.required(root, "", "release");
+  r.only_keys(release, "release", {"detect", "threshold_m", "baseline_s", "time_s"});
+  const YAML::Node detect = r.required(release, "release", "detect");
+  const std::string how = r.string(detect, "release.detect");
+  if (how == "displacement") {
+    m.release = ChannelMap::Release::Displacement;
+  } else if (how == "time") {
+    m.release = ChannelMap::Release::Time;
+    m.release_time_s = r.number(r.required(release, "release", "time_s"), "release.time_s");
+  } else {
+    r.fail(detect, "release.detect", "\"" + how + "\" is not one of: displacement, time");
+  }
+  if (const YAML::Node n = release["threshold_m"]) {
+    m.release_threshold_m = r.number(n, "release.threshold_m");
+    if (m.release_threshold_m <= 0.0) r.fail(n, "release.threshold_m", "must be > 0 m");
+  }
+  if (const YAML::Node n = release["baseline_s"]) {
+    m.baseline_s = r.number(n, "release.baseline_s");
+    if (m.baseline_s <= 0.0) r.fail(n, "release.baseline_s", "must be > 0 s");
+  }
+  return m;
+}
+
+}  // namespace cosim::app
