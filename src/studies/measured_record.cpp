@@ -13,20 +13,18 @@ namespace cosim::app {
 
 namespace {
 
-std::string location(const std::string& file, int line, int column) {
-  std::string s = file;
-  if (line > 0) s.append(":").append(std::to_string(line));
-  if (column > 0) s.append(":").append(std::to_string(column));
-  return s;
+ErrorContext at(std::string file, int line, int column) {
+  ErrorContext context;
+  context.file = std::move(file);
+  context.line = line;
+  context.column = column;
+  return context;
 }
 
 }  // namespace
 
 DataError::DataError(std::string file, int line, int column, const std::string& message)
-    : std::runtime_error(location(file, line, column) + ": " + message),
-      file_(std::move(file)),
-      line_(line),
-      column_(column) {}
+    : Error(at(std::move(file), line, column), message) {}
 
 std::size_t CsvTable::column(const std::string& name, const std::string& where) const {
   for (std::size_t c = 0; c < columns.size(); ++c)

@@ -19,21 +19,19 @@
 #include <string>
 #include <vector>
 
+#include "src/common/error.hpp"
 #include "src/scene/channel_map.hpp"
 
 namespace cosim::app {
 
-class DataError : public std::runtime_error {
+// An error in a measured record: app::Error with the file, line and column.
+class DataError : public Error {
  public:
   // line and column 1-based, 0 when not known.
   DataError(std::string file, int line, int column, const std::string& message);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }
-  int column() const { return column_; }
-
- private:
-  std::string file_;
-  int line_, column_;
+  const std::string& file() const { return context().file; }
+  int line() const { return context().line; }
+  int column() const { return context().column; }
 };
 
 // A numeric table: columns[c] names values[c] (one value per data row).
