@@ -25,6 +25,7 @@
 
 #include "fe/mesh_io.hpp"
 #include "src/cli/commands.hpp"
+#include "src/cli/scene_run_path.hpp"
 #include "src/io/field_output.hpp"
 #include "src/io/hdf5_output.hpp"
 #include "src/common/json.hpp"
@@ -37,14 +38,6 @@ namespace cosim::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RunOptions {
-  std::string scene;
-  std::vector<std::string> overrides;
-  std::string out = "out";
-  bool json = false;
-  bool quiet = false;
-};
 
 // VTU + PVD snapshots of the selected FE bodies (output.fields.format: vtu).
 class VtuSeries {
@@ -91,9 +84,10 @@ class VtuSeries {
   bool done_ = false;
 };
 
-void run_scene(const RunOptions& o) {
+}  // namespace
+
+void run_scene_spec(const SceneSpec& spec, const RunOptions& o) {
   // 1. Everything that can fail on the input, before any file exists.
-  const SceneSpec spec = load_scene(o.scene, o.overrides);
   SceneRuntime rt(spec);
   std::vector<int> field_bodies;
   if (spec.output.fields.every_s > 0.0) {
@@ -264,8 +258,6 @@ void run_scene(const RunOptions& o) {
   }
 }
 
-}  // namespace
-
 void register_run_command(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scene file: co-simulation of FE and rigid bodies with contact; "
@@ -278,7 +270,7 @@ void register_run_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the summary as JSON on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
-  cmd->callback([o]() { run_scene(*o); });
+  cmd->callback([o]() { run_scene_spec(load_scene(o->scene, o->overrides), *o); });
 }
 
 }  // namespace cosim::app

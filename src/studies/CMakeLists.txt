@@ -2,6 +2,7 @@
 # modal, damping identification; a scene run with its output files.
 add_library(cosim_studies STATIC
   damping.cpp
+  impulse_preset.cpp
   measured_record.cpp
   modal.cpp
   ring_down.cpp
