@@ -15,14 +15,7 @@ namespace {
 // A 100 x 10 x 10 mm rubber cantilever of 20 x 2 x 2 hexes, clamped at x = 0.
 ModalStudyOptions cantilever() {
   ModalStudyOptions o;
-  fe::BoxMeshSpec box;
-  box.lx = 0.1;
-  box.ly = 0.01;
-  box.lz = 0.01;
-  box.nx = 20;
-  box.ny = 2;
-  box.nz = 2;
-  o.box = box;
+  o.box = fe::BoxMeshSpec{{0.0, 0.0, 0.0}, 0.1, 0.01, 0.01, 20, 2, 2};  // origin, lx, ly, lz, nx, ny, nz
   o.E = 6.1e6;
   o.nu = 0.49;
   o.rho = 1000.0;
