@@ -165,7 +165,7 @@ CriticalResult critical_alpha(const SceneSpec& spec, const CriticalOptions& o,
   if (g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0)
     throw std::invalid_argument(
         "simulation.gravity: the criterion needs a free vibration about the initial state (rest position u = 0), "
-        "but gravity is on; use an impulse scene or --set simulation.gravity=[0,0,0]");
+        "but gravity is on; use an impulse scene or set simulation.gravity to [0, 0, 0]");
 
   CriticalResult result;
   result.omega1 = first_bending_omega(spec, choice.body);
