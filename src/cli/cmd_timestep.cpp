@@ -163,7 +163,7 @@ void run_study(const Options& o) {
   TimestepStudyOptions options;
   options.study = with_flag_names([&] { return parse_timestep_study(o.study); });
   if (!o.out_opt->count()) throw InvalidParameter("--out", "required with --study (output directory)");
-  options.out_dir = prepare_out_dir(o.out);
+  options.out_dir = prepare_out_dir(o.out, "--out");
   const TimestepStudyResult r = run_timestep_study(options);
   if (r.study == TimestepStudy::Table2) print_table2(r, o.json);
   else print_table3(r, o.json);

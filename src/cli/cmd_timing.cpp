@@ -10,7 +10,7 @@
 // The study (what is measured and how) is src/studies/timing.hpp; this file declares
 // the flags, parses --models and --sweep, prints text or JSON and writes the files.
 // Files (--out DIR): timing.csv, timing.md, timing.png, or sweep_<key>.csv / .md / .png
-// (tools/plot_timing.py; the plot is skipped with a note when matplotlib is missing).
+// (python/cosim_plots/timing.py; the plot is skipped with a note when matplotlib is missing).
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -55,10 +55,10 @@ void report(const Options& o, const std::string& stem, const std::string& csv, c
             const std::string& note) {
   std::string plot_note;
   if (o.out_opt->count()) {
-    const fs::path dir = prepare_out_dir(o.out);
+    const fs::path dir = prepare_out_dir(o.out, "--out");
     write_file_atomically(dir / (stem + ".csv"), csv);
     write_file_atomically(dir / (stem + ".md"), md);
-    plot_note = run_plot_script("plot_timing.py", dir);
+    plot_note = run_plots("timing", dir);
   }
   if (o.json) {
     json.set("out", o.out_opt->count() ? Json(o.out) : Json())

@@ -6,6 +6,7 @@ add_library(cosim_studies STATIC
   measured_record.cpp
   modal.cpp
   ring_down.cpp
+  scene_run.cpp
   timing.cpp
   timestep.cpp
 )

@@ -8,7 +8,7 @@
 #include "fe/mesh_io.hpp"
 #include "src/common/text.hpp"
 #include "src/model/scene_body.hpp"
-#include "src/model/scene_runtime.hpp"
+#include "src/run/scene_runtime.hpp"
 #include "src/scene/parser.hpp"
 #include "src/studies/study_input.hpp"
 

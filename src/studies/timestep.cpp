@@ -122,7 +122,7 @@ void run_table3(const fs::path& dir, TimestepStudyResult& result) {
     write_file_atomically(path, content);
     result.files.push_back(path);
   }
-  result.plots_skipped = run_plot_script("plot_timestep_study.py", dir);
+  result.plots_skipped = run_plots("timestep_study", dir);
   if (result.plots_skipped.empty()) result.plots.push_back(dir / "fig2_timestep_study.png");
 }
 

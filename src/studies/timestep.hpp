@@ -66,7 +66,7 @@ struct TimestepStudyResult {
 };
 
 // Table2: OUT/table2.csv. Table3: OUT/table3_{E,rho,Le,nu}.csv (sweeps of quad 1, a
-// square shell) and OUT/fig2_timestep_study.png (tools/plot_timestep_study.py; skipped
+// square shell) and OUT/fig2_timestep_study.png (python/cosim_plots/timestep_study.py; skipped
 // with a reason when python/matplotlib are missing). Everything is computed before the
 // first file is written; each file is written atomically.
 TimestepStudyResult run_timestep_study(const TimestepStudyOptions& options);

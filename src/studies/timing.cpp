@@ -11,7 +11,7 @@
 #include "src/common/text.hpp"
 #include "src/model/finger_models.hpp"
 #include "src/model/scene_body.hpp"
-#include "src/model/scene_runtime.hpp"
+#include "src/run/scene_runtime.hpp"
 #include "src/scene/parser.hpp"
 #include "src/studies/study_input.hpp"
 
