@@ -10,7 +10,9 @@
 #include <tuple>
 
 #include "fe/modal.hpp"
+#include "src/run/probe_sampler.hpp"
 #include "src/run/scene_runtime.hpp"
+#include "src/run/stop_token.hpp"
 #include "src/studies/study_input.hpp"
 
 namespace cosim::app {
@@ -18,10 +20,6 @@ namespace cosim::app {
 namespace {
 
 using std::numbers::pi;
-
-// Thrown from SceneRuntime::run's per-step callback to end a run early (the runtime
-// has no stop request; it owns no state that an early return would leave inconsistent).
-struct StopRun {};
 
 std::string fe_body_names(const SceneSpec& spec) {
   std::string s;
@@ -113,25 +111,17 @@ ProbeHistory simulate_probe(SceneSpec spec, std::size_t probe, double end_time_s
   spec.simulation.end_time_s = end_time_s;
   spec.output.fields.every_s = 0.0;
   SceneRuntime runtime(spec);
-  ProbeHistory h;
-  h.time_s.reserve(static_cast<std::size_t>(end_time_s / every_s) + 2);
-  h.displacement_m.reserve(h.time_s.capacity());
-  double next_sample = 0.0;
+  // The run layer's probe record: the first step end at or after each multiple of
+  // every_s (src/run/sample_clock.hpp); `keep_going` false stops after that step.
+  ProbeSampler sampler(probe, every_s, end_time_s, keep_going);
+  RunObserver* const observers[] = {&sampler};
+  StopToken stop;
   const auto wall_start = std::chrono::steady_clock::now();
-  try {
-    // Called every step; the probe is read (one small allocation) only at samples.
-    runtime.run([&](const SceneRuntime& rt) {
-      const double t = rt.time();
-      if (t < next_sample * (1.0 - 1e-9) - 1e-15) return;
-      const std::vector<double> v = rt.probe_values(probe);
-      const std::array<double, 3> u{v[0], v[1], v[2]};
-      h.time_s.push_back(t);
-      h.displacement_m.push_back(u);
-      while (next_sample <= t * (1.0 + 1e-9) + 1e-15) next_sample += every_s;
-      if (keep_going && !keep_going(t, u)) throw StopRun{};
-    });
-  } catch (const StopRun&) {
-  }
+  runtime.run(observers, stop);
+  ProbeHistory h;
+  ProbeRecord record = sampler.take_record();
+  h.time_s = std::move(record.time_s);
+  h.displacement_m = std::move(record.values);
   h.steps = runtime.simulation().step_count();
   h.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return h;

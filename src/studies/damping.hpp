@@ -43,9 +43,9 @@ struct ProbeHistory {
   double wall_s = 0.0;
 };
 // Runs `spec` (its end_time_s replaced by `end_time_s`). `keep_going(t, u)`, when
-// given, is called at each sample and stops the run when it returns false. This is
-// the one place where the studies sample a simulated run (every damping evaluation
-// goes through it); it is to be replaced by the run layer's sampler (src/run/).
+// given, is called at each sample and stops the run when it returns false. The one
+// place where the studies sample a simulated run (every damping evaluation goes
+// through it), with the run layer's ProbeSampler (src/run/probe_sampler.hpp).
 ProbeHistory simulate_probe(SceneSpec spec, std::size_t probe, double end_time_s, double every_s,
                             const std::function<bool(double, const std::array<double, 3>&)>& keep_going = {});
 
