@@ -3,12 +3,15 @@
 // run plots on), and other values are the scene's --set overrides of the same keys.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "src/scene/parser.hpp"
 #include "src/studies/impulse_preset.hpp"
 #include "src/studies/study_input.hpp"
+#include "tests/support/command_checks.hpp"
+#include "tests/support/run_command.hpp"
 
 namespace cosim::app {
 namespace {
@@ -89,6 +92,26 @@ TEST(ImpulsePreset, RejectedOptionsNameTheirField) {
   EXPECT_EQ(rejected([](ImpulsePresetOptions& o) { o.pulse_ms = 0.0; }), "pulse_ms");
   EXPECT_EQ(rejected([](ImpulsePresetOptions& o) { o.threads = 0; }), "threads");
   EXPECT_EQ(rejected([](ImpulsePresetOptions& o) { o.sample_every = 0.0; }), "sample_every");
+}
+
+// The command runs the preset like `cosim run`: the time history OUT/impulse.h5 and the
+// run summary; bad flags are one line naming the flag, with nothing written.
+TEST(ImpulsePreset, CommandWritesTheRunOutputs) {
+  test::TempDir dir;
+  const std::string out = (dir.path() / "run").string();
+  const auto r = test::run_cosim({"impulse", "--duration", "0.002", "--fields-every", "0", "--out", out, "--json",
+                                  "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << test::describe(r);
+  EXPECT_NE(r.out.find("\"scene\": \"impulse\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"file\": \"" + out + "/impulse.h5\""), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out + "/impulse.h5"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/tip.csv"));  // the former command's own files are gone
+
+  const std::string bad = (dir.path() / "bad").string();
+  test::expect_one_line_error(test::run_cosim({"impulse", "--nu", "0.6", "--out", bad}), "--nu");
+  test::expect_one_line_error(test::run_cosim({"impulse", "--pulse-ms", "0", "--out", bad}), "--pulse-ms");
+  test::expect_one_line_error(test::run_cosim({"impulse", "--model", "SM-X", "--out", bad}), "--model");
+  EXPECT_FALSE(std::filesystem::exists(bad));
 }
 
 }  // namespace
