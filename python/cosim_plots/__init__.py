@@ -3,7 +3,6 @@
   run             a `cosim run` time history (FILE.h5, the layout of src/studies/scene_run.hpp)
   timestep_study  `cosim timestep --study table3 --out DIR` (the paper's Fig. 2)
   timing          `cosim timing --out DIR` (Table 5 and sweeps)
-  impulse         `cosim impulse --out DIR`
   damping_fit     `cosim damping fit --out DIR`
 
 cosim finds this package through $COSIM_PLOTS_PATH, else beside its executable

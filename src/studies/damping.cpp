@@ -10,17 +10,16 @@
 #include <tuple>
 
 #include "fe/modal.hpp"
+#include "src/run/probe_sampler.hpp"
 #include "src/run/scene_runtime.hpp"
+#include "src/run/stop_token.hpp"
+#include "src/studies/study_input.hpp"
 
 namespace cosim::app {
 
 namespace {
 
 using std::numbers::pi;
-
-// Thrown from SceneRuntime::run's per-step callback to end a run early (the runtime
-// has no stop request; it owns no state that an early return would leave inconsistent).
-struct StopRun {};
 
 std::string fe_body_names(const SceneSpec& spec) {
   std::string s;
@@ -67,7 +66,7 @@ ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const s
     for (std::size_t i = 0; i < spec.fe_bodies.size(); ++i)
       if (spec.fe_bodies[i].name == body) body_index = static_cast<int>(i);
     if (body_index < 0)
-      throw std::invalid_argument("--body: no FE body \"" + body + "\" (the scene has: " + fe_body_names(spec) + ")");
+      throw InvalidStudyInput("body", "no FE body \"" + body + "\" (the scene has: " + fe_body_names(spec) + ")");
   }
   if (!probe.empty()) {
     std::string names;
@@ -76,23 +75,23 @@ ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const s
       if (is_displacement_probe(ps)) names += (names.empty() ? "" : ", ") + ps.name;
       if (ps.name != probe) continue;
       if (!is_displacement_probe(ps))
-        throw std::invalid_argument(probe_where + ": probe \"" + probe + "\" is a " + to_string(ps.kind) +
+        throw InvalidStudyInput(probe_where, "probe \"" + probe + "\" is a " + to_string(ps.kind) +
                                     " probe, not a displacement (point or finger_tip) probe");
       const FeBodySpec* b = spec.find_fe_body(ps.body);
-      if (!b) throw std::invalid_argument(probe_where + ": probe \"" + probe + "\" is on \"" + ps.body + "\", not an FE body");
+      if (!b) throw InvalidStudyInput(probe_where, "probe \"" + probe + "\" is on \"" + ps.body + "\", not an FE body");
       const int index = static_cast<int>(b - spec.fe_bodies.data());
       if (body_index >= 0 && index != body_index)
-        throw std::invalid_argument(probe_where + ": probe \"" + probe + "\" is on body \"" + ps.body + "\", not on --body " + body);
+        throw InvalidStudyInput(probe_where, "probe \"" + probe + "\" is on body \"" + ps.body + "\", not on body \"" + body + "\"");
       c.body = index;
       c.probe = p;
       return c;
     }
-    throw std::invalid_argument(probe_where + ": the scene has no probe \"" + probe + "\" (its displacement probes: " +
+    throw InvalidStudyInput(probe_where, "the scene has no probe \"" + probe + "\" (its displacement probes: " +
                                 (names.empty() ? "none" : names) + ")");
   }
   if (body_index < 0) {
     if (spec.fe_bodies.size() != 1)
-      throw std::invalid_argument("--body: the scene has " + std::to_string(spec.fe_bodies.size()) +
+      throw InvalidStudyInput("body", "the scene has " + std::to_string(spec.fe_bodies.size()) +
                                   " FE bodies (" + fe_body_names(spec) + "); name one");
     body_index = 0;
   }
@@ -104,7 +103,7 @@ ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const s
         c.probe = p;
         return c;
       }
-  throw std::invalid_argument("--probe: body \"" + name + "\" has no finger_tip or point probe; add one to the scene");
+  throw InvalidStudyInput("probe", "body \"" + name + "\" has no finger_tip or point probe; add one to the scene");
 }
 
 ProbeHistory simulate_probe(SceneSpec spec, std::size_t probe, double end_time_s, double every_s,
@@ -112,25 +111,17 @@ ProbeHistory simulate_probe(SceneSpec spec, std::size_t probe, double end_time_s
   spec.simulation.end_time_s = end_time_s;
   spec.output.fields.every_s = 0.0;
   SceneRuntime runtime(spec);
-  ProbeHistory h;
-  h.time_s.reserve(static_cast<std::size_t>(end_time_s / every_s) + 2);
-  h.displacement_m.reserve(h.time_s.capacity());
-  double next_sample = 0.0;
+  // The run layer's probe record: the first step end at or after each multiple of
+  // every_s (src/run/sample_clock.hpp); `keep_going` false stops after that step.
+  ProbeSampler sampler(probe, every_s, end_time_s, keep_going);
+  RunObserver* const observers[] = {&sampler};
+  StopToken stop;
   const auto wall_start = std::chrono::steady_clock::now();
-  try {
-    // Called every step; the probe is read (one small allocation) only at samples.
-    runtime.run([&](const SceneRuntime& rt) {
-      const double t = rt.time();
-      if (t < next_sample * (1.0 - 1e-9) - 1e-15) return;
-      const std::vector<double> v = rt.probe_values(probe);
-      const std::array<double, 3> u{v[0], v[1], v[2]};
-      h.time_s.push_back(t);
-      h.displacement_m.push_back(u);
-      while (next_sample <= t * (1.0 + 1e-9) + 1e-15) next_sample += every_s;
-      if (keep_going && !keep_going(t, u)) throw StopRun{};
-    });
-  } catch (const StopRun&) {
-  }
+  runtime.run(observers, stop);
+  ProbeHistory h;
+  ProbeRecord record = sampler.take_record();
+  h.time_s = std::move(record.time_s);
+  h.displacement_m = std::move(record.values);
   h.steps = runtime.simulation().step_count();
   h.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return h;
@@ -155,16 +146,16 @@ double sdof_detectable_zeta(double threshold, double periods) {
 
 CriticalResult critical_alpha(const SceneSpec& spec, const CriticalOptions& o,
                               const std::function<void(const CriticalRun&)>& on_run) {
-  if (!(o.threshold > 0.0 && o.threshold < 1.0)) throw std::invalid_argument("--threshold: must be in (0, 1)");
-  if (!(o.periods >= 1.0 && o.periods <= 100.0)) throw std::invalid_argument("--periods: must be in [1, 100]");
+  if (!(o.threshold > 0.0 && o.threshold < 1.0)) throw InvalidStudyInput("threshold", "must be in (0, 1)");
+  if (!(o.periods >= 1.0 && o.periods <= 100.0)) throw InvalidStudyInput("periods", "must be in [1, 100]");
   if (!(o.relative_tolerance > 0.0 && o.relative_tolerance < 1.0))
-    throw std::invalid_argument("--tolerance: must be in (0, 1)");
+    throw InvalidStudyInput("relative_tolerance", "must be in (0, 1)");
   const ProbeChoice choice = choose_probe(spec, o.body, o.probe);
   const auto& g = spec.simulation.gravity;
   if (g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0)
     throw std::invalid_argument(
         "simulation.gravity: the criterion needs a free vibration about the initial state (rest position u = 0), "
-        "but gravity is on; use an impulse scene or --set simulation.gravity=[0,0,0]");
+        "but gravity is on; use an impulse scene or set simulation.gravity to [0, 0, 0]");
 
   CriticalResult result;
   result.omega1 = first_bending_omega(spec, choice.body);
@@ -250,15 +241,15 @@ std::vector<FitParameter> parse_fit_parameters(const std::string& list) {
     else if (name == "beta") p = FitParameter::Beta;
     else if (name == "E") p = FitParameter::E;
     else if (name == "t0") p = FitParameter::TimeOffset;
-    else throw std::invalid_argument("--fit: \"" + name + "\" is not one of alpha, beta, E, t0");
+    else throw InvalidStudyInput("parameters", "\"" + name + "\" is not one of alpha, beta, E, t0");
     if (std::find(out.begin(), out.end(), p) != out.end())
-      throw std::invalid_argument("--fit: " + name + " is listed twice");
+      throw InvalidStudyInput("parameters", name + " is listed twice");
     out.push_back(p);
     start = end + 1;
   }
   if (std::find(out.begin(), out.end(), FitParameter::Alpha) == out.end() &&
       std::find(out.begin(), out.end(), FitParameter::Beta) == out.end())
-    throw std::invalid_argument("--fit: fit alpha or beta (a damping parameter)");
+    throw InvalidStudyInput("parameters", "fit alpha or beta (a damping parameter)");
   return out;
 }
 
@@ -379,9 +370,9 @@ class Misfit {
 FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredChannel& record,
                       const FitOptions& o, const SceneSpec* validation_spec, const MeasuredChannel* validation_record,
                       const std::function<void(const FitProgress&)>& on_evaluation) {
-  if (o.parameters.empty()) throw std::invalid_argument("--fit: nothing to fit");
-  if (!(o.sample_every_s > 0.0)) throw std::invalid_argument("sample interval must be > 0 s");
-  if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw std::invalid_argument("--confidence: must be in (0, 1)");
+  if (o.parameters.empty()) throw InvalidStudyInput("parameters", "nothing to fit");
+  if (!(o.sample_every_s > 0.0)) throw InvalidStudyInput("sample_every_s", "sample interval must be > 0 s");
+  if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw InvalidStudyInput("confidence", "must be in (0, 1)");
   const ProbeChoice choice = choose_probe(spec, o.body, spec.probes.at(probe).name);
   const int body = choice.body;
   auto fitted = [&](FitParameter p) { return std::find(o.parameters.begin(), o.parameters.end(), p) != o.parameters.end(); };
