@@ -427,7 +427,7 @@ std::vector<std::string> sweep_overrides(const Sweep& s, double v, int b, const 
   std::vector<std::string> out;
   switch (body.mesh.kind) {
     case MeshSourceSpec::Kind::Finger: {
-      const FingerGeneratorSpec& f = body.mesh.finger;
+      const FingerRecipe f = effective_finger(body.mesh.finger);
       const std::string p = "mesh.finger.";
       if (scale) {
         for (const auto& [key, value] :

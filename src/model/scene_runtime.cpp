@@ -16,6 +16,7 @@
 #include "fe/error.hpp"
 #include "fe/mesh_generators.hpp"
 #include "fe/mesh_io.hpp"
+#include "src/model/finger_models.hpp"
 #include "rigid/error.hpp"
 
 namespace cosim::app {
@@ -74,14 +75,7 @@ fe::Mesh build_mesh(const FeBodySpec& b, const std::string& k) {
         break;
       }
       case MeshSourceSpec::Kind::Finger: {
-        const FingerGeneratorSpec& f = b.mesh.finger;
-        fe::FingerMeshSpec s{f.length_m, f.semi_axis_y_m, f.semi_axis_z_m, f.divisions_section, f.divisions_length};
-        s.root_taper_length = f.root_taper_length_m;
-        s.root_taper_scale = f.root_taper_scale;
-        s.rib_count = f.rib_count;
-        s.rib_height = f.rib_height_m;
-        s.rib_width = f.rib_width_m;
-        mesh = fe::make_finger_mesh(s);
+        mesh = fe::make_finger_mesh(finger_mesh_spec(effective_finger(b.mesh.finger)));
         break;
       }
       case MeshSourceSpec::Kind::Ellipsoid:
@@ -96,13 +90,14 @@ fe::Mesh build_mesh(const FeBodySpec& b, const std::string& k) {
   }
   bool has_hex = false, has_tet = false;
   for (const auto& block : mesh.blocks) (block.type == fe::ElementType::Hex8 ? has_hex : has_tet) = true;
-  if (b.element == ElementChoice::Tet4 && has_hex) {
+  const ElementChoice element = effective_element(b);
+  if (element == ElementChoice::Tet4 && has_hex) {
     try {
       mesh = fe::split_hex_to_tets(mesh);
     } catch (const fe::Error& e) {
       throw SceneRuntimeError(k + ".element", e.what());
     }
-  } else if (b.element == ElementChoice::Hex8 && has_tet) {
+  } else if (element == ElementChoice::Hex8 && has_tet) {
     throw SceneRuntimeError(k + ".element", "hex8 asked for, but the mesh has tet elements (a tet mesh cannot be "
                                             "turned into hexes; use auto or tet4)");
   }
@@ -374,7 +369,7 @@ SceneRuntime::SceneRuntime(const SceneSpec& spec) : spec_(spec) {
     options.gravity = vec(sim_spec.gravity);
     options.global_step_estimate = sim_spec.global_step_estimate;
     options.threads = sim_spec.threads;
-    fe::BlockSettings block{b.material, b.tet_formulation, b.hourglass};
+    fe::BlockSettings block{b.material, effective_tet_formulation(b), b.hourglass};
     const fe::Index n = mesh.num_nodes();
     try {
       models_.push_back(std::make_unique<fe::Model>(std::move(mesh), std::vector<fe::BlockSettings>{block}, options));

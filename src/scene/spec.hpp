@@ -2,9 +2,16 @@
 // A whole run as plain data: what a scene file (YAML) says, every value in SI units
 // with its default filled in by the parser (src/scene/parser.hpp), nothing built yet.
 // The runtime builder turns a SceneSpec into FE models, the rigid world, contact
-// pairs and outputs. The defaults written here in comments (and as member
-// initialisers) are those of the parser's schema table, which is the single source;
-// a test checks that the two agree.
+// pairs and outputs. Defaults are the member initialisers; the schema table
+// (src/scene/schema.cpp) states each key's type, unit, range and doc, and a test
+// (tests/scene/test_schema.cpp) checks that its default text equals the initialiser
+// as the JSON writer prints it.
+//
+// No derived values: a value the file leaves to a rule (a finger recipe, `auto`
+// element / tet formulation / load shape) stays empty or `Auto` here, and one
+// function next to the field computes what runs (effective_finger(),
+// effective_element(), effective_tet_formulation(), LoadSpec::effective_shape()).
+// Enum names: one NameTable per enum (src/scene/enum_names.hpp), beside the enum.
 //
 // Frames: every FE body is built in its local frame (the generator's or the mesh
 // file's coordinates) and then placed: x_world = R x_local + t. Node predicates
@@ -22,7 +29,8 @@
 #include "fe/model.hpp"
 #include "fe/stable_time_step.hpp"
 #include "rigid/motion_profile.hpp"
-#include "src/model/finger_models.hpp"
+#include "src/scene/enum_names.hpp"
+#include "src/scene/finger_recipe.hpp"
 
 namespace cosim::app {
 
@@ -95,23 +103,7 @@ struct BoxGeneratorSpec {
   Vec3d origin_m{0.0, 0.0, 0.0};          // m, lower corner
 };
 
-// A finger of the paper (src/model/finger_models.hpp). Keys left out of the scene take the
-// model's recipe (finger_mesh_spec): the parser resolves them, so every value here is
-// what the mesh generator gets (fe::FingerMeshSpec). For DM, a rib width left out is
-// 2.5 axial elements of the resolved divisions_length.
-struct FingerGeneratorSpec {
-  FingerModel model = FingerModel::SmA;
-  double length_m = 0.1143;          // m (4.5 in), > 0
-  double semi_axis_y_m = 0.0076;     // m, > 0 (bending direction)
-  double semi_axis_z_m = 0.012;      // m, > 0
-  int divisions_section = 5;         // >= 1; recipe: 5 (SM-B: 9)
-  int divisions_length = 29;         // >= 1; recipe: round(length / 3.89 mm) (SM-B: / 1.97 mm), >= 4
-  double root_taper_length_m = 0.0;  // m, >= 0; recipe: 0 (DM: 0.2 length)
-  double root_taper_scale = 1.0;     // (-), > 0; recipe: 1 (DM: 1.4)
-  int rib_count = 0;                 // >= 0; recipe: 0 (DM: 4)
-  double rib_height_m = 0.0;         // m, >= 0; recipe: 0 (DM: 1.5 mm)
-  double rib_width_m = 0.0;          // m, >= 0; recipe: 0 (DM: 2.5 axial elements)
-};
+// A finger of the paper: FingerGeneratorSpec, src/scene/finger_recipe.hpp.
 
 struct EllipsoidGeneratorSpec {
   Vec3d semi_axes_m{0.0, 0.0, 0.0};  // m, required, each > 0
@@ -124,6 +116,8 @@ struct EllipsoidGeneratorSpec {
 
 struct MeshSourceSpec {
   enum class Kind { Box, Finger, Ellipsoid, File };
+  static constexpr NameTable<Kind, 4> kKindNames{{
+      {Kind::Box, "box"}, {Kind::Finger, "finger"}, {Kind::Ellipsoid, "ellipsoid"}, {Kind::File, "file"}}};
   Kind kind = Kind::Box;  // exactly one of mesh.box / .finger / .ellipsoid / .file
   BoxGeneratorSpec box;
   FingerGeneratorSpec finger;
@@ -132,9 +126,26 @@ struct MeshSourceSpec {
 };
 
 // Element choice: Auto = what the source gives (hex8 for the generators except
-// SM-C fingers, which are tets; a file's own elements). The parser resolves Auto for
-// generators, so Auto remains only for files. Tet4 on a hex source = hex-to-tet split.
+// SM-C fingers, which are tets; a file's own elements): effective_element(). Tet4 on
+// a hex source = hex-to-tet split.
 enum class ElementChoice { Auto, Hex8, Tet4 };
+inline constexpr NameTable<ElementChoice, 3> kElementChoiceNames{{
+    {ElementChoice::Auto, "auto"}, {ElementChoice::Hex8, "hex8"}, {ElementChoice::Tet4, "tet4"}}};
+
+// Tet formulation: Auto = nodal-pressure for Neo-Hookean, constant-strain for linear
+// elastic: effective_tet_formulation().
+enum class TetFormulationChoice { Auto, ConstantStrain, NodalPressure };
+inline constexpr NameTable<TetFormulationChoice, 3> kTetFormulationChoiceNames{{
+    {TetFormulationChoice::Auto, "auto"},
+    {TetFormulationChoice::ConstantStrain, "constant-strain"},
+    {TetFormulationChoice::NodalPressure, "nodal-pressure"}}};
+
+// The material laws by their scene names (fe::to_string gives the same names).
+inline constexpr NameTable<fe::MaterialModel, 2> kMaterialModelNames{{
+    {fe::MaterialModel::NeoHookean, "neo-hookean"}, {fe::MaterialModel::LinearElastic, "linear-elastic"}}};
+
+// World / local axes by name: 0 = x, 1 = y, 2 = z.
+inline constexpr NameTable<int, 3> kAxisNames{{{0, "x"}, {1, "y"}, {2, "z"}}};
 
 struct SymmetryPlaneSpec {
   int normal = 0;             // 0 = x, 1 = y, 2 = z (world axis)
@@ -166,14 +177,18 @@ struct PointMassSpec {
 // An impulse J becomes the force amplitude F = J / integral_0^T g: J / T (constant),
 // J pi / (2 T) (half_sine); a ramp impulse is not allowed (it never ends).
 struct LoadSpec {
-  enum class Shape { Constant, HalfSine, Ramp };
+  enum class Shape { Auto, Constant, HalfSine, Ramp };
+  static constexpr NameTable<Shape, 4> kShapeNames{{
+      {Shape::Auto, "auto"}, {Shape::Constant, "constant"}, {Shape::HalfSine, "half_sine"}, {Shape::Ramp, "ramp"}}};
   NodeSelector node_set;
   bool impulse = false;          // vector is impulse_N_s (N s) rather than force_N (N)
   Vec3d vector{0.0, 0.0, 0.0};
-  Shape shape = Shape::Constant;  // "auto" resolved: constant (force), half_sine (impulse)
+  Shape shape = Shape::Auto;      // auto: effective_shape()
   double start_s = 0.0;           // s, >= 0
   double duration_s = 0.0;        // s, >= 0; > 0 for impulses and half_sine
 
+  // The history that runs: `shape`, or for Auto constant (a force) / half_sine (an impulse).
+  Shape effective_shape() const;
   // Total force (N) at time t.
   Vec3d force_at(double t) const;
 };
@@ -182,9 +197,7 @@ struct FeBodySpec {
   std::string name;  // required, unique among all bodies; [A-Za-z0-9_-]+
   MeshSourceSpec mesh;
   ElementChoice element = ElementChoice::Auto;
-  // Tet formulation: "auto" = nodal-pressure for Neo-Hookean, constant-strain for
-  // linear elastic; resolved by the parser.
-  fe::TetFormulation tet_formulation = fe::TetFormulation::NodalPressure;
+  TetFormulationChoice tet_formulation = TetFormulationChoice::Auto;
   fe::MaterialParameters material;  // model neo-hookean, E 6.1e6 Pa, nu 0.49, rho 1000 kg/m^3
   fe::HourglassControl hourglass;   // stiffness 1.0, viscous 0.0 (-)
   fe::RayleighDamping damping;      // alpha 0 1/s, beta 0 s
@@ -199,6 +212,11 @@ struct FeBodySpec {
 // ---- rigid bodies ------------------------------------------------------------------
 struct RigidShapeSpec {
   enum class Kind { Box, Cylinder, Plane, Ellipsoid, Mesh };
+  static constexpr NameTable<Kind, 5> kKindNames{{{Kind::Box, "box"},
+                                                  {Kind::Cylinder, "cylinder"},
+                                                  {Kind::Plane, "plane"},
+                                                  {Kind::Ellipsoid, "ellipsoid"},
+                                                  {Kind::Mesh, "mesh"}}};
   Kind kind = Kind::Box;                // exactly one of shape.box / cylinder / plane / ellipsoid / mesh
   Vec3d half_extents_m{0.0, 0.0, 0.0};  // box, m, each > 0
   double radius_m = 0.0;                // cylinder, m, > 0 (axis = local y)
@@ -208,6 +226,17 @@ struct RigidShapeSpec {
 };
 
 enum class RigidBodyType { Static, Kinematic, Dynamic };
+inline constexpr NameTable<RigidBodyType, 3> kRigidBodyTypeNames{{
+    {RigidBodyType::Static, "static"}, {RigidBodyType::Kinematic, "kinematic"}, {RigidBodyType::Dynamic, "dynamic"}}};
+
+// Motion profile kinds by their scene names (rigid::to_string gives the same names).
+inline constexpr NameTable<rigid::ProfileKind, 3> kProfileKindNames{{
+    {rigid::ProfileKind::Step, "step"},
+    {rigid::ProfileKind::Trapezoidal, "trapezoidal"},
+    {rigid::ProfileKind::SCurve, "s_curve"}}};
+
+// locked_dofs names: translations ux uy uz (0..2), rotations rx ry rz (3..5).
+inline constexpr NameTable<int, 6> kDofNames{{{0, "ux"}, {1, "uy"}, {2, "uz"}, {3, "rx"}, {4, "ry"}, {5, "rz"}}};
 
 // Profiles hold SI rates: m/s for translation, rad/s for rotation (levels_rpm are
 // converted); a_max in m/s^2 or rad/s^2, j_max in m/s^3 or rad/s^3.
@@ -265,6 +294,12 @@ enum class ProbeKind {
   MaxStress,     // max von Mises stress of an FE body
   Energies,      // global energy statistics
 };
+inline constexpr NameTable<ProbeKind, 6> kProbeKindNames{{{ProbeKind::Point, "point"},
+                                                          {ProbeKind::FingerTip, "finger_tip"},
+                                                          {ProbeKind::BodyCenter, "body_center"},
+                                                          {ProbeKind::ContactForce, "contact_force"},
+                                                          {ProbeKind::MaxStress, "max_stress"},
+                                                          {ProbeKind::Energies, "energies"}}};
 
 struct ProbeSpec {
   std::string name;  // required, unique among probes; [A-Za-z0-9_-]+
@@ -296,6 +331,7 @@ struct AnalysisSpec {
 
 // ---- output ------------------------------------------------------------------------
 enum class FieldFormat { Xdmf, Vtu };
+inline constexpr NameTable<FieldFormat, 2> kFieldFormatNames{{{FieldFormat::Xdmf, "xdmf"}, {FieldFormat::Vtu, "vtu"}}};
 
 struct FieldOutputSpec {
   double every_s = 0.0;                    // s, >= 0; 0 = no field snapshots
@@ -343,10 +379,19 @@ struct SceneSpec {
 };
 
 const char* to_string(ElementChoice choice);
+const char* to_string(TetFormulationChoice choice);
+const char* to_string(LoadSpec::Shape shape);
 const char* to_string(RigidBodyType type);
 const char* to_string(ProbeKind kind);
 const char* to_string(FieldFormat format);
 const char* to_string(MeshSourceSpec::Kind kind);
 const char* to_string(RigidShapeSpec::Kind kind);
+
+// What runs for `auto` choices (stated once, here and in src/scene/fe_body_choices.cpp):
+// the source's own elements (hex8 for the generators, tet4 for SM-C fingers; Auto
+// stays Auto for a mesh file, whose elements are known only once it is read), and
+// nodal-pressure tets for Neo-Hookean, constant-strain for linear elastic.
+ElementChoice effective_element(const FeBodySpec& body);
+fe::TetFormulation effective_tet_formulation(const FeBodySpec& body);
 
 }  // namespace cosim::app

@@ -320,3 +320,38 @@ contacts:
 }
 
 }  // namespace
+
+// Moved from tests/scene/test_parameters.cpp: it runs the scene (the model layer).
+// A free rubber cube (no gravity) struck by a half-sine impulse on its +x face: its
+// momentum afterwards is the impulse (Newton II); a constant force F for time t moves
+// its centre of mass by F t^2 / (2 m).
+TEST(SceneLoads, ImpulseAndForceObeyNewton) {
+  const std::string scene = R"(simulation: {end_time_s: 0.004, gravity: [0, 0, 0]}
+fe_bodies:
+  - name: cube
+    mesh: {box: {lengths_m: [0.02, 0.02, 0.02], divisions: [2, 2, 2]}}
+    loads:
+      - {node_set: xmax, impulse_N_s: [-0.002, 0.001, 0], duration_s: 1.0e-3, start_s: 0.5e-3}
+      - {node_set: ymin, force_N: [0, 0, 0.5], start_s: 0.002}
+output: {plots: false}
+)";
+  SceneRuntime rt(parse_scene(scene, "cube.yaml"));
+  rt.run();
+  const cosim::fe::Model& m = rt.fe_model(0);
+  double mass = 0.0, p[3] = {0, 0, 0}, moved_z = 0.0;
+  for (cosim::fe::Index i = 0; i < m.num_nodes(); ++i) {
+    const double mi = m.nodal_mass()[static_cast<std::size_t>(i)];
+    mass += mi;
+    for (int c = 0; c < 3; ++c) p[c] += mi * m.velocities()[c][static_cast<std::size_t>(i)];
+    moved_z += mi * m.displacement(i).z();
+  }
+  moved_z /= mass;
+  EXPECT_NEAR(mass, 8e-6 * 1000, 1e-12);
+  // Momentum: the impulse in x and y (the midpoint-rule sum of a half-sine over ~250
+  // steps is within 1e-4 of its integral); in z the force F acting for the last 2 ms.
+  EXPECT_NEAR(p[0], -0.002, 0.002 * 1e-3);
+  EXPECT_NEAR(p[1], 0.001, 0.001 * 1e-3);
+  EXPECT_NEAR(p[2], 0.5 * 0.002, 0.5 * 0.002 * 1e-2);
+  // Displacement of the centre of mass in z: F t^2 / (2 m), t = 2 ms.
+  EXPECT_NEAR(moved_z, 0.5 * 0.002 * 0.002 / (2.0 * mass), 0.02 * 0.5 * 0.002 * 0.002 / (2.0 * mass));
+}

@@ -1,7 +1,7 @@
 // Scene parameters (src/scene/parameters.hpp): the expression evaluator, ${...}
 // substitution, `when:` conditions, parameters in scene files with --set, and the
-// applied loads (fe_bodies[].loads) they are used for, checked against Newton's second
-// law on a free body.
+// applied loads (fe_bodies[].loads) they are used for (their run against Newton's
+// second law: tests/model/test_scene_runtime.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +11,6 @@
 
 #include "src/scene/parameters.hpp"
 #include "src/scene/parser.hpp"
-#include "src/model/scene_runtime.hpp"
 
 using namespace cosim::app;
 
@@ -194,7 +193,8 @@ TEST(SceneLoads, ParsedWithHistoriesAndChecked) {
   ASSERT_EQ(s.fe_bodies[0].loads.size(), 2u);
   const LoadSpec& impulse = s.fe_bodies[0].loads[0];
   EXPECT_TRUE(impulse.impulse);
-  EXPECT_EQ(impulse.shape, LoadSpec::Shape::HalfSine);  // auto for an impulse
+  EXPECT_EQ(impulse.shape, LoadSpec::Shape::Auto);
+  EXPECT_EQ(impulse.effective_shape(), LoadSpec::Shape::HalfSine);  // auto for an impulse
   // Peak of the half-sine: J pi / (2 T).
   EXPECT_NEAR(impulse.force_at(0.5e-3)[1], -0.005 * std::numbers::pi / 2e-3, 1e-12);
   EXPECT_EQ(impulse.force_at(1.5e-3)[1], 0.0);
@@ -211,38 +211,4 @@ TEST(SceneLoads, ParsedWithHistoriesAndChecked) {
   const SceneError ramp_impulse =
       parse_error(base + "[{node_set: xmax, impulse_N_s: [1, 0, 0], shape: ramp, duration_s: 1}]\n");
   EXPECT_EQ(ramp_impulse.key_path(), "fe_bodies.0.loads.0.shape");
-}
-
-// A free rubber cube (no gravity) struck by a half-sine impulse on its +x face: its
-// momentum afterwards is the impulse (Newton II); a constant force F for time t moves
-// its centre of mass by F t^2 / (2 m).
-TEST(SceneLoads, ImpulseAndForceObeyNewton) {
-  const std::string scene = R"(simulation: {end_time_s: 0.004, gravity: [0, 0, 0]}
-fe_bodies:
-  - name: cube
-    mesh: {box: {lengths_m: [0.02, 0.02, 0.02], divisions: [2, 2, 2]}}
-    loads:
-      - {node_set: xmax, impulse_N_s: [-0.002, 0.001, 0], duration_s: 1.0e-3, start_s: 0.5e-3}
-      - {node_set: ymin, force_N: [0, 0, 0.5], start_s: 0.002}
-output: {plots: false}
-)";
-  SceneRuntime rt(parse_scene(scene, "cube.yaml"));
-  rt.run();
-  const cosim::fe::Model& m = rt.fe_model(0);
-  double mass = 0.0, p[3] = {0, 0, 0}, moved_z = 0.0;
-  for (cosim::fe::Index i = 0; i < m.num_nodes(); ++i) {
-    const double mi = m.nodal_mass()[static_cast<std::size_t>(i)];
-    mass += mi;
-    for (int c = 0; c < 3; ++c) p[c] += mi * m.velocities()[c][static_cast<std::size_t>(i)];
-    moved_z += mi * m.displacement(i).z();
-  }
-  moved_z /= mass;
-  EXPECT_NEAR(mass, 8e-6 * 1000, 1e-12);
-  // Momentum: the impulse in x and y (the midpoint-rule sum of a half-sine over ~250
-  // steps is within 1e-4 of its integral); in z the force F acting for the last 2 ms.
-  EXPECT_NEAR(p[0], -0.002, 0.002 * 1e-3);
-  EXPECT_NEAR(p[1], 0.001, 0.001 * 1e-3);
-  EXPECT_NEAR(p[2], 0.5 * 0.002, 0.5 * 0.002 * 1e-2);
-  // Displacement of the centre of mass in z: F t^2 / (2 m), t = 2 ms.
-  EXPECT_NEAR(moved_z, 0.5 * 0.002 * 0.002 / (2.0 * mass), 0.02 * 0.5 * 0.002 * 0.002 / (2.0 * mass));
 }

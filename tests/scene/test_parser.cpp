@@ -132,15 +132,19 @@ TEST(SceneParser, ParsesSceneAndFillsDefaults) {
   EXPECT_EQ(f.name, "finger_A");
   EXPECT_EQ(f.mesh.kind, MeshSourceSpec::Kind::Finger);
   EXPECT_EQ(f.mesh.finger.model, FingerModel::Dm);
-  // The DM recipe of src/model/finger_models.cpp, resolved.
-  EXPECT_EQ(f.mesh.finger.divisions_section, 5);
-  EXPECT_EQ(f.mesh.finger.divisions_length, 29);
-  EXPECT_EQ(f.mesh.finger.rib_count, 4);
-  EXPECT_DOUBLE_EQ(f.mesh.finger.root_taper_scale, 1.4);
-  EXPECT_NEAR(f.mesh.finger.root_taper_length_m, 0.2 * 0.1143, 1e-15);
-  EXPECT_NEAR(f.mesh.finger.rib_width_m, 2.5 * 0.1143 / 29, 1e-15);
-  EXPECT_EQ(f.element, ElementChoice::Hex8);
-  EXPECT_EQ(f.tet_formulation, cosim::fe::TetFormulation::NodalPressure);
+  // The DM recipe of src/scene/finger_recipe.cpp: the spec keeps what the file says
+  // (nothing), effective_finger() gives what runs.
+  EXPECT_FALSE(f.mesh.finger.divisions_section.has_value());
+  const FingerRecipe recipe = effective_finger(f.mesh.finger);
+  EXPECT_EQ(recipe.divisions_section, 5);
+  EXPECT_EQ(recipe.divisions_length, 29);
+  EXPECT_EQ(recipe.rib_count, 4);
+  EXPECT_DOUBLE_EQ(recipe.root_taper_scale, 1.4);
+  EXPECT_NEAR(recipe.root_taper_length_m, 0.2 * 0.1143, 1e-15);
+  EXPECT_NEAR(recipe.rib_width_m, 2.5 * 0.1143 / 29, 1e-15);
+  EXPECT_EQ(f.element, ElementChoice::Auto);
+  EXPECT_EQ(effective_element(f), ElementChoice::Hex8);
+  EXPECT_EQ(effective_tet_formulation(f), cosim::fe::TetFormulation::NodalPressure);
   EXPECT_EQ(f.material.model, cosim::fe::MaterialModel::NeoHookean);
   EXPECT_DOUBLE_EQ(f.material.youngs_modulus, 6.1e6);
   EXPECT_DOUBLE_EQ(f.material.poisson_ratio, 0.49);
@@ -248,7 +252,7 @@ TEST(SceneParser, SchemaDefaultsMatchStructInitializers) {
   EXPECT_EQ(f.mesh.finger.length_m, finger.length_m);
   EXPECT_EQ(f.mesh.finger.semi_axis_y_m, finger.semi_axis_y_m);
   EXPECT_EQ(f.mesh.finger.semi_axis_z_m, finger.semi_axis_z_m);
-  EXPECT_EQ(f.mesh.finger.divisions_section, finger.divisions_section);  // SM-A recipe
+  EXPECT_EQ(f.mesh.finger.divisions_section, finger.divisions_section);  // none: the SM-A recipe
   EXPECT_EQ(f.mesh.finger.divisions_length, finger.divisions_length);
   EXPECT_EQ(f.mesh.finger.rib_count, finger.rib_count);
   EXPECT_EQ(f.mesh.finger.root_taper_scale, finger.root_taper_scale);
@@ -296,7 +300,7 @@ TEST(SceneParser, MinimalSceneAndEmptyLists) {
 
 TEST(SceneParser, SmCFingerIsTets) {
   const SceneSpec s = parse_scene(box_scene("  - name: c\n    mesh: {finger: {model: SM-C}}\n"), "c.yaml");
-  EXPECT_EQ(s.fe_bodies[1].element, ElementChoice::Tet4);
+  EXPECT_EQ(effective_element(s.fe_bodies[1]), ElementChoice::Tet4);
   const SceneError e = parse_error(box_scene("  - name: c\n    mesh: {finger: {model: SM-C}}\n    element: hex8\n"));
   EXPECT_AT(e, 7, 14, "fe_bodies.1.element");
 }
@@ -304,7 +308,7 @@ TEST(SceneParser, SmCFingerIsTets) {
 TEST(SceneParser, LinearElasticTetsUseConstantStrain) {
   const SceneSpec s = parse_scene(box_scene("    element: tet4\n    material: {model: linear-elastic}\n"), "t.yaml");
   EXPECT_EQ(s.fe_bodies[0].element, ElementChoice::Tet4);
-  EXPECT_EQ(s.fe_bodies[0].tet_formulation, cosim::fe::TetFormulation::ConstantStrain);
+  EXPECT_EQ(effective_tet_formulation(s.fe_bodies[0]), cosim::fe::TetFormulation::ConstantStrain);
   const SceneError e =
       parse_error(box_scene("    material: {model: linear-elastic}\n    tet_formulation: nodal-pressure\n"));
   EXPECT_AT(e, 6, 22, "fe_bodies.0.tet_formulation");
@@ -574,7 +578,7 @@ TEST(SceneOverrides, ChangeValues) {
   EXPECT_NEAR(s.rigid_bodies[0].motion->rotation.levels[0].value, std::numbers::pi, 1e-12);
   EXPECT_DOUBLE_EQ(s.contacts[1].mu_static, 0.6);
   EXPECT_EQ(s.fe_bodies[0].mesh.finger.model, FingerModel::SmB);
-  EXPECT_EQ(s.fe_bodies[0].mesh.finger.divisions_section, 9);  // the SM-B recipe
+  EXPECT_EQ(effective_finger(s.fe_bodies[0].mesh.finger).divisions_section, 9);  // the SM-B recipe
   EXPECT_EQ(s.output.fields.format, FieldFormat::Vtu);
   EXPECT_EQ(s.description, "overridden");
   EXPECT_DOUBLE_EQ(s.fe_bodies[0].placement.euler_deg[2], 5.0);

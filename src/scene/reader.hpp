@@ -1,0 +1,155 @@
+#pragma once
+// Internal to src/scene: reading a validated YAML tree into the spec. Reader gives a
+// key's value or its schema default; the read_* functions fill one section each and
+// check the rules that join fields (src/scene/read_bodies.cpp, read_scene.cpp).
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "src/scene/parameters.hpp"
+#include "src/scene/schema_index.hpp"
+#include "src/scene/selectors.hpp"
+#include "src/scene/yaml_tree.hpp"
+
+namespace cosim::app::scene_detail {
+
+class Reader {
+ public:
+  // A map in the tree: its node (may be undefined), schema pattern and concrete path.
+  struct Level {
+    YAML::Node node;
+    std::string pattern, path;
+  };
+
+  Reader(const Context& ctx, std::filesystem::path base_dir)
+      : ctx_(ctx), schema_(schema()), base_dir_(std::move(base_dir)) {}
+
+  const Context& ctx() const { return ctx_; }
+
+  bool has(const Level& m, const std::string& key) const {
+    if (!m.node.IsDefined() || !m.node.IsMap()) return false;
+    const YAML::Node v = m.node[key];
+    return v.IsDefined();
+  }
+  Level child(const Level& m, const std::string& key) const {
+    // Constructed, never assigned: assigning an undefined yaml-cpp node throws.
+    return {m.node.IsDefined() && m.node.IsMap() ? m.node[key] : YAML::Node(), join_pattern(m.pattern, key),
+            join_pattern(m.path, key)};
+  }
+  std::vector<Level> items(const Level& m, const std::string& key) const {
+    const Level list = child(m, key);
+    std::vector<Level> out;
+    if (list.node.IsDefined() && list.node.IsSequence())
+      for (std::size_t i = 0; i < list.node.size(); ++i)
+        out.push_back({list.node[i], list.pattern + "[]", list.path + "." + std::to_string(i)});
+    return out;
+  }
+  // The entries of a list whose `when` condition holds (all when none has one).
+  std::vector<Level> active_items(const Level& m, const std::string& key) const {
+    std::vector<Level> out;
+    for (const Level& item : items(m, key)) {
+      if (!has(item, "when")) {
+        out.push_back(item);
+        continue;
+      }
+      bool active = false;
+      try {
+        active = evaluate_condition(string(item, "when"));
+      } catch (const ExpressionError& e) {
+        ctx_.fail(item.path + ".when", e.what());
+      }
+      if (active) out.push_back(item);
+    }
+    return out;
+  }
+  // The value of `key` or its schema default (a key with neither: logic_error).
+  YAML::Node get(const Level& m, const std::string& key) const {
+    const SchemaEntry& e = schema_.at(join_pattern(m.pattern, key));
+    if (has(m, key)) return m.node[key];
+    if (e.default_value.empty()) throw std::logic_error("scene key " + e.path + " has no value and no default");
+    return YAML::Load(e.default_value);
+  }
+  double number(const Level& m, const std::string& key) const { return *as_number(get(m, key)); }
+  int integer(const Level& m, const std::string& key) const { return static_cast<int>(*as_integer(get(m, key))); }
+  bool boolean(const Level& m, const std::string& key) const { return *as_bool(get(m, key)); }
+  std::string string(const Level& m, const std::string& key) const { return get(m, key).Scalar(); }
+  std::optional<double> optional_number(const Level& m, const std::string& key) const {
+    schema_.at(join_pattern(m.pattern, key));
+    if (!has(m, key)) return std::nullopt;
+    return number(m, key);
+  }
+  std::optional<int> optional_integer(const Level& m, const std::string& key) const {
+    schema_.at(join_pattern(m.pattern, key));
+    if (!has(m, key)) return std::nullopt;
+    return integer(m, key);
+  }
+  Vec3d vec3(const Level& m, const std::string& key) const {
+    const YAML::Node n = get(m, key);
+    return {*as_number(n[0]), *as_number(n[1]), *as_number(n[2])};
+  }
+  Vec3d unit_vec3(const Level& m, const std::string& key) const {
+    Vec3d v = vec3(m, key);
+    const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (double& c : v) c /= norm;
+    return v;
+  }
+  std::vector<std::string> strings(const Level& m, const std::string& key) const {
+    const YAML::Node n = get(m, key);
+    std::vector<std::string> out;
+    if (n.IsSequence())
+      for (std::size_t i = 0; i < n.size(); ++i) out.push_back(n[i].Scalar());
+    return out;
+  }
+  std::array<std::string, 2> pair(const Level& m, const std::string& key) const {
+    const YAML::Node n = get(m, key);
+    return {n[0].Scalar(), n[1].Scalar()};
+  }
+  std::vector<rigid::ProfileLevel> levels(const Level& m, const std::string& key, double scale) const {
+    const YAML::Node n = get(m, key);
+    std::vector<rigid::ProfileLevel> out;
+    for (std::size_t i = 0; i < n.size(); ++i) out.push_back({*as_number(n[i][0]), *as_number(n[i][1]) * scale});
+    return out;
+  }
+  NodeSelector selector(const Level& m, const std::string& key) const { return parse_node_selector(string(m, key)); }
+  // An enum value by its name table (the validator has checked the name against the
+  // schema's values, which come from the same table).
+  template <class Enum, std::size_t N>
+  Enum enumeration(const Level& m, const std::string& key, const NameTable<Enum, N>& names) const {
+    return parse_enum(names, string(m, key));
+  }
+  std::optional<std::string> optional_string(const Level& m, const std::string& key) const {
+    schema_.at(join_pattern(m.pattern, key));
+    if (!has(m, key)) return std::nullopt;
+    return string(m, key);
+  }
+
+  // A file path relative to the scene's directory; must exist.
+  std::string existing_file(const Level& m, const std::string& key) const {
+    std::filesystem::path p(string(m, key));
+    if (p.is_relative()) p = base_dir_ / p;
+    p = p.lexically_normal();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) ctx_.fail(join_pattern(m.path, key), "file not found: " + p.string());
+    return p.string();
+  }
+
+ private:
+  const Context& ctx_;
+  const Schema& schema_;
+  std::filesystem::path base_dir_;
+};
+
+using Level = Reader::Level;
+
+PlacementSpec read_placement(const Reader& r, const Level& m);
+FeBodySpec read_fe_body(const Reader& r, const Level& m);
+RigidBodySpec read_rigid_body(const Reader& r, const Level& m);
+// " (did you mean 'X'?)", or "; known: a, b" / " (there are none)".
+std::string suggestion(const std::string& name, const std::vector<std::string>& names);
+
+}  // namespace cosim::app::scene_detail
