@@ -53,9 +53,15 @@ cosim_test_suite(coupling cosim_coupling
   coupling/test_rotating_finger.cpp
 )
 cosim_app_test_suite(scene cosim_scene
+  scene/test_enum_names.cpp
+  scene/test_finger_recipe.cpp
+  scene/test_overrides.cpp
   scene/test_parameters.cpp
   scene/test_parser.cpp
+  scene/test_schema.cpp
 )
+# test_schema reads the JSON writer's output back as YAML.
+target_link_libraries(test_scene PRIVATE yaml-cpp)
 cosim_app_test_suite(model cosim_model
   model/test_scene_runtime.cpp
 )

@@ -1,0 +1,125 @@
+// The schema table (src/scene/schema.cpp) against the spec (src/scene/spec.hpp): every
+// default the table documents is the default-constructed spec's value as the JSON
+// writer prints it, so a default is stated once (the member initialiser) and the
+// docs cannot drift from it.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "src/scene/parser.hpp"
+
+using namespace cosim::app;
+
+namespace {
+
+// A spec of default-constructed parts, with one entry in each list so that every
+// list entry's keys are printed. Only what has no default is set (names, the mesh
+// and shape sizes, the pair).
+SceneSpec default_spec() {
+  SceneSpec s;
+  FeBodySpec body;
+  body.name = "a";
+  body.constraints.symmetry_planes.emplace_back();
+  body.point_masses.emplace_back();
+  body.loads.emplace_back();
+  body.loads.back().duration_s = 0.0;
+  body.attach_to = AttachSpec{"r", NodeSelector{}};
+  s.fe_bodies.push_back(body);
+  // One body for each generator with defaults.
+  for (const MeshSourceSpec::Kind kind : {MeshSourceSpec::Kind::Finger, MeshSourceSpec::Kind::Ellipsoid}) {
+    FeBodySpec generated;
+    generated.name = to_string(kind);
+    generated.mesh.kind = kind;
+    s.fe_bodies.push_back(generated);
+  }
+  for (const char* name : {"r", "d"}) {
+    RigidBodySpec rigid;
+    rigid.name = name;
+    s.rigid_bodies.push_back(rigid);
+  }
+  // A dynamic body prints its dynamic keys; a kinematic one its motion.
+  s.rigid_bodies[1].type = RigidBodyType::Dynamic;
+  RigidBodySpec moving;
+  moving.name = "k";
+  moving.type = RigidBodyType::Kinematic;
+  MotionSpec motion;
+  motion.has_translation = motion.has_rotation = true;
+  moving.motion = motion;
+  s.rigid_bodies.push_back(moving);
+  ContactSpec contact;
+  contact.pair = {"r", "d"};  // rigid-rigid: prints the rigid-rigid keys too
+  s.contacts.push_back(contact);
+  ProbeSpec probe;
+  probe.name = "p";
+  s.probes.push_back(probe);
+  s.analysis.lift = LiftAnalysisSpec{};
+  return s;
+}
+
+// The JSON node at a schema pattern ("fe_bodies[].material.E") in the first list entry
+// that has it; undefined when the writer leaves the key out.
+// (Recursive: assigning to a yaml-cpp node handle writes through to the tree.)
+YAML::Node at(const YAML::Node& node, const std::vector<std::string>& parts, std::size_t i) {
+  if (i == parts.size()) return node;
+  std::string part = parts[i];
+  const bool list = part.size() > 2 && part.compare(part.size() - 2, 2, "[]") == 0;
+  if (list) part.resize(part.size() - 2);
+  if (!node.IsMap() || !node[part].IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node child = node[part];
+  if (!list) return at(child, parts, i + 1);
+  if (child.IsSequence())
+    for (std::size_t k = 0; k < child.size(); ++k)
+      if (const YAML::Node found = at(child[k], parts, i + 1); found.IsDefined()) return found;
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+YAML::Node at(const YAML::Node& root, const std::string& pattern) { return at(root, split(pattern, '.'), 0); }
+
+bool same_value(const YAML::Node& a, const YAML::Node& b) {
+  if (a.IsSequence() || b.IsSequence()) {
+    if (!a.IsSequence() || !b.IsSequence() || a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!same_value(a[i], b[i])) return false;
+    return true;
+  }
+  if (a.IsMap() || b.IsMap()) return a.IsMap() && b.IsMap() && a.size() == 0 && b.size() == 0;
+  if (!a.IsScalar() || !b.IsScalar()) return false;
+  const auto x = parse_number(a.Scalar()), y = parse_number(b.Scalar());
+  if (x && y) return *x == *y;
+  return a.Scalar() == b.Scalar();
+}
+
+}  // namespace
+
+TEST(SceneSchema, EveryDefaultIsTheSpecsInitialiser) {
+  const YAML::Node json = YAML::Load(scene_to_json(default_spec()).dump());
+  // Keys the JSON writer leaves out at their default ("none"), or that are not spec
+  // fields; maps ("{}": the defaults of their keys) and lists of maps ("[]") have no
+  // value of their own.
+  const std::set<std::string> not_printed = {"fe_bodies[].when", "rigid_bodies[].when", "contacts[].when",
+                                             "probes[].when", "rigid_bodies[].sampled_half"};
+  // `auto` choices: the JSON writer prints the value that runs (effective_*()).
+  const std::set<std::string> effective = {"fe_bodies[].element", "fe_bodies[].tet_formulation",
+                                           "fe_bodies[].loads[].shape"};
+  int checked = 0;
+  for (const SchemaEntry& e : scene_schema()) {
+    if (e.default_value.empty() || e.type == SchemaType::Map || e.type == SchemaType::MapList) continue;
+    if (not_printed.count(e.path) || effective.count(e.path)) continue;
+    const YAML::Node printed = at(json, e.path);
+    ASSERT_TRUE(printed.IsDefined()) << e.path << ": the JSON writer does not print it";
+    EXPECT_TRUE(same_value(YAML::Load(e.default_value), printed))
+        << e.path << ": schema default " << e.default_value << ", spec initialiser " << YAML::Dump(printed);
+    ++checked;
+  }
+  EXPECT_GT(checked, 60);
+
+  const FeBodySpec body;
+  EXPECT_EQ(body.element, ElementChoice::Auto);
+  EXPECT_EQ(body.tet_formulation, TetFormulationChoice::Auto);
+  EXPECT_EQ(LoadSpec{}.shape, LoadSpec::Shape::Auto);
+  EXPECT_EQ(RigidBodySpec{}.sampled_half_axis, -1);  // "none"
+  for (const SchemaEntry& e : scene_schema())
+    if (effective.count(e.path)) EXPECT_EQ(e.default_value, "auto") << e.path;
+}
