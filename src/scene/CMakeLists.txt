@@ -1,6 +1,7 @@
 # Scene files: the spec as plain data, one description per setting, YAML reading,
 # parameters, `when:` and `--set` overrides. The only layer that includes yaml-cpp.
 add_library(cosim_scene STATIC
+  conditions.cpp
   finger_recipe.cpp
   json_writer.cpp
   overrides.cpp

@@ -6,30 +6,14 @@
 #include <cstdlib>
 #include <numbers>
 
+#include "src/common/text.hpp"
+
 namespace cosim::app {
 
 namespace {
 
 bool is_name_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
 bool is_name_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; }
-
-std::string format_number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::optional<double> parse_number(const std::string& text) {
-  std::size_t b = 0, e = text.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(text[e - 1]))) --e;
-  if (b == e) return std::nullopt;
-  const std::string s = text.substr(b, e - b);
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
 
 // Recursive descent over
 //   sum     := product (('+' | '-') product)*
@@ -274,7 +258,7 @@ std::string SceneParameters::substitute(const std::string& text, bool* single_nu
       last_numeric = false;
     } else {
       try {
-        out += format_number(evaluate(expression));
+        out += format_number(evaluate(expression), 17);  // round-trips a double
       } catch (const ExpressionError& err) {
         throw ExpressionError(err.what(), open + 2 + err.offset());
       }
@@ -293,42 +277,6 @@ std::string SceneParameters::substitute(const std::string& text, bool* single_nu
                       text.find('}', b) == e - 1;
   }
   return out;
-}
-
-bool evaluate_condition(const std::string& text_in) {
-  std::string text = text_in;
-  auto trim = [](std::string s) {
-    std::size_t b = 0, e = s.size();
-    while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-    while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-    return s.substr(b, e - b);
-  };
-  text = trim(text);
-  if (text == "true") return true;
-  if (text == "false") return false;
-  static const char* ops[] = {"==", "!=", "<=", ">=", "<", ">"};
-  for (const char* op : ops) {
-    const std::size_t at = text.find(op);
-    if (at == std::string::npos) continue;
-    const std::string o = op;
-    const std::string lhs = trim(text.substr(0, at));
-    const std::string rhs = trim(text.substr(at + o.size()));
-    if (lhs.empty() || rhs.empty())
-      throw ExpressionError("condition '" + text_in + "' needs a value on both sides of " + o, at);
-    const std::optional<double> a = parse_number(lhs), b = parse_number(rhs);
-    if (o == "==" || o == "!=") {
-      const bool equal = (a && b) ? *a == *b : lhs == rhs;
-      return o == "==" ? equal : !equal;
-    }
-    if (!a || !b)
-      throw ExpressionError("condition '" + text_in + "': " + o + " compares numbers, got '" + lhs + "' and '" + rhs + "'",
-                            at);
-    if (o == "<=") return *a <= *b;
-    if (o == ">=") return *a >= *b;
-    if (o == "<") return *a < *b;
-    return *a > *b;
-  }
-  throw ExpressionError("condition '" + text_in + "' is not true, false or 'A op B' (op: == != < <= > >=)", 0);
 }
 
 }  // namespace cosim::app

@@ -30,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "src/scene/conditions.hpp"  // evaluate_condition(), for the callers of this header
+
 namespace cosim::app {
 
 // A malformed expression or an unknown name; `offset` is the 0-based character of the
@@ -78,8 +80,5 @@ class SceneParameters {
   std::vector<SceneParameter> parameters_;
   std::size_t resolved_ = 0;  // parameters [0, resolved_) are visible to expressions
 };
-
-// A `when:` condition after substitution; throws ExpressionError when malformed.
-bool evaluate_condition(const std::string& text);
 
 }  // namespace cosim::app
