@@ -59,6 +59,8 @@ cosim_app_test_suite(scene cosim_scene
   scene/test_parameters.cpp
   scene/test_parser.cpp
   scene/test_schema.cpp
+  scene/test_selectors.cpp
+  scene/test_validator.cpp
 )
 # test_schema reads the JSON writer's output back as YAML.
 target_link_libraries(test_scene PRIVATE yaml-cpp)

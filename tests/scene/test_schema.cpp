@@ -1,17 +1,23 @@
-// The schema table (src/scene/schema.cpp) against the spec (src/scene/spec.hpp): every
+// The schema table (src/scene/schema.cpp): its documentation, its consistency, the JSON
+// round trip, and the spec (src/scene/spec.hpp): every
 // default the table documents is the default-constructed spec's value as the JSON
 // writer prints it, so a default is stated once (the member initialiser) and the
 // docs cannot drift from it.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "src/scene/parser.hpp"
+#include "tests/scene/scene_test_scenes.hpp"
+#include "tests/support/run_command.hpp"
 
 using namespace cosim::app;
+using namespace cosim::app::scene_test;
 
 namespace {
 
@@ -120,6 +126,78 @@ TEST(SceneSchema, EveryDefaultIsTheSpecsInitialiser) {
   EXPECT_EQ(body.tet_formulation, TetFormulationChoice::Auto);
   EXPECT_EQ(LoadSpec{}.shape, LoadSpec::Shape::Auto);
   EXPECT_EQ(RigidBodySpec{}.sampled_half_axis, -1);  // "none"
-  for (const SchemaEntry& e : scene_schema())
-    if (effective.count(e.path)) EXPECT_EQ(e.default_value, "auto") << e.path;
+  for (const SchemaEntry& e : scene_schema()) {
+    if (effective.count(e.path)) {
+      EXPECT_EQ(e.default_value, "auto") << e.path;
+    }
+  }
+}
+
+TEST(SceneSchema, MarkdownListsEveryKey) {
+  const std::string md = scene_schema_markdown();
+  EXPECT_EQ(md.rfind("| key | type | unit | default | range / values | required | description |", 0), 0u);
+  std::size_t rows = 0;
+  for (const SchemaEntry& e : scene_schema()) {
+    EXPECT_TRUE(contains(md, "| `" + e.path + "` |")) << e.path;
+    ++rows;
+  }
+  std::size_t lines = 0;
+  for (char c : md) lines += c == '\n';
+  EXPECT_EQ(lines, rows + 2);
+  EXPECT_TRUE(contains(md, "| `simulation.dt_scale` | number | - | `0.9` | (0, 1] |  |")) << md;
+  EXPECT_TRUE(contains(md, "`SM-A` \\| `SM-B` \\| `SM-C` \\| `DM`")) << md;
+  EXPECT_TRUE(contains(md, "| `simulation.end_time_s` | number | s |  | > 0 | yes |")) << md;
+  EXPECT_TRUE(contains(md, "| `fe_bodies[].mesh.finger.divisions_section` | integer | - | model's recipe |")) << md;
+}
+
+TEST(SceneSchema, EntriesAreConsistent) {
+  std::set<std::string> paths;
+  for (const SchemaEntry& e : scene_schema()) {
+    EXPECT_TRUE(paths.insert(e.path).second) << "duplicate " << e.path;
+    EXPECT_FALSE(e.doc.empty()) << e.path;
+    // Parents come first.
+    const std::size_t dot = e.path.rfind('.');
+    if (dot != std::string::npos) {
+      std::string parent = e.path.substr(0, dot);
+      if (parent.size() > 2 && parent.compare(parent.size() - 2, 2, "[]") == 0) parent.resize(parent.size() - 2);
+      EXPECT_TRUE(paths.count(parent)) << e.path;
+    }
+    if (e.required) {
+      EXPECT_TRUE(e.default_value.empty()) << e.path << ": required with a default";
+    }
+    if (e.type == SchemaType::Enum) {
+      EXPECT_FALSE(e.enum_values.empty()) << e.path;
+      if (!e.default_value.empty()) {
+        EXPECT_NE(std::find(e.enum_values.begin(), e.enum_values.end(), e.default_value), e.enum_values.end())
+            << e.path;
+      }
+    }
+    if ((e.type == SchemaType::Number || e.type == SchemaType::Integer) && !e.default_value.empty()) {
+      const double v = std::stod(e.default_value);
+      if (e.has_min) {
+        EXPECT_TRUE(e.min_open ? v > e.min : v >= e.min) << e.path;
+      }
+      if (e.has_max) {
+        EXPECT_TRUE(e.max_open ? v < e.max : v <= e.max) << e.path;
+      }
+    }
+  }
+}
+
+TEST(SceneSchema, JsonRoundTrip) {
+  const SceneSpec s = parse_scene(kScene, "scene.yaml");
+  const std::string json = scene_to_json(s).dump();
+  const SceneSpec back = parse_scene(json, "scene.json");
+  EXPECT_EQ(scene_to_json(back).dump(), json);
+  EXPECT_NEAR(back.rigid_bodies[0].motion->rotation.levels[0].value, s.rigid_bodies[0].motion->rotation.levels[0].value,
+              1e-9);
+}
+
+TEST(SceneSchema, ReadmeHasTheCurrentTable) {
+  std::ifstream in(std::string(COSIM_TEST_DATA) + "/../../README.md");
+  ASSERT_TRUE(in) << "README.md not found";
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_TRUE(contains(text.str(), scene_schema_markdown()))
+      << "README.md's scene file reference differs from `cosim scene-schema`; paste its output there";
 }
