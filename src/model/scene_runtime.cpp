@@ -491,8 +491,8 @@ SceneRuntime::SceneRuntime(const SceneSpec& spec) : spec_(spec) {
             }
           }
           probe.nodes = {best};
-        } else if (ps.node_set) {
-          probe.nodes = select_nodes(mesh, local, *ps.node_set, k + ".node_set");
+        } else if (const auto node_set = ps.effective_node_set()) {
+          probe.nodes = select_nodes(mesh, local, *node_set, k + ".node_set");
         } else {
           throw SceneRuntimeError(k, "needs node_set or nearest_to_m");
         }

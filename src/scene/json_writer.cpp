@@ -256,7 +256,7 @@ Json scene_to_json(const SceneSpec& s) {
     Json j = Json::object();
     j.set("name", p.name).set("kind", to_string(p.kind));
     if (!p.body.empty()) j.set("body", p.body);
-    if (p.node_set) j.set("node_set", p.node_set->text);
+    if (const auto nodes = p.effective_node_set()) j.set("node_set", nodes->text);
     if (p.nearest_to_m) j.set("nearest_to_m", vec(*p.nearest_to_m));
     if (p.kind == ProbeKind::ContactForce) j.set("pair", pair_json(p.pair));
     probes.push_back(j);

@@ -145,10 +145,9 @@ SceneSpec read_scene(const Context& ctx, const std::filesystem::path& base_dir, 
       if (has_set && has_point) ctx.fail(m.path + ".nearest_to_m", "give node_set or nearest_to_m, not both");
       if (has_set) p.node_set = r.selector(m, "node_set");
       if (has_point) p.nearest_to_m = r.vec3(m, "nearest_to_m");
-      if (!has_set && !has_point) {
-        if (p.kind == ProbeKind::Point) ctx.fail(m.path, "a point probe needs node_set or nearest_to_m");
-        p.node_set = parse_node_selector("tip_center");
-      }
+      // A finger_tip probe with neither: effective_node_set().
+      if (!has_set && !has_point && p.kind == ProbeKind::Point)
+        ctx.fail(m.path, "a point probe needs node_set or nearest_to_m");
     }
     if (p.kind == ProbeKind::ContactForce) {
       if (!r.has(m, "pair")) ctx.fail(m.path + ".pair", "missing required key 'pair' for a contact_force probe");

@@ -32,6 +32,14 @@ fe::TetFormulation effective_tet_formulation(const FeBodySpec& body) {
                                                               : fe::TetFormulation::ConstantStrain;
 }
 
+std::optional<NodeSelector> ProbeSpec::effective_node_set() const {
+  if (node_set || nearest_to_m || kind != ProbeKind::FingerTip) return node_set;
+  NodeSelector tip;
+  tip.kind = NodeSelector::Kind::Set;
+  tip.text = tip.set = "tip_center";
+  return tip;
+}
+
 LoadSpec::Shape LoadSpec::effective_shape() const {
   if (shape != Shape::Auto) return shape;
   return impulse ? Shape::HalfSine : Shape::Constant;

@@ -306,11 +306,16 @@ struct ProbeSpec {
   ProbeKind kind = ProbeKind::Point;
   std::string body;  // Point, FingerTip, BodyCenter (FE or rigid), MaxStress
   // Point / FingerTip: the mean displacement of the selected nodes (one node for
-  // "tip_center"), or of the one node nearest to nearest_to_m (local frame, m).
-  // Exactly one of the two is set after parsing (FingerTip: "tip_center" by default).
+  // "tip_center"), or of the one node nearest to nearest_to_m (local frame, m). At
+  // most one of the two is set (a point probe needs one); effective_node_set() gives
+  // a finger_tip probe with neither its default, "tip_center".
   std::optional<NodeSelector> node_set;
   std::optional<Vec3d> nearest_to_m;
   std::array<std::string, 2> pair;  // ContactForce: as in a contacts[] entry (either order)
+
+  // The nodes that run: node_set, or for a finger_tip probe without node_set and
+  // nearest_to_m the node set "tip_center"; none otherwise.
+  std::optional<NodeSelector> effective_node_set() const;
 };
 
 // ---- analysis (the run summary's derived measures) --------------------------------

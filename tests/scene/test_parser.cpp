@@ -110,8 +110,9 @@ TEST(SceneParser, ParsesSceneAndFillsDefaults) {
 
   ASSERT_EQ(s.probes.size(), 5u);
   EXPECT_EQ(s.probes[0].kind, ProbeKind::FingerTip);
-  ASSERT_TRUE(s.probes[0].node_set.has_value());
-  EXPECT_EQ(s.probes[0].node_set->set, "tip_center");  // the finger_tip default
+  EXPECT_FALSE(s.probes[0].node_set.has_value());  // the file gives none
+  ASSERT_TRUE(s.probes[0].effective_node_set().has_value());
+  EXPECT_EQ(s.probes[0].effective_node_set()->set, "tip_center");  // the finger_tip default
   EXPECT_EQ(s.probes[2].kind, ProbeKind::ContactForce);
   EXPECT_EQ(s.probes[2].pair[0], "football");
   EXPECT_EQ(s.probes[3].kind, ProbeKind::Energies);
