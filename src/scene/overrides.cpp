@@ -133,8 +133,8 @@ std::vector<std::string> index_keys(const YAML::Node& root, const std::string& k
       }
       const std::string name = seg.substr(open + 1, seg.size() - open - 2);
       if (list.empty() || seg.back() != ']' || !is_name(name))
-        fail(join_pattern(b.path, seg), "expected LIST[NAME] (a list entry by its name, e.g. fe_bodies[finger]), got '" +
-                                            seg + "'");
+        fail(join_pattern(b.path, seg),
+             "expected LIST[NAME] (a list entry by its name, e.g. fe_bodies[finger]), got '" + seg + "'");
       if (!child.IsDefined() || !child.IsSequence()) fail(list_path, "the scene has no list " + list_path);
       std::vector<std::string> names;
       const std::size_t before = next.size();

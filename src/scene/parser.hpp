@@ -49,8 +49,9 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
 SceneSpec parse_scene(const std::string& text, const std::string& name, const std::vector<std::string>& overrides = {});
 
 // The scene as JSON, with the scene file's keys and what runs (defaults filled, rpm
-// levels as levels_rad_s, finger recipes and `auto` choices as their effective values). JSON is YAML: parse_scene() of
-// to_json(spec).dump() gives the same spec back.
+// levels as levels_rad_s, finger recipes, `auto` choices and a finger_tip probe's
+// node set as their effective values). JSON is YAML: parse_scene() of
+// scene_to_json(spec).dump() runs the same scene (its JSON is the same).
 Json scene_to_json(const SceneSpec& spec);
 
 }  // namespace cosim::app

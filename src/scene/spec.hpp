@@ -8,9 +8,11 @@
 // as the JSON writer prints it.
 //
 // No derived values: a value the file leaves to a rule (a finger recipe, `auto`
-// element / tet formulation / load shape) stays empty or `Auto` here, and one
-// function next to the field computes what runs (effective_finger(),
-// effective_element(), effective_tet_formulation(), LoadSpec::effective_shape()).
+// element / tet formulation / load shape, a finger_tip probe's node set) stays empty
+// or `Auto` here, and one function next to the field computes what runs
+// (effective_finger(), effective_element(), effective_tet_formulation(),
+// LoadSpec::effective_shape(), ProbeSpec::effective_node_set()). Still normalised by
+// the reader: rotation and motion axes (unit vectors) and rpm levels (as rad/s).
 // Enum names: one NameTable per enum (src/scene/enum_names.hpp), beside the enum.
 //
 // Frames: every FE body is built in its local frame (the generator's or the mesh
