@@ -52,10 +52,18 @@ cosim_test_suite(coupling cosim_coupling
   coupling/test_rigid_contact.cpp
   coupling/test_rotating_finger.cpp
 )
-cosim_app_test_suite(scene cosim_run  # TEMPORARY: SceneLoads tests run scenes; they move to tests/run
+cosim_app_test_suite(scene cosim_scene
+  scene/test_enum_names.cpp
+  scene/test_finger_recipe.cpp
+  scene/test_overrides.cpp
   scene/test_parameters.cpp
   scene/test_parser.cpp
+  scene/test_schema.cpp
+  scene/test_selectors.cpp
+  scene/test_validator.cpp
 )
+# test_schema reads the JSON writer's output back as YAML.
+target_link_libraries(test_scene PRIVATE yaml-cpp)
 cosim_app_test_suite(run cosim_run
   run/test_progress.cpp
   run/test_run_loop.cpp

@@ -148,7 +148,7 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     options.gravity = to_vector(sim_spec.gravity);
     options.global_step_estimate = sim_spec.global_step_estimate;
     options.threads = sim_spec.threads;
-    fe::BlockSettings block{b.material, b.tet_formulation, b.hourglass};
+    fe::BlockSettings block{b.material, effective_tet_formulation(b), b.hourglass};
     const fe::Index n = mesh.num_nodes();
     try {
       models_.push_back(std::make_unique<fe::Model>(std::move(mesh), std::vector<fe::BlockSettings>{block}, options));
@@ -270,8 +270,8 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
             }
           }
           probe.nodes = {best};
-        } else if (ps.node_set) {
-          probe.nodes = select_nodes(mesh, local, *ps.node_set, k + ".node_set");
+        } else if (const auto node_set = ps.effective_node_set()) {
+          probe.nodes = select_nodes(mesh, local, *node_set, k + ".node_set");
         } else {
           throw SceneRuntimeError(k, "needs node_set or nearest_to_m");
         }

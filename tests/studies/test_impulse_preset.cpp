@@ -39,7 +39,7 @@ TEST(ImpulsePreset, DefaultsAreTheImpulseScene) {
   const LoadSpec& load = preset.fe_bodies[0].loads[0];
   EXPECT_EQ(load.node_set.text, "tip_center");
   EXPECT_TRUE(load.impulse);
-  EXPECT_EQ(load.shape, LoadSpec::Shape::HalfSine);
+  EXPECT_EQ(load.effective_shape(), LoadSpec::Shape::HalfSine);
   EXPECT_DOUBLE_EQ(load.vector[1], -0.005);
   EXPECT_DOUBLE_EQ(load.duration_s, 1e-3);
   EXPECT_EQ(preset.source_name, "impulse");
