@@ -1,11 +1,11 @@
 # Broad phase (FCL), penalty contact with Coulomb friction, co-simulation loop.
-file(GLOB COSIM_COUPLING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(COSIM_COUPLING_SOURCES)
-  add_library(cosim_coupling STATIC ${COSIM_COUPLING_SOURCES})
-  target_include_directories(cosim_coupling PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(cosim_coupling PUBLIC cosim_fe cosim_rigid fcl)
-else()
-  add_library(cosim_coupling INTERFACE)
-  target_include_directories(cosim_coupling INTERFACE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(cosim_coupling INTERFACE cosim_fe cosim_rigid fcl)
-endif()
+add_library(cosim_coupling STATIC
+  broad_phase.cpp
+  contact.cpp
+  cosimulation.cpp
+  friction.cpp
+  simple_rigid.cpp
+  surface_samples.cpp
+  world_rigid_system.cpp)
+target_include_directories(cosim_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cosim_coupling PUBLIC cosim_fe cosim_rigid fcl)

@@ -15,32 +15,11 @@ void require(bool ok, const std::string& parameter, const std::string& reason) {
 
 Vec3 node_position(const std::array<std::vector<double>, 3>& x, fe::Index n) { return {x[0][n], x[1][n], x[2][n]}; }
 
-// A trial force below this (N) has no direction to return along.
-constexpr double kTiny = 1e-300;
 // Lateral distance, over the master face size, by which a slave node may project
 // past the master surface's free edge.
 constexpr double kProjectionTolerance = 0.1;
 
 }  // namespace
-
-// ------------------------------------------------------------------------------------
-// Friction law
-
-void FrictionLaw::validate(const std::string& prefix) const {
-  require(std::isfinite(static_coefficient) && static_coefficient >= 0.0, prefix + ".static_coefficient",
-          "must be >= 0");
-  require(std::isfinite(dynamic_coefficient) && dynamic_coefficient >= 0.0, prefix + ".dynamic_coefficient",
-          "must be >= 0");
-  require(dynamic_coefficient <= static_coefficient, prefix + ".dynamic_coefficient",
-          "must not exceed the static coefficient (" + std::to_string(static_coefficient) + ")");
-  require(std::isfinite(decay) && decay >= 0.0, prefix + ".decay", "must be >= 0 s/m");
-}
-
-// LS-DYNA *CONTACT: mu = FD + (FS - FD) exp(-DC |v_rel|).
-double FrictionLaw::slip_coefficient(double slip_speed) const {
-  if (decay <= 0.0) return dynamic_coefficient;
-  return dynamic_coefficient + (static_coefficient - dynamic_coefficient) * std::exp(-decay * slip_speed);
-}
 
 void ContactParameters::validate(const std::string& prefix) const {
   require(std::isfinite(penalty_scale) && penalty_scale > 0.0, prefix + ".penalty_scale", "must be > 0");
@@ -58,36 +37,6 @@ void RigidRigidParameters::validate(const std::string& prefix) const {
           "must be > 0 N/m^3");
   require(std::isfinite(thickness) && thickness >= 0.0, prefix + ".thickness_m", "must be >= 0 m");
   require(half.axis >= -1 && half.axis <= 2, prefix + ".sample_half", "axis must be -1 (none), 0, 1 or 2");
-}
-
-Vec3 rotate_into_plane(const Vec3& force, const Vec3& normal) {
-  const double magnitude = force.norm();
-  if (magnitude <= 0.0) return Vec3::Zero();
-  const Vec3 in_plane = force - force.dot(normal) * normal;
-  const double m = in_plane.norm();
-  if (m <= 1e-12 * magnitude) return Vec3::Zero();  // old force along the new normal
-  return in_plane * (magnitude / m);
-}
-
-FrictionResult coulomb_friction_update(const FrictionLaw& law, const TangentialState& old_state, double normal_force,
-                                       const Vec3& tangential_velocity, double k_t, double dt) {
-  FrictionResult out;
-  const Vec3 trial = old_state.force - k_t * dt * tangential_velocity;
-  const double trial_norm = trial.norm();
-  const double slip_speed = tangential_velocity.norm();
-  const double slip_limit = law.slip_coefficient(slip_speed) * normal_force;
-  const double limit = old_state.slipping ? slip_limit : law.static_coefficient * normal_force;
-  if (trial_norm <= limit) {
-    out.state.force = trial;
-    out.state.slipping = false;
-    return out;
-  }
-  // Radial return onto the slip cone; the return |F* - F| / k_t is the slip
-  // increment, done against |F| = mu N.
-  out.state.slipping = true;
-  out.state.force = trial_norm > kTiny ? Vec3(trial * (slip_limit / trial_norm)) : Vec3(Vec3::Zero());
-  out.dissipated = slip_limit * (trial_norm - slip_limit) / k_t;
-  return out;
 }
 
 // Ericson, Real-Time Collision Detection (2005), sec. 5.1.5 ClosestPtPointTriangle,
@@ -384,7 +333,9 @@ void ContactSolver::detect(double dt) {
   std::sort(contacts_.begin(), contacts_.end(), key_less);
   min_dt_ = std::numeric_limits<double>::infinity();
   for (const ActiveContact& c : contacts_)
-    if (c.stiffness > 0.0) min_dt_ = std::min(min_dt_, 2.0 / std::sqrt(c.stiffness / c.mass));
+    if (c.stiffness > 0.0)
+      min_dt_ = std::min(min_dt_, contact_critical_step(c.stiffness, c.mass,
+                                                        definitions_[c.pair].parameters.damping_ratio));
 }
 
 void ContactSolver::narrow_rigid(int pair, int slave, int rigid_body, const std::vector<CandidatePair>& candidates) {
@@ -612,6 +563,35 @@ void ContactSolver::add_node_force(int body, fe::Index node, const Vec3& f) {
   for (int c = 0; c < 3; ++c) b.force[c][node] += f[c];
 }
 
+double ContactSolver::pair_spin(const ActiveContact& c) const {
+  // Spin about n of a rigid body at point p: with tangents t1 x t2 = n,
+  // (v(p + t1) - v(p)) . t2 = (w x t1) . t2 = w . n exactly.
+  const Vec3& n = c.normal;
+  const Vec3 t1 = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
+  const Vec3 t2 = n.cross(t1);
+  const int nfe = num_fe_bodies();
+  auto rigid_spin = [&](int body) {
+    const std::size_t rb = static_cast<std::size_t>(body - nfe);
+    return (rigid_->point_velocity(rb, c.point + t1) - rigid_->point_velocity(rb, c.point)).dot(t2);
+  };
+  double master;
+  if (c.master < nfe) {
+    // FE master triangle: the mean spin of its edges, (e x de/dt) . n / |e|^2.
+    const fe::Model& m = *fe_[c.master].model;
+    master = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const fe::Index a = c.master_nodes[i], b = c.master_nodes[(i + 1) % 3];
+      const Vec3 e = m.position(b) - m.position(a);
+      const double e2 = e.squaredNorm();
+      if (e2 > 0.0) master += e.cross(m.velocity(b) - m.velocity(a)).dot(n) / (3.0 * e2);
+    }
+  } else {
+    master = rigid_spin(c.master);
+  }
+  // A rigid slave spins too: the pair turns at the mean of the two (equal when stuck).
+  return c.slave_body >= nfe ? 0.5 * (master + rigid_spin(c.slave_body)) : master;
+}
+
 void ContactSolver::apply_forces(double dt, double dt_avg) {
   if (!initialized_) throw ContactError("ContactSolver: initialize() must be called before apply_forces()");
   const int nfe = num_fe_bodies();
@@ -665,6 +645,9 @@ void ContactSolver::apply_forces(double dt, double dt_avg) {
     if (has_history) {
       old.force = rotate_into_plane(prev->tangential.force, c.normal);
       old.slipping = prev->tangential.slipping;
+      // The stored force turns with the pair's spin about the normal over the step
+      // since it was stored (LS-DYNA rotates it with the segment).
+      if (old.force.squaredNorm() > 0.0) old.force = rotate_about_normal(old.force, c.normal, pair_spin(c) * previous_dt_);
     }
     const double kt = params.tangential_stiffness_ratio * c.stiffness;
     const FrictionResult fr = coulomb_friction_update(params.friction, old, c.normal_force, v_t, kt, dt);
@@ -699,7 +682,7 @@ void ContactSolver::apply_forces(double dt, double dt_avg) {
     o.tangential_force += c.tangential.force.norm();
     o.force_on_a += c.slave_body == body_id(definitions_[c.pair].a) ? force : Vec3(-force);
     o.max_penetration = std::max(o.max_penetration, -c.gap);
-    o.min_time_step = std::min(o.min_time_step, 2.0 / std::sqrt(c.stiffness / c.mass));
+    o.min_time_step = std::min(o.min_time_step, contact_critical_step(c.stiffness, c.mass, params.damping_ratio));
   }
 
   for (FeBody& b : fe_) {
@@ -707,6 +690,7 @@ void ContactSolver::apply_forces(double dt, double dt_avg) {
     for (fe::Index n : b.touched)
       for (int c = 0; c < 3; ++c) f[c][n] += b.force[c][n];
   }
+  previous_dt_ = dt;
 }
 
 void ContactSolver::accumulate_work(double dt_avg) {

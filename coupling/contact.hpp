@@ -41,8 +41,10 @@
 // Normal force N = k (-g) + c max(0, -v_n), v_n = (v_s - v_M) . n, with contact
 // damping c = zeta_c 2 sqrt(k m_eff) acting on approach only (no sticky tension),
 // m_eff = m_s (rigid master) or m_s m_M / (m_s + m_M), m_M = sum_i w_i m_i (FE).
-// Stable step of each active contact: dt_c = 2 / sqrt(k / m_eff) (undamped
-// two-mass spring, Belytschko et al. 2000, eq. 6.2.9).
+// Stable step of each active contact: the two-mass spring with its dashpot,
+// dt_c = (2 / w) (sqrt(1 + zeta_c^2) - zeta_c), w = sqrt(k / m_eff) (Belytschko, Liu &
+// Moran 2000, eqs. 6.2.9 and 6.2.29: the dashpot c = 2 zeta_c sqrt(k m_eff) lowers the
+// central-difference limit; zeta_c = 0.5 gives 0.618 of the undamped 2 / w).
 // Rigid vs rigid (both bodies rigid, at least one dynamic; one pass): the slave `a`
 // is represented by sample points q_i on its surface (body frame) with area shares
 // A_i (coupling/surface_samples.hpp, about `sample_spacing` apart); a sample at
@@ -65,7 +67,7 @@
 // edge or corner narrower than the spacing can slip between the slave's samples;
 // sample the body with the smoother, smaller surface (the scene does: the dynamic
 // one). The history key is (slave body, sample index, master).
-// Friction: see coulomb_friction_update below. The tangential history (stick spring
+// Friction: see coulomb_friction_update (coupling/friction.hpp). The tangential history (stick spring
 // force and stick/slip state) is kept per pair (slave body, slave node, master
 // body) in a vector sorted by that key, merged with the new step's sorted contacts
 // (deterministic, no hashing). The master face is deliberately not part of the key:
@@ -73,42 +75,18 @@
 // the new tangent plane. A pair that opens drops its history; the spring energy it
 // held is booked as dissipated.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "coupling/broad_phase.hpp"
+#include "coupling/friction.hpp"
 #include "coupling/rigid_interface.hpp"
 #include "fe/model.hpp"
 
 namespace cosim::coupling {
 
-class ContactError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-// An invalid contact set-up value, naming the parameter.
-class InvalidContactParameter : public ContactError {
- public:
-  InvalidContactParameter(std::string parameter, const std::string& reason)
-      : ContactError(parameter + ": " + reason), parameter_(std::move(parameter)) {}
-  const std::string& parameter() const { return parameter_; }
-
- private:
-  std::string parameter_;
-};
-
-// Coulomb friction with distinct static and dynamic coefficients (LS-DYNA *CONTACT
-// FS, FD, DC). The paper uses 0.4 / 0.3 between rubber parts (Sec. IV).
-struct FrictionLaw {
-  double static_coefficient = 0.4;   // mu_s: limit while sticking
-  double dynamic_coefficient = 0.3;  // mu_d: force while slipping
-  // DC (s/m): when > 0 the slipping coefficient decays with the slip speed,
-  // mu(v) = mu_d + (mu_s - mu_d) exp(-DC |v_t|) (LS-DYNA); 0 gives mu_d.
-  double decay = 0.0;
-  void validate(const std::string& prefix) const;  // 0 <= mu_d <= mu_s, DC >= 0
-  double slip_coefficient(double slip_speed) const;
-};
 
 struct ContactParameters {
   double penalty_scale = 0.1;               // f_s (-), > 0
@@ -118,36 +96,6 @@ struct ContactParameters {
   FrictionLaw friction;
   void validate(const std::string& prefix) const;
 };
-
-// Tangential state of a contact pair kept between steps (the elastic stick spring).
-struct TangentialState {
-  Vec3 force = Vec3::Zero();  // tangential force on the slave (N)
-  bool slipping = false;
-};
-
-struct FrictionResult {
-  TangentialState state;
-  double dissipated = 0.0;  // friction work of this step (J), >= 0
-};
-
-// The old tangential force carried into the current tangent plane (normal n): its
-// projection, rescaled to the old magnitude (LS-DYNA rotates the stored force with
-// the segment). Zero stays zero.
-Vec3 rotate_into_plane(const Vec3& force, const Vec3& normal);
-
-// One step of the stick/slip law (elastic predictor, radial return; Wriggers,
-// Computational Contact Mechanics, 2006, sec. 5.2.2 and 10.3), with the
-// static/dynamic split of a two-state (stick/slip) Coulomb model:
-//   trial  F* = F_old - k_t v_t dt                 (F_old already in the plane)
-//   limit  mu_s N while sticking, mu(|v_t|) N while slipping
-//   |F*| <= limit: stick, F = F*
-//   else          slip,  F = mu(|v_t|) N F* / |F*|, dissipation mu N |F* - F| / k_t
-// A slipping contact sticks again once |F*| drops below its slip limit (the relative
-// motion stopped or reversed), so a sliding body feels mu_d, not an average of mu_s
-// and mu_d. `tangential_velocity` is v_t (slave minus master, in the plane).
-FrictionResult coulomb_friction_update(const FrictionLaw& law, const TangentialState& old_state,
-                                       double normal_force, const Vec3& tangential_velocity,
-                                       double tangential_stiffness, double dt);
 
 // Ericson's closest point on triangle abc to p, as barycentric weights (u, v, w)
 // with c = u a + v b + w c.
@@ -192,6 +140,13 @@ class ContactSurface {
   double max_face_size_ = 0.0, max_thickness_ = 0.0;
 };
 
+// Critical step of one penalty contact (see the header comment): stiffness k (N/m),
+// effective mass m (kg), damping ratio zeta (-).
+inline double contact_critical_step(double stiffness, double mass, double damping_ratio) {
+  return 2.0 / std::sqrt(stiffness / mass) *
+         (std::sqrt(1.0 + damping_ratio * damping_ratio) - damping_ratio);
+}
+
 // Body reference in a contact pair definition.
 struct BodyRef {
   enum class Kind { Fe, Rigid };
@@ -229,7 +184,7 @@ struct ContactPairOutput {
   double tangential_force = 0.0;  // sum of |F_t| (N)
   Vec3 force_on_a = Vec3::Zero();  // resultant contact force on body a (N)
   double max_penetration = 0.0;   // max(-g) (m)
-  double min_time_step = std::numeric_limits<double>::infinity();  // min dt_c (s)
+  double min_time_step = std::numeric_limits<double>::infinity();  // min dt_c with damping (s)
 };
 
 // Contact energies (J), reported at t_n like fe::EnergyReport: stored energies at
@@ -354,6 +309,9 @@ class ContactSolver {
   void narrow_rigid_rigid(int pair, const std::vector<CandidatePair>& candidates);
   int body_id(const BodyRef& ref) const { return ref.kind == BodyRef::Kind::Fe ? ref.index : num_fe_bodies() + ref.index; }
   void add_node_force(int body, fe::Index node, const Vec3& f);
+  // Spin (rad/s) about the contact normal of the master surface at the contact (the
+  // mean of both bodies' for a rigid slave), with the velocities v_{n-1/2}.
+  double pair_spin(const ActiveContact& c) const;
 
   std::vector<FeBody> fe_;
   std::vector<ContactSurface> surfaces_;
@@ -375,6 +333,7 @@ class ContactSolver {
   ContactEnergy energy_;
   double work_fe_ = 0.0, work_rigid_ = 0.0, work_driven_ = 0.0, friction_ = 0.0, damping_ = 0.0;
   double step_friction_ = 0.0;
+  double previous_dt_ = 0.0;  // the step the stored tangential forces were made for
   std::int64_t steps_ = 0;
 };
 

@@ -48,6 +48,8 @@ Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
               std::to_string(mesh_.blocks.size()) + " mesh blocks");
   require(options_.time_step_scale > 0.0 && options_.time_step_scale <= 1.0, "time_step_scale",
           "must be in (0, 1], got " + std::to_string(options_.time_step_scale));
+  require(options_.global_step_interval >= 1 && options_.global_step_iterations >= 1, "global_step_interval",
+          "the re-estimate interval and iteration count must be >= 1");
   require(options_.bulk_viscosity.linear >= 0.0 && options_.bulk_viscosity.quadratic >= 0.0,
           "bulk_viscosity", "coefficients must be >= 0");
   require(options_.rayleigh.alpha >= 0.0 && std::isfinite(options_.rayleigh.alpha), "damping.alpha",
@@ -282,11 +284,13 @@ void Model::initialize() {
   stability_factor_ = 1.0;
   max_frequency_ = 0.0;
   if (options_.global_step_estimate) {
-    compute_internal_forces();
-    const double element_minimum = stable_step_ / options_.time_step_scale;
-    max_frequency_ = estimate_max_frequency();
-    if (max_frequency_ > 0.0)
-      stability_factor_ = std::min(1.0, 2.0 / (1.02 * max_frequency_) / element_minimum);
+    const std::size_t dofs = static_cast<std::size_t>(num_nodes()) * 3;
+    power_u_.assign(dofs, 0.0);
+    power_w_.assign(dofs, 0.0);
+    power_f_.assign(dofs, 0.0);
+    saved_x_ = x_;
+    saved_v_ = v_;
+    update_global_estimate(false);
   }
   compute_internal_forces();
 
@@ -393,7 +397,7 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
   }
   if (failed != std::numeric_limits<Index>::max())
     throw InvertedElementError(block.first_element + failed, step_count_, time_, failed_jacobian);
-  stable_step_ = std::min(stable_step_, min_step);
+  element_min_step_ = std::min(element_min_step_, min_step);
 }
 
 void Model::compute_internal_forces() {
@@ -401,7 +405,7 @@ void Model::compute_internal_forces() {
   for (int c = 0; c < 3; ++c) std::fill(f_int_[c].begin(), f_int_[c].end(), 0.0);
   elastic_energy_ = hourglass_stored_ = viscous_power_ = hourglass_power_ = 0.0;
   nodal_volumetric_energy_ = 0.0;
-  stable_step_ = std::numeric_limits<double>::infinity();
+  element_min_step_ = std::numeric_limits<double>::infinity();
 
   for (std::size_t b = 0; b < block_data_.size(); ++b) {
     BlockData& block = block_data_[b];
@@ -467,34 +471,81 @@ void Model::compute_internal_forces() {
       for (int c = 0; c < 3; ++c) f_int_[c][i] = f[c];
     }
   }
-  stable_step_ *= options_.time_step_scale * stability_factor_;
+  // The kernels' steps carry each element's own beta reduction, dt_e = dt_c,e
+  // (sqrt(1 + xi_e^2) - xi_e), xi_e = beta / dt_c,e; undo it for the minimum
+  // (dt_c = sqrt(dt_e^2 + 2 beta dt_e)), scale by the global estimate's factor and
+  // apply the reduction to the result (Belytschko, Liu & Moran 2000, eq. 6.2.29):
+  // the binding frequency is then the damped one whichever estimate binds.
+  const double beta = options_.rayleigh.beta;
+  const double d = element_min_step_;
+  double dt_c = beta > 0.0 ? std::sqrt(d * d + 2.0 * beta * d) : d;
+  dt_c *= stability_factor_;
+  double dt = dt_c;
+  if (beta > 0.0) {
+    const double xi = beta / dt_c;
+    dt = dt_c * (std::sqrt(1.0 + xi * xi) - xi);
+  }
+  stable_step_ = options_.time_step_scale * dt;
 }
 
-double Model::estimate_max_frequency() {
+void Model::update_global_estimate(bool warm) {
+  // Element minimum at rest (Q = 0), undamped, at the current positions.
+  for (int c = 0; c < 3; ++c) {
+    std::copy(v_[c].begin(), v_[c].end(), saved_v_[c].begin());
+    std::fill(v_[c].begin(), v_[c].end(), 0.0);
+  }
+  const double factor_before = stability_factor_;
+  stability_factor_ = 1.0;
+  compute_internal_forces();
+  const double beta = options_.rayleigh.beta;
+  const double d = element_min_step_;
+  const double element_minimum = beta > 0.0 ? std::sqrt(d * d + 2.0 * beta * d) : d;
+  for (int c = 0; c < 3; ++c) std::copy(saved_v_[c].begin(), saved_v_[c].end(), v_[c].begin());
+  const double w = estimate_max_frequency(warm);
+  if (w > 0.0) {
+    max_frequency_ = w;
+    stability_factor_ = std::min(1.0, 2.0 / (1.02 * w) / element_minimum);
+  } else {
+    stability_factor_ = factor_before;
+  }
+}
+
+double Model::estimate_max_frequency(bool warm) {
   // Power iteration on M^-1 K, K applied matrix-free as the central difference of
   // the internal force about the current state (with zero velocity, so the viscous
   // terms drop out). Constrained components are excluded. The Rayleigh quotient
-  // converges from below, slowly when the top of the spectrum is clustered; iterate
-  // at least 150 times and until it changes by < 1e-5 over 50 iterations (at most
-  // 1500), and the caller keeps a 2% margin on the result.
+  // converges from below, slowly when the top of the spectrum is clustered; from a
+  // cold start iterate at least 150 times and until it changes by < 1e-5 over 50
+  // iterations (at most 1500); warm-started from the last eigenvector (the mesh has
+  // deformed a little since) a fixed global_step_iterations. The caller keeps a 2%
+  // margin on the result. Scratch is preallocated: no allocation here.
   const Index n = num_nodes();
-  const auto x0 = x_;
-  const auto v0 = v_;
-  for (int c = 0; c < 3; ++c) std::fill(v_[c].begin(), v_[c].end(), 0.0);
+  std::array<std::vector<double>, 3>& x0 = saved_x_;
+  std::array<std::vector<double>, 3>& v0 = saved_v_;
+  for (int c = 0; c < 3; ++c) {
+    std::copy(x_[c].begin(), x_[c].end(), x0[c].begin());
+    std::copy(v_[c].begin(), v_[c].end(), v0[c].begin());
+    std::fill(v_[c].begin(), v_[c].end(), 0.0);
+  }
   const auto box = mesh_.bounding_box();
   const double size = std::max({box[3] - box[0], box[4] - box[1], box[5] - box[2]});
   const double eps = 1e-7 * size;
   auto free_component = [&](Index i, int c) { return prescribed_index_[i] < 0 && !(fixed_mask_[i] >> c & 1u); };
 
-  std::vector<double> u(static_cast<std::size_t>(n) * 3), w(u.size()), f_plus(u.size());
-  std::uint64_t state = 0x9E3779B97F4A7C15ull;  // fixed seed: deterministic estimate
-  for (Index i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) {
-      state = state * 6364136223846793005ull + 1442695040888963407ull;
-      u[3 * i + c] = free_component(i, c) ? static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5 : 0.0;
-    }
+  std::vector<double>& u = power_u_;
+  std::vector<double>& w = power_w_;
+  std::vector<double>& f_plus = power_f_;
+  if (!warm) {
+    std::uint64_t state = 0x9E3779B97F4A7C15ull;  // fixed seed: deterministic estimate
+    for (Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        u[3 * i + c] = free_component(i, c) ? static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5 : 0.0;
+      }
+  }
+  const int max_iterations = warm ? options_.global_step_iterations : 1500;
   double quotient = 0.0, quotient_before = 0.0;
-  for (int it = 0; it < 1500; ++it) {
+  for (int it = 0; it < max_iterations; ++it) {
     double norm = 0.0;  // mass-weighted norm: the iteration is on the symmetric M^-1/2 K M^-1/2
     for (Index i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) norm += mass_[i] * u[3 * i + c] * u[3 * i + c];
@@ -519,13 +570,15 @@ double Model::estimate_max_frequency() {
         w[3 * i + c] /= mass_[i];
       }
     u.swap(w);
-    if (it % 50 == 49) {
+    if (!warm && it % 50 == 49) {
       if (it >= 149 && std::abs(quotient - quotient_before) < 1e-5 * std::abs(quotient)) break;
       quotient_before = quotient;
     }
   }
-  x_ = x0;
-  v_ = v0;
+  for (int c = 0; c < 3; ++c) {
+    std::copy(x0[c].begin(), x0[c].end(), x_[c].begin());
+    std::copy(v0[c].begin(), v0[c].end(), v_[c].begin());
+  }
   return quotient > 0.0 ? std::sqrt(quotient) : 0.0;
 }
 
@@ -605,6 +658,10 @@ void Model::step(double dt) {
   time_ = t_next;
   ++step_count_;
   for (int c = 0; c < 3; ++c) std::fill(f_coupling_[c].begin(), f_coupling_[c].end(), 0.0);
+  // Re-estimate the global factor as the mesh deforms (ModelOptions), then the
+  // forces at the actual state (the estimate's evaluations overwrote them).
+  if (options_.global_step_estimate && step_count_ % options_.global_step_interval == 0)
+    update_global_estimate(true);
   compute_internal_forces();
 }
 

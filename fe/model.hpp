@@ -74,10 +74,20 @@ struct ModelOptions {
   // incompressibility: at nu = 0.49 the assembled mesh's highest frequency exceeds
   // 2 / dt_Table1 by up to ~20% on thin sections (boundary-localised breathing
   // modes), so a = 0.9 alone is unstable there. With `global_step_estimate` on, the
-  // highest frequency of M^-1 K is found once at t = 0 by power iteration (the
-  // global estimator of Abaqus/Explicit), and every step's element minimum is
-  // multiplied by stability_factor = min(1, (2 / omega_max) / min_e dt_e).
+  // highest frequency w_max of M^-1 K is found by power iteration (the global
+  // estimator of Abaqus/Explicit) at t = 0, and again every
+  // `global_step_interval` steps, warm-started from the last eigenvector for
+  // `global_step_iterations` iterations (deterministic: fixed seed and counts), so
+  // that the estimate follows the deforming mesh. Each estimate sets
+  //   stability_factor = min(1, (2 / (1.02 w_max)) / min_e dt_c,e)
+  // with dt_c,e the elements' undamped Table 1 steps at rest; every step then takes
+  //   dt_c = stability_factor min_e dt_c,e              (current geometry, with Q)
+  //   dt   = a dt_c (sqrt(1 + xi^2) - xi),  xi = beta / dt_c = beta w / 2
+  // (Belytschko, Liu & Moran 2000, eq. 6.2.29, the stiffness-damped step), so that
+  // the beta reduction is applied to the binding frequency whichever estimate binds.
   bool global_step_estimate = true;
+  int global_step_interval = 1000;   // steps between re-estimates, >= 1
+  int global_step_iterations = 20;   // warm-started power iterations per re-estimate, >= 1
   int threads = 1;                        // OpenMP threads for element loops
 };
 
@@ -178,9 +188,11 @@ class Model {
   const std::vector<double>& element_stable_steps() const { return elem_stable_step_; }
   double max_von_mises() const;
 
-  // Factor (<= 1) applied to the Table 1 element minimum, see ModelOptions.
+  // Factor (<= 1) applied to the undamped Table 1 element minimum before the beta
+  // reduction, see ModelOptions (from the latest global estimate).
   double stability_factor() const { return stability_factor_; }
-  // Highest angular frequency of M^-1 K at t = 0 (rad/s), 0 when not estimated.
+  // Highest angular frequency of M^-1 K at the latest estimate (rad/s), 0 when not
+  // estimated.
   double max_frequency_estimate() const { return max_frequency_; }
 
   // Mass scaling report: added mass over the physical mass (-), 0 when off.
@@ -217,7 +229,12 @@ class Model {
   void element_loop(BlockData& block, const Kernel& kernel);
   void apply_prescribed(double time);  // sets prescribed nodes to their pose
   void check_finite() const;
-  double estimate_max_frequency();
+  // Power iteration for the highest frequency of M^-1 K at the current positions;
+  // `warm` starts from the last eigenvector for global_step_iterations iterations.
+  // Leaves positions and velocities as they were; the caller re-evaluates forces.
+  double estimate_max_frequency(bool warm);
+  // Runs the estimate and sets stability_factor_ (see ModelOptions).
+  void update_global_estimate(bool warm);
 
   Mesh mesh_;
   std::vector<BlockSettings> blocks_;
@@ -245,6 +262,10 @@ class Model {
   std::vector<double> corner_force_, element_scalars_;
   std::vector<RigidPose> pose_scratch_;
   std::vector<Index> node_corner_offsets_, node_corners_;
+  // Power iteration: eigenvector estimate and scratch (allocated in initialize()).
+  std::vector<double> power_u_, power_w_, power_f_;
+  std::array<std::vector<double>, 3> saved_x_, saved_v_;
+  double element_min_step_ = 0.0;  // min over elements of the kernels' (damped) steps
 
   double stable_step_ = 0.0;
   double stability_factor_ = 1.0, max_frequency_ = 0.0;

@@ -72,6 +72,7 @@ struct BlockOnPlane {
   fe::ModelOptions fe_options;
   ContactParameters contact;
   double max_dt = 1.0;
+  ContactTimeStepLimit limit = ContactTimeStepLimit::Off;
   std::unique_ptr<fe::Model> model;
   SimpleRigidSystem rigid;
   std::unique_ptr<CoSimulation> sim;
@@ -83,6 +84,7 @@ struct BlockOnPlane {
     rigid.add_static("ground", PlaneShape{0.2, 0.05}, Pose{});
     CoSimulationOptions so;
     so.max_time_step = max_dt;
+    so.contact_time_step_limit = limit;
     sim = std::make_unique<CoSimulation>(so);
     sim->set_rigid_system(rigid);
     const int body = sim->add_fe_body(*model, {"block"});
@@ -101,9 +103,9 @@ struct BlockOnPlane {
 
 // Under gravity, with contact damping zeta_c = 0.5 and mild mass damping, the block
 // settles: the contact carries m g within 0.2%, the penetration is m g h / (f_s K A)
-// within 3% (the penalty layer's pressure stiffness f_s K / h), and the reported
-// contact step is sqrt(2 m_e / k) for every bottom node (k/m is the same for interior,
-// edge and corner nodes). Linear elastic, nu = 0.3, so that the block is stiffer than
+// within 3% (the penalty layer's pressure stiffness f_s K / h). (That the contact step
+// is stable is checked by the energy balance of StepStability tests, not by
+// re-deriving its formula.) Linear elastic, nu = 0.3, so that the block is stiffer than
 // the penalty layer and presses evenly (a rubber block, nu = 0.49, sags: its centre
 // penetrates 15% more than the mean).
 TEST(Contact, BlockOnRigidPlaneCarriesItsWeight) {
@@ -124,11 +126,40 @@ TEST(Contact, BlockOnRigidPlaneCarriesItsWeight) {
   const double expected_gap = weight * h / (s.contact.penalty_scale * K * area);
   EXPECT_NEAR(out.max_penetration / expected_gap, 1.0, 0.03)
       << "penetration " << out.max_penetration << " m, uniform-pressure value " << expected_gap;
-  const double element_mass = m.density * (s.lx / s.nx) * (s.ly / s.ny) * h;
-  const double k_interior = s.contact.penalty_scale * K * (s.lx / s.nx) * (s.ly / s.ny) / h;
-  EXPECT_NEAR(out.min_time_step / std::sqrt(2.0 * element_mass / k_interior), 1.0, 1e-3);
   RecordProperty("normal_over_weight", std::to_string(out.normal_force / weight));
   RecordProperty("penetration_over_uniform", std::to_string(out.max_penetration / expected_gap));
+}
+
+// The contact step limit includes the dashpot (contact_critical_step): a rubber block
+// set down on the rigid plane under gravity, penalty scale 10 (the contact stiffer
+// than the elements, so the contact limit binds), damping ratio 0.5, the scenes'
+// Combined limit, 1e4 steps. It settles and stays down (all 25 bottom nodes in
+// contact), its energies stay at the m g delta level (peak 2.5e-9 J) and the balance
+// error stays within 5% of that peak (measured 2.6%, from the first-contact
+// transient; it does not grow). With the undamped limit 2 / w (before the fix) the
+// step was 1/0.618 times too long for the dashpot: the block was thrown off, the
+// peak energy grew to 0.9 J and the balance error to 68%.
+TEST(Contact, DampedStiffContactStepKeepsEnergyBalance) {
+  BlockOnPlane s;
+  s.limit = ContactTimeStepLimit::Combined;
+  s.fe_options.gravity = Vec3(0, 0, -9.81);
+  s.contact.penalty_scale = 10.0;
+  s.contact.damping_ratio = 0.5;
+  s.contact.friction = {0.4, 0.3, 0.0};
+  s.build(rubber());
+  double worst = 0.0;
+  int contact_steps = 0;
+  for (int n = 0; n < 10000; ++n) {
+    s.sim->step();
+    worst = std::max(worst, std::abs(s.sim->energies().balance_error()));
+    contact_steps += s.sim->pair_outputs()[0].active > 0;
+  }
+  const double relative = worst / s.sim->energies().peak;
+  RecordProperty("worst_balance_over_peak", std::to_string(relative));
+  EXPECT_GT(contact_steps, 9900);  // a few steps of the first-contact transient open
+  EXPECT_EQ(s.sim->pair_outputs()[0].active, 25);
+  EXPECT_LT(s.sim->energies().peak, 1e-8);
+  EXPECT_LT(relative, 0.05);
 }
 
 namespace {

@@ -19,8 +19,11 @@ const FrictionLaw kPaperLaw{0.4, 0.3, 0.0};  // rubber on rubber, paper Sec. IV
 }
 
 // Below mu_s N the elastic stick spring carries the load; past it the contact slips
-// at mu_d N along the trial direction and dissipates mu_d N times the slip
-// increment |F* - F| / k_t.
+// at mu_d N along the trial direction. The breakaway step dissipates what the spring
+// releases: D = (|F_old|^2 - |F|^2) / (2 k_t) - (F_old + F) / 2 . v dt (friction.hpp),
+// here (16 - 9) / (2 k_t) + 3.5 N x 0.05 mm = 5.25e-4 J, more than mu_d N times the
+// slip increment (4.5e-4 J, all that was booked before: the released spring energy
+// was missing from the balance).
 TEST(Friction, StickUpToStaticLimitThenSlipAtDynamicForce) {
   const double N = 10.0, kt = 1e4, dt = 1e-4;
   const Vec3 v(0.3, 0.4, 0.0);  // |v| = 0.5 m/s: one step loads the spring by 0.5 N
@@ -38,26 +41,77 @@ TEST(Friction, StickUpToStaticLimitThenSlipAtDynamicForce) {
   EXPECT_TRUE(r.state.slipping);
   EXPECT_NEAR(r.state.force.norm(), 3.0, 1e-12);
   EXPECT_TRUE(r.state.force.normalized().isApprox(-v.normalized(), 1e-12));
-  EXPECT_NEAR(r.dissipated, 3.0 * (4.5 - 3.0) / kt, 1e-15);
+  EXPECT_NEAR(r.dissipated, (16.0 - 9.0) / (2 * kt) + 0.5 * (4.0 + 3.0) * 0.5 * dt, 1e-15);
+  EXPECT_GT(r.dissipated, 3.0 * (4.5 - 3.0) / kt);  // more than the slip work alone
 }
 
-// A slipping contact stays at mu_d N while it keeps sliding even though the trial
-// force is below mu_s N (the two-state law: no creeping average of mu_s and mu_d),
-// and sticks again when the sliding reverses.
+// A slipping contact faster than the stick spring resolves (k_t |v| dt = 1.5 N per
+// step > (mu_s - mu_d) N = 1 N) stays at mu_d N and dissipates mu_d N |v| dt per
+// step; it sticks again when the sliding reverses.
 TEST(Friction, SlidingStaysAtDynamicForceAndResticksOnReversal) {
   const double N = 10.0, kt = 1e4, dt = 1e-4;
-  const Vec3 v(0.1, 0.0, 0.0);  // 0.1 N per step: trial 3.1 N < mu_s N = 4 N
+  const Vec3 v(1.5, 0.0, 0.0);
   TangentialState slipping{Vec3(-3.0, 0.0, 0.0), true};
   for (int i = 0; i < 20; ++i) {
     const FrictionResult r = coulomb_friction_update(kPaperLaw, slipping, N, v, kt, dt);
     ASSERT_TRUE(r.state.slipping);
     ASSERT_NEAR(r.state.force.x(), -3.0, 1e-12);
-    ASSERT_NEAR(r.dissipated, 3.0 * 0.1 / kt, 1e-15);  // mu_d N |v| dt
+    ASSERT_NEAR(r.dissipated, 3.0 * 1.5 * dt, 1e-15);  // mu_d N |v| dt
     slipping = r.state;
   }
-  const FrictionResult back = coulomb_friction_update(kPaperLaw, slipping, N, -v, kt, dt);
+  const FrictionResult back = coulomb_friction_update(kPaperLaw, slipping, N, -0.1 * v, kt, dt);
   EXPECT_FALSE(back.state.slipping);
-  EXPECT_NEAR(back.state.force.x(), -2.9, 1e-12);
+  EXPECT_NEAR(back.state.force.x(), -2.85, 1e-12);
+  EXPECT_EQ(back.dissipated, 0.0);
+}
+
+// Return to sticking at rest (friction.hpp): a slipping contact that slides by less
+// than the spring's range between the limits per step (0.5 N < 1 N) sticks and is
+// held to mu_s N again: the load it then carries rises to 4 N before it slips. Under
+// the old rule it stayed at mu_d N = 3 N forever (mu_s never recovered).
+TEST(Friction, SlowSlipRecoversTheStaticLimit) {
+  const double N = 10.0, kt = 1e4, dt = 1e-4;
+  const Vec3 v(0.5, 0.0, 0.0);
+  FrictionResult r{{Vec3(-3.0, 0.0, 0.0), true}, 0.0};
+  r = coulomb_friction_update(kPaperLaw, r.state, N, v, kt, dt);
+  EXPECT_FALSE(r.state.slipping);
+  EXPECT_NEAR(r.state.force.x(), -3.5, 1e-12);
+  r = coulomb_friction_update(kPaperLaw, r.state, N, v, kt, dt);
+  EXPECT_FALSE(r.state.slipping);
+  EXPECT_NEAR(r.state.force.x(), -4.0, 1e-12);
+  r = coulomb_friction_update(kPaperLaw, r.state, N, v, kt, dt);
+  EXPECT_TRUE(r.state.slipping);
+  EXPECT_NEAR(r.state.force.x(), -3.0, 1e-12);
+}
+
+// The two conventions for decay = 0 (friction.hpp): stick_slip slides at mu_d,
+// lsdyna at mu = FS throughout (LS-DYNA: mu = FD + (FS - FD) exp(-DC |v|)).
+TEST(Friction, DecayZeroMeansDynamicForStickSlipAndStaticForLsDyna) {
+  FrictionLaw lsdyna = kPaperLaw;
+  lsdyna.convention = FrictionConvention::LsDyna;
+  EXPECT_DOUBLE_EQ(kPaperLaw.slip_coefficient(1.0), 0.3);
+  EXPECT_DOUBLE_EQ(lsdyna.slip_coefficient(1.0), 0.4);
+  const double N = 10.0, kt = 1e6, dt = 1e-3;
+  const Vec3 v(1.0, 0.0, 0.0);
+  const FrictionResult a = coulomb_friction_update(kPaperLaw, {}, N, v, kt, dt);
+  const FrictionResult b = coulomb_friction_update(lsdyna, {}, N, v, kt, dt);
+  EXPECT_TRUE(a.state.slipping && b.state.slipping);
+  EXPECT_NEAR(a.state.force.norm(), 3.0, 1e-12);
+  EXPECT_NEAR(b.state.force.norm(), 4.0, 1e-12);
+  lsdyna.decay = 2.0;  // at |v| = 1 m/s: 0.3 + 0.1 exp(-2)
+  const FrictionResult c = coulomb_friction_update(lsdyna, {}, N, v, kt, dt);
+  EXPECT_NEAR(c.state.force.norm(), N * (0.3 + 0.1 * std::exp(-2.0)), 1e-12);
+  EXPECT_EQ(parse_friction_convention("lsdyna", "p"), FrictionConvention::LsDyna);
+  EXPECT_EQ(parse_friction_convention("stick_slip", "p"), FrictionConvention::StickSlip);
+  EXPECT_THROW(parse_friction_convention("coulomb", "p"), InvalidContactParameter);
+}
+
+// The stored force turns with the spin about the normal (Rodrigues): a quarter turn
+// about z takes x to y with the magnitude kept.
+TEST(Friction, StoredForceTurnsWithTheSpinAboutTheNormal) {
+  const Vec3 r = rotate_about_normal(Vec3(2.0, 0.0, 0.0), Vec3::UnitZ(), std::numbers::pi / 2);
+  EXPECT_TRUE(r.isApprox(Vec3(0.0, 2.0, 0.0), 1e-14)) << r.transpose();
+  EXPECT_EQ(rotate_about_normal(Vec3(1.0, 2.0, 0.0), Vec3::UnitZ(), 0.0), Vec3(1.0, 2.0, 0.0));
 }
 
 // LS-DYNA's decay: mu(v) = FD + (FS - FD) exp(-DC v) while slipping.
