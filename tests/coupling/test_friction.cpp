@@ -356,3 +356,62 @@ TEST(Friction, BlockOnConveyorSlipsAtDynamicFrictionAboveStaticLimit) {
   EXPECT_NEAR(centroid_velocity(*c.model).x() / c.speed, 1.0, 0.03);
   EXPECT_EQ(c.sim->pair_outputs()[0].slipping, 0) << "the block should stick once it has caught up";
 }
+
+namespace {
+
+// A rubber pad (Neo-Hookean, E 2 MPa, nu 0.49, 20 x 20 x 4 mm, 4 x 4 x 2 hexes) set on
+// the rigid slope with gravity applied at t = 0 (no ramp: the penalty transient at
+// first contact loads the interface suddenly). Returns the centroid's displacement
+// along the slope over [t_begin, t_end] and its fitted acceleration there.
+struct PadRun {
+  double displacement, acceleration;
+  int slipping, active;
+};
+PadRun pad_on_slope(double tan_theta, double mu_s, double mu_d, double t_begin, double t_end) {
+  Incline s;
+  s.block.material = material(fe::MaterialModel::NeoHookean, 2e6, 0.49, 1000.0);
+  s.law = {mu_s, mu_d, 0.0};
+  s.build();
+  const double theta = std::atan(tan_theta);
+  s.set_gravity(theta);
+  std::vector<double> t, x;
+  while (s.sim->time() < t_end) {
+    s.sim->step();
+    if (s.sim->time() >= t_begin) {
+      t.push_back(s.sim->time());
+      x.push_back(centroid(*s.model).x());
+    }
+  }
+  const ContactPairOutput& out = s.sim->pair_outputs()[0];
+  return {x.back() - x.front(), fit_acceleration(t, x), out.slipping, out.active};
+}
+
+}  // namespace
+
+// mu_s = 0.4 > tan(theta) = 0.35 > mu_d = 0.3: the pad should hold. Between 20 and 60
+// ms its centroid should move less than 2 um along the slope; sliding at
+// g (sin - mu_d cos) = 0.46 m/s^2 covers 640 um (the review's failure: nodes switched
+// to slipping by the transient never recover mu_s, and the pad slides away).
+// KNOWN FAILURE, disabled: the return-to-stick-at-rest rule (friction.hpp) does not
+// catch this case. Measured: within the first 10 steps the pad's nodes reach a
+// tangential speed (2e-4 - 4e-4 m/s) above the rule's rest speed
+// (mu_s - mu_d) N / (k_t dt) = 1.6e-4 m/s, all 25 contacts slip from 0.6 ms on, and the
+// pad slides at 0.475 m/s^2 (771 um over 20-60 ms). An open defect (issue 10, item 3).
+TEST(Friction, DISABLED_RubberPadUnderSuddenGravityHoldsOnSlopeBelowStaticFriction) {
+  const PadRun r = pad_on_slope(0.35, 0.4, 0.3, 0.02, 0.06);
+  RecordProperty("displacement_m", sci(r.displacement));
+  EXPECT_LT(std::abs(r.displacement), 2e-6) << "a = " << r.acceleration << " m/s^2";
+  EXPECT_EQ(r.slipping, 0);
+  EXPECT_EQ(r.active, 25);
+}
+
+// mu_s = 0.33 <= tan(theta) = 0.35: the pad slides; its acceleration along the slope
+// (fit over 10-60 ms, the pad's rocking averaged out) is g (sin - mu_d cos) =
+// 0.46 m/s^2 within 3%.
+TEST(Friction, RubberPadUnderSuddenGravitySlidesAtDynamicFrictionAboveStaticLimit) {
+  const PadRun r = pad_on_slope(0.35, 0.33, 0.3, 0.01, 0.06);
+  const double theta = std::atan(0.35);
+  const double expected = 9.81 * (std::sin(theta) - 0.3 * std::cos(theta));
+  RecordProperty("a_over_analytic", std::to_string(r.acceleration / expected));
+  EXPECT_NEAR(r.acceleration / expected, 1.0, 0.03) << "a = " << r.acceleration;
+}
