@@ -124,8 +124,15 @@ Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
       k.wave_speed = dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
       k.beta = options_.rayleigh.beta;
       k.bulk = options_.bulk_viscosity;
-      k.hourglass_stiffness = settings.hourglass.stiffness * m.youngs_modulus * volume * sum_grad_sq /
-                              (72.0 * (1.0 + m.poisson_ratio * m.poisson_ratio));
+      const HourglassControl& hg = settings.hourglass;
+      k.hourglass_form = hg.form;
+      const bool fb = hg.form == HourglassForm::FlanaganBelytschko;
+      k.hourglass_stiffness = fb ? hg.stiffness * m.youngs_modulus * volume * sum_grad_sq / 72.0 : 0.0;
+      const double nu = m.poisson_ratio;
+      k.hourglass_youngs = fb ? 0.0 : hg.stiffness * m.youngs_modulus;
+      k.hourglass_plane = fb ? 0.0 : hg.stiffness * m.youngs_modulus / (1.0 - nu * nu);
+      k.hourglass_poisson = nu;
+      k.hourglass_two_mu = fb ? 0.0 : hg.stiffness * 2.0 * m.shear_modulus();
       k.hourglass_damping = 0.0;  // set in initialize() once the density is final
     }
     first += ne;

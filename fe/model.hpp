@@ -33,19 +33,26 @@ enum class TetFormulation {
 const char* to_string(TetFormulation formulation);
 TetFormulation parse_tet_formulation(const std::string& name);  // "constant-strain" | "nodal-pressure"
 
-// Flanagan-Belytschko hourglass control of the one-point hexahedron. Per mode and
-// direction, stiffness k = stiffness * E V0 sum_a|b_a|^2 / (72 (1 + nu^2)) and damping
-// d = viscous * rho c V0^(2/3) / 32 (c dilatational). The stiffness scale is chosen so
-// that stiffness = 1 gives a cube exactly the Euler-Bernoulli energy of pure bending:
-// the bending mode (amplitude q = sum_a gamma_a u_a, energy E h q^2 / 96) and the
-// anticlastic Poisson mode it drags along (amplitude nu q), which the isotropic FB
-// stiffness also charges, hence the 1 / (1 + nu^2). Measured: a 4 x 4-section rubber
-// cantilever (nu = 0.49) deflects within 1.7% (L/h = 10) and 1.0% (L/h = 20) of
-// P L^3 / 3EI. The viscous scale makes viscous = 1 about LS-DYNA's QH = 1
-// (rho c V^(2/3) / 4 with FB's normalised vectors; ours have |Gamma|^2 = 8).
+// Hourglass control of the one-point hexahedron (fe/solid_elements.hpp).
+//  form = AssumedStrain (default): the stabilisation energy is the strain energy of
+//    the hourglass modes' assumed strain field (Belytschko & Bindeman 1993, CMAME
+//    105:225), with the block's E and nu; `stiffness` scales it, and 1 is the value
+//    that is exact in pure bending of rectangular elements (one element through the
+//    thickness bends like Euler-Bernoulli: no calibration needed).
+//  form = FlanaganBelytschko: per mode and direction k = stiffness E V0 sum_a|b_a|^2 / 72
+//    (the former 1 / (1 + nu^2) factor, which assumed the anticlastic mode is carried,
+//    is retired: with stiffness = 1 the FB hourglass springs are 1 + nu^2 stiffer than
+//    before, 1.24 times for rubber).
+//  Both: damping d = viscous * rho c V0^(2/3) / 32 (c dilatational) per mode and
+//  direction (viscous = 1 about LS-DYNA's QH = 1: rho c V^(2/3) / 4 with FB's
+//  normalised vectors; ours have |Gamma|^2 = 8).
+// The reported hourglass energy (EnergyReport::hourglass) is, for either form, the
+// stored stabilisation energy plus the viscous form's work: the < 10% of internal
+// energy criterion applies to it in both cases.
 struct HourglassControl {
   double stiffness = 1.0;  // stiffness form coefficient (-), >= 0
   double viscous = 0.0;    // viscous form coefficient (-), >= 0
+  HourglassForm form = HourglassForm::AssumedStrain;  // last: {stiffness, viscous} still initialises
 };
 
 // Settings of one element block (indexed like Mesh::blocks).

@@ -1,5 +1,11 @@
 #include "fe/solid_elements.hpp"
 
+#include <Eigen/SVD>
+#include <cstring>
+#include <string>
+
+#include "fe/error.hpp"
+
 namespace cosim::fe {
 
 Hex8Reference make_hex8_reference(const double X[8][3]) {
@@ -53,7 +59,30 @@ Hex8Reference make_hex8_reference(const double X[8][3]) {
     ref.grad4[a][3] = 0.0;
     for (int m = 0; m < 4; ++m) ref.gamma_t[a][m] = ref.gamma[m][a];
   }
+  // Local axes and half-lengths of the assumed-strain form: J0 = dX/dxi at xi = 0,
+  // J0 = sum_a X_a (x) xi_a / 8; axes = U V^T of its SVD (the rotation of J0 = R S).
+  Mat3 j0 = Mat3::Zero();
+  for (int a = 0; a < 8; ++a)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) j0(i, j) += X[a][i] * kHexParent[a][j] / 8.0;
+  const Eigen::JacobiSVD<Mat3> svd(j0, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Mat3 rotation = svd.matrixU() * svd.matrixV().transpose();
+  for (int i = 0; i < 3; ++i) {
+    ref.half_length[i] = j0.col(i).norm();
+    for (int c = 0; c < 3; ++c) ref.axes[i][c] = rotation(c, i);
+  }
   return ref;
+}
+
+const char* to_string(HourglassForm form) {
+  return form == HourglassForm::AssumedStrain ? "assumed-strain" : "flanagan-belytschko";
+}
+
+HourglassForm parse_hourglass_form(const char* name) {
+  if (std::strcmp(name, "assumed-strain") == 0) return HourglassForm::AssumedStrain;
+  if (std::strcmp(name, "flanagan-belytschko") == 0) return HourglassForm::FlanaganBelytschko;
+  throw InvalidParameter("hourglass.form", std::string("unknown form '") + name +
+                                               "' (expected assumed-strain or flanagan-belytschko)");
 }
 
 Tet4Reference make_tet4_reference(const double X[4][3]) {

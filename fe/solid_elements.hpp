@@ -8,9 +8,12 @@
 //    configuration, so F = sum_a x_a (x) b_a is exact for every affine motion (patch
 //    test) and the nodal force is f_a = V0 P b_a. Hourglass modes are controlled by
 //    the FB hourglass vectors gamma^alpha_a = Gamma^alpha_a - (Gamma^alpha . X) b_a,
-//    which are orthogonal to all linear fields, with a stiffness form and a viscous
-//    form (total-Lagrangian variant: Joldes, Wittek & Miller 2009, Commun. Numer.
-//    Meth. Eng. 25:827). Both forms are objective: a rigid motion is linear in X.
+//    which are orthogonal to all linear fields. Two stiffness forms (HourglassForm):
+//    the assumed-strain stabilisation (default, see assumed_strain_hourglass_gradient;
+//    after Belytschko & Bindeman 1993, CMAME 105:225), exact in pure bending for
+//    rectangular elements, and the FB isotropic spring (total-Lagrangian variant:
+//    Joldes, Wittek & Miller 2009, Commun. Numer. Meth. Eng. 25:827); FB's viscous
+//    form with either. Both are objective.
 //  - tet4: constant-strain tetrahedron, f_a = V0 P grad0 N_a; optionally with the
 //    pressure averaged over the nodes (Bonet & Burton 1998, Commun. Numer. Meth. Eng.
 //    14:437) so that nu -> 0.5 does not lock.
@@ -36,6 +39,21 @@ inline constexpr double kHourglassBase[4][8] = {{1, -1, 1, -1, 1, -1, 1, -1},
                                                 {1, -1, -1, 1, -1, 1, 1, -1},
                                                 {-1, 1, -1, 1, 1, -1, 1, -1}};
 
+// Stiffness form of the hex8 hourglass control.
+//   AssumedStrain       the stabilisation energy is the strain energy of the assumed
+//                       strain field of the hourglass modes (Belytschko & Bindeman
+//                       1993, the "quintessential bending / incompatible" idea):
+//                       parasitic shear dropped, the strain components that an
+//                       incompatible mode could relax left free, so a rectangular
+//                       element in pure bending stores exactly E I kappa^2 / 2 per length
+//                       (Wilson-Taylor incompatible modes give the same energy on
+//                       parallelepipeds).
+//   FlanaganBelytschko  isotropic spring per mode and direction,
+//                       k = stiffness E V0 sum_a |b_a|^2 / 72 (Flanagan & Belytschko 1981).
+enum class HourglassForm { AssumedStrain, FlanaganBelytschko };
+const char* to_string(HourglassForm form);  // "assumed-strain" | "flanagan-belytschko"
+HourglassForm parse_hourglass_form(const char* name);  // throws InvalidParameter
+
 // Per-element data computed once from the reference configuration.
 struct Hex8Reference {
   // Hot data first: the kernel reads only these (8 cache lines per element).
@@ -47,6 +65,11 @@ struct Hex8Reference {
   // The same data in natural layouts, for assembly, tests and output (not the kernel).
   double grad[8][3];      // b_a (1/m)
   double gamma[4][8];     // FB hourglass vectors (-)
+  // Assumed-strain form: the element's local axes (axes[i] = unit axis i, the columns
+  // of the rotation of the polar decomposition of J0 = dX/dxi at the centre) and the
+  // half-lengths a_i = |J0 e_i|.
+  double axes[3][3];
+  double half_length[3];  // (m)
 };
 struct Tet4Reference {
   double grad[4][3];    // grad0 N_a (1/m)
@@ -68,9 +91,68 @@ struct SolidElementConstants {
   double density;           // rho (kg/m^3), after mass scaling
   double beta;              // Rayleigh stiffness-proportional coefficient (s)
   BulkViscosity bulk;       // C0, C1
-  double hourglass_stiffness;  // k (N/m), per mode and direction
-  double hourglass_damping;    // d (N s/m), per mode and direction
+  double hourglass_stiffness;  // FB: k (N/m), per mode and direction; 0 for AssumedStrain
+  double hourglass_damping;    // d (N s/m), per mode and direction (FB viscous form)
+  HourglassForm hourglass_form;
+  // AssumedStrain moduli, already times the stiffness coefficient: E, E / (1 - nu^2),
+  // nu and 2 mu (Pa, -).
+  double hourglass_youngs, hourglass_plane, hourglass_poisson, hourglass_two_mu;
 };
+
+// Assumed-strain hourglass stabilisation (HourglassForm::AssumedStrain). Q[i][r] is the
+// amplitude of the hourglass field u_i = Q[i][r] h_r(xi) along the element's local axis
+// i for mode r (the rows of kHourglassBase: h_0 = xi eta, h_1 = eta zeta, h_2 = zeta xi,
+// h_3 = xi eta zeta), with half-lengths a. Writes g = dU/dQ of the stored energy
+//   U = sum_s (V/3) w_s + (V/9) sum_i (E/2 (Q[i][3] / a_i)^2 + mu/2 sum_{m != i} (Q[i][3] / a_m)^2),
+// where for each linear factor xi_s of the bilinear modes (the in-plane axes m, n != s)
+//   eps_mm = Q[m][n'] / a_m, eps_nn = Q[n][m'] / a_n, eps_mn = (Q[m][m'] / a_n + Q[n][n'] / a_m) / 2
+// (r' the mode missing that axis' coordinate), and
+//   w_s = E / (1 - nu^2) (eps_mm^2 + eps_nn^2 + 2 nu eps_mm eps_nn) / 2 + 2 mu eps_mn^2:
+// the strains along xi_s (eps_ss, eps_sm) are left free, as an incompatible mode
+// (1 - xi_s^2) would relax them, so the parasitic shear of bending carries nothing and
+// the transverse stress vanishes (plane stress; for the trilinear mode uniaxial
+// normal stress plus its shears). Belytschko & Bindeman 1993, CMAME 105:225, Sec. 4 (assumed strain fields
+// with the quintessential bending modes); Belytschko, Liu & Moran 2000, Sec. 8.6.
+// Pure bending check (beam along x, bending about y, one element through z): nodal
+// u_x = -kappa x z gives Q[x][zeta xi] = -kappa a_x a_z and the anticlastic u_y =
+// nu kappa y z gives Q[y][eta zeta] = nu kappa a_y a_z, so eps_xx = -kappa a_z,
+// eps_yy = nu kappa a_z and w = E kappa^2 a_z^2 / 2: U = E kappa^2 a_z^2 V / 6, exactly
+// int E kappa^2 z^2 / 2 dV. Returns U.
+inline double assumed_strain_hourglass_gradient(const double Q[3][4], const double a[3], double volume,
+                                                const SolidElementConstants& k, double g[3][4]) {
+  // Column of the bilinear mode that lacks coordinate c: xi eta lacks zeta, ...
+  constexpr int lacking[3] = {1, 2, 0};
+  for (int i = 0; i < 3; ++i)
+    for (int r = 0; r < 4; ++r) g[i][r] = 0.0;
+  const double c = volume / 3.0;
+  for (int s = 0; s < 3; ++s) {
+    const int m = (s + 1) % 3, n = (s + 2) % 3;
+    const int rm = lacking[m], rn = lacking[n];  // d/dx_m of the mode lacking n is linear in xi_s
+    const double e_mm = Q[m][rn] / a[m], e_nn = Q[n][rm] / a[n];
+    const double e_mn = 0.5 * (Q[m][rm] / a[n] + Q[n][rn] / a[m]);
+    const double s_mm = k.hourglass_plane * (e_mm + k.hourglass_poisson * e_nn);
+    const double s_nn = k.hourglass_plane * (e_nn + k.hourglass_poisson * e_mm);
+    const double t = c * k.hourglass_two_mu * e_mn;
+    g[m][rn] += c * s_mm / a[m];
+    g[n][rm] += c * s_nn / a[n];
+    g[m][rm] += t / a[n];
+    g[n][rn] += t / a[m];
+  }
+  // Trilinear mode: d u_i / dx_m = Q[i][3] xi_p xi_r / a_m. Per derivative direction m
+  // the normal strain carries E (the lateral normal strains relaxed: no volumetric
+  // locking at nu -> 0.5) and the shears eps_im = Q[i][3] / (2 a_m) carry 2 mu (no
+  // incompatible mode relaxes a strain varying as xi_p xi_r).
+  for (int i = 0; i < 3; ++i) {
+    double shear = 0.0;
+    for (int m = 0; m < 3; ++m)
+      if (m != i) shear += 1.0 / (a[m] * a[m]);
+    g[i][3] = volume / 9.0 * Q[i][3] * (k.hourglass_youngs / (a[i] * a[i]) + 0.5 * k.hourglass_two_mu * shear);
+  }
+  double energy = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int r = 0; r < 4; ++r) energy += 0.5 * Q[i][r] * g[i][r];
+  return energy;
+}
 
 // Nodal arrays in the kernels are component-major, x[c][a] for component c of node
 // a, which is how structure-of-arrays node data gathers, and lets the small matrix
@@ -235,23 +317,75 @@ inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restr
   }
 
   // Hourglass: q^alpha = sum_a gamma^alpha_a x_a (the reference part vanishes since
-  // gamma is orthogonal to X), qdot likewise from v. Force gamma_a (k q + d' qdot).
-  const double d_total = k.hourglass_damping + k.beta * k.hourglass_stiffness;
+  // gamma is orthogonal to X), qdot likewise from v.
   double stored = 0.0, qdot2 = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    double r[4];
-    for (int m = 0; m < 4; ++m) {
-      stored += q[i][m] * q[i][m];
-      qdot2 += qd[i][m] * qd[i][m];
-      r[m] = k.hourglass_stiffness * q[i][m] + d_total * qd[i][m];
+  if (k.hourglass_form == HourglassForm::FlanaganBelytschko) {
+    // FB: force gamma_a (k q + d' qdot), d' = d + beta k.
+    const double d_total = k.hourglass_damping + k.beta * k.hourglass_stiffness;
+    for (int i = 0; i < 3; ++i) {
+      double r[4];
+      for (int m = 0; m < 4; ++m) {
+        stored += q[i][m] * q[i][m];
+        qdot2 += qd[i][m] * qd[i][m];
+        r[m] = k.hourglass_stiffness * q[i][m] + d_total * qd[i][m];
+      }
+      for (int a = 0; a < 8; ++a)
+        f[i][a] += ref.gamma_t[a][0] * r[0] + ref.gamma_t[a][1] * r[1] + ref.gamma_t[a][2] * r[2] + ref.gamma_t[a][3] * r[3];
     }
-    for (int a = 0; a < 8; ++a)
-      f[i][a] += ref.gamma_t[a][0] * r[0] + ref.gamma_t[a][1] * r[1] + ref.gamma_t[a][2] * r[2] + ref.gamma_t[a][3] * r[3];
+    out.hourglass_energy = 0.5 * k.hourglass_stiffness * stored;
+    out.hourglass_power = k.hourglass_damping * qdot2;
+    out.viscous_power += k.beta * k.hourglass_stiffness * qdot2;
+  } else {
+    // Assumed strain: the hourglass vectors pulled back to the reference, p = F^-1 q
+    // (objective: (R F)^-1 R q = F^-1 q, and zero for every affine motion), in the
+    // element's local axes, Q = A^T p / 8 (u = Q h has nodal values Q Gamma_a, and
+    // sum_a Gamma_a^2 = 8). U(Q) is an exact potential: with dp = F^-1 sum_a dx_a
+    // (gamma_a - b_a . p) the force is f_a = sum_r h_r (gamma^r_a - b_a . p_r),
+    // h_r = F^-T A dU/dQ_r / 8. Beta damping: the same map of dU/dQ at Qdot, times beta
+    // (gamma_a part only: a viscous force). FB's viscous form d qdot is added as is.
+    const Mat3 Finv = F.inverse();
+    double Q[3][4], g[3][4], p[4][3];
+    for (int r = 0; r < 4; ++r) {
+      const Eigen::Vector3d pr = Finv * Eigen::Vector3d(q[0][r], q[1][r], q[2][r]);
+      for (int i = 0; i < 3; ++i) p[r][i] = pr[i];
+      for (int i = 0; i < 3; ++i)
+        Q[i][r] = 0.125 * (ref.axes[i][0] * pr[0] + ref.axes[i][1] * pr[1] + ref.axes[i][2] * pr[2]);
+    }
+    out.hourglass_energy = assumed_strain_hourglass_gradient(Q, ref.half_length, ref.volume, k, g);
+    double gd[3][4] = {};
+    double beta_power = 0.0;
+    if (k.beta != 0.0) {
+      double Qd[3][4];
+      for (int r = 0; r < 4; ++r) {
+        const Eigen::Vector3d pr = Finv * Eigen::Vector3d(qd[0][r], qd[1][r], qd[2][r]);
+        for (int i = 0; i < 3; ++i)
+          Qd[i][r] = 0.125 * (ref.axes[i][0] * pr[0] + ref.axes[i][1] * pr[1] + ref.axes[i][2] * pr[2]);
+      }
+      beta_power = 2.0 * k.beta * assumed_strain_hourglass_gradient(Qd, ref.half_length, ref.volume, k, gd);
+    }
+    for (int r = 0; r < 4; ++r) {
+      Eigen::Vector3d dUdp = Eigen::Vector3d::Zero(), dDdp = Eigen::Vector3d::Zero();
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector3d axis(ref.axes[i][0], ref.axes[i][1], ref.axes[i][2]);
+        dUdp += 0.125 * g[i][r] * axis;
+        dDdp += 0.125 * k.beta * gd[i][r] * axis;
+      }
+      const Eigen::Vector3d h = Finv.transpose() * dUdp, hd = Finv.transpose() * dDdp;
+      for (int a = 0; a < 8; ++a) {
+        const double w = ref.gamma_t[a][r] - (ref.grad4[a][0] * p[r][0] + ref.grad4[a][1] * p[r][1] + ref.grad4[a][2] * p[r][2]);
+        for (int i = 0; i < 3; ++i) f[i][a] += h[i] * w + hd[i] * ref.gamma_t[a][r];
+      }
+    }
+    if (k.hourglass_damping != 0.0)
+      for (int i = 0; i < 3; ++i)
+        for (int m = 0; m < 4; ++m) {
+          qdot2 += qd[i][m] * qd[i][m];
+          for (int a = 0; a < 8; ++a) f[i][a] += ref.gamma_t[a][m] * k.hourglass_damping * qd[i][m];
+        }
+    out.hourglass_power = k.hourglass_damping * qdot2;
+    out.viscous_power += beta_power;
   }
   std::memcpy(out.force, f, sizeof f);
-  out.hourglass_energy = 0.5 * k.hourglass_stiffness * stored;
-  out.hourglass_power = k.hourglass_damping * qdot2;
-  out.viscous_power += k.beta * k.hourglass_stiffness * qdot2;
   return true;
 }
 

@@ -31,6 +31,42 @@ void add_isotropic(Triplets& out, const Index* nodes, int npe, const double (*b)
 
 // FB hourglass stiffness: f_a = gamma_a k q with q = sum_b gamma_b x_b per mode and
 // direction (fe/solid_elements.hpp), so K_ab = k sum_alpha gamma^alpha_a gamma^alpha_b I3.
+// Assumed-strain form at the reference state (F = I, q = 0, so p = q and the b_a . p
+// term's derivative vanishes): U = Q^T K Q / 2 with Q = A^T q / 8, hence
+// K_ab = sum_{r,t} gamma^r_a gamma^t_b A K_rt A^T / 64, K_rt probed column by column
+// from assumed_strain_hourglass_gradient (which is linear in Q).
+void add_assumed_strain_hourglass(Triplets& out, const Index* nodes, const Hex8Reference& ref,
+                                  const SolidElementConstants& k) {
+  double K[12][12];  // (i, r) x (j, t), local axes
+  for (int j = 0; j < 3; ++j)
+    for (int t = 0; t < 4; ++t) {
+      double Q[3][4] = {}, g[3][4];
+      Q[j][t] = 1.0;
+      assumed_strain_hourglass_gradient(Q, ref.half_length, ref.volume, k, g);
+      for (int i = 0; i < 3; ++i)
+        for (int r = 0; r < 4; ++r) K[4 * i + r][4 * j + t] = g[i][r];
+    }
+  double M[4][4][3][3] = {};  // per mode pair, world components
+  for (int r = 0; r < 4; ++r)
+    for (int t = 0; t < 4; ++t)
+      for (int c = 0; c < 3; ++c)
+        for (int d = 0; d < 3; ++d) {
+          double v = 0.0;
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) v += ref.axes[i][c] * K[4 * i + r][4 * j + t] * ref.axes[j][d];
+          M[r][t][c][d] = v / 64.0;
+        }
+  for (int a = 0; a < 8; ++a)
+    for (int b = 0; b < 8; ++b)
+      for (int c = 0; c < 3; ++c)
+        for (int d = 0; d < 3; ++d) {
+          double v = 0.0;
+          for (int r = 0; r < 4; ++r)
+            for (int t = 0; t < 4; ++t) v += ref.gamma[r][a] * ref.gamma[t][b] * M[r][t][c][d];
+          if (v != 0.0) out.emplace_back(3 * nodes[a] + c, 3 * nodes[b] + d, v);
+        }
+}
+
 void add_hourglass(Triplets& out, const Index* nodes, const Hex8Reference& ref, double k) {
   if (k == 0.0) return;
   for (int a = 0; a < 8; ++a)
@@ -124,7 +160,10 @@ Eigen::SparseMatrix<double> assemble_reference_stiffness(const Model& model) {
         const SolidElementConstants& k = block.constants[e];
         const Index* nodes = mb.element_nodes(e);
         add_isotropic(triplets, nodes, 8, block.hex[e].grad, block.hex[e].volume, k.lame_lambda, k.shear_modulus);
-        add_hourglass(triplets, nodes, block.hex[e], k.hourglass_stiffness);
+        if (k.hourglass_form == HourglassForm::AssumedStrain)
+          add_assumed_strain_hourglass(triplets, nodes, block.hex[e], k);
+        else
+          add_hourglass(triplets, nodes, block.hex[e], k.hourglass_stiffness);
       }
     } else if (block.tet_formulation == TetFormulation::NodalPressure) {
       for (Index e = 0; e < ne; ++e) {

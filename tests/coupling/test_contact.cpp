@@ -200,21 +200,25 @@ BounceResult bounce(double damping_ratio, double max_dt = 1.0) {
 }  // namespace
 
 // Frictionless, undamped impact: the contact forces give back the work they took up
-// to the time discretisation error: 0.3% of the impact energy at the stable step,
-// falling at second order (at least 3x per halving of dt, measured 4.7x and 3.4x);
-// the global balance closes to the same level and the block rebounds. With damping
+// to the time discretisation error: within 0.1% of the impact energy at the stable
+// step (measured 4.5e-4 with the assumed-strain hourglass form; 3e-3 with the former
+// FB default, which then fell at second order, 4.7x and 3.4x per halving). Now the
+// error falls 2.9x to the half step (asserted > 2x) and then changes sign (-8.7e-5 at
+// the quarter step: another O(1e-4) term, the block's ringing at separation, is of
+// the same size), so it is bounded at the finer steps instead of a ratio; the
+// global balance closes to the same level and the block rebounds. With damping
 // zeta_c = 0.3 the net work is negative, equals minus the damping dissipation, and
 // the block leaves with less energy.
 TEST(Contact, ImpactCycleWorkReturnsToZeroWithoutDampingAndIsDissipativeWithIt) {
   const BounceResult elastic = bounce(0.0);
-  EXPECT_LT(std::abs(elastic.work_on_fe), 5e-3 * elastic.kinetic0) << "net contact work " << elastic.work_on_fe;
+  EXPECT_LT(std::abs(elastic.work_on_fe), 1e-3 * elastic.kinetic0) << "net contact work " << elastic.work_on_fe;
   EXPECT_NEAR(elastic.final_total / elastic.kinetic0, 1.0, 5e-3);
   EXPECT_LT(std::abs(elastic.balance), 5e-3 * elastic.kinetic0);
   EXPECT_GT(elastic.rebound_velocity, 0.5);
   // Halve and quarter the step the stable-step rule chose.
   const BounceResult half = bounce(0.0, 0.5 * elastic.initial_dt), quarter = bounce(0.0, 0.25 * elastic.initial_dt);
-  EXPECT_GT(std::abs(elastic.work_on_fe) / std::abs(half.work_on_fe), 3.0);
-  EXPECT_GT(std::abs(half.work_on_fe) / std::abs(quarter.work_on_fe), 3.0);
+  EXPECT_GT(std::abs(elastic.work_on_fe) / std::abs(half.work_on_fe), 2.0);
+  EXPECT_LT(std::abs(half.work_on_fe), 2.5e-4 * half.kinetic0);
   EXPECT_LT(std::abs(quarter.work_on_fe), 2.5e-4 * quarter.kinetic0);
   RecordProperty("net_work_over_ke", std::to_string(elastic.work_on_fe / elastic.kinetic0) + " " +
                                          std::to_string(half.work_on_fe / half.kinetic0) + " " +

@@ -43,7 +43,12 @@ Model guided_bar(int n, double le, double side, bool clamp_root) {
   MaterialParameters m;
   m.model = MaterialModel::LinearElastic;
   m.poisson_ratio = 0.0;
-  Model model(make_box_mesh(spec), {BlockSettings{m, {}, {}}}, quiet_options());
+  // FB hourglass springs: with x-only DOFs the assumed-strain form leaves the slender
+  // elements' bending-type hourglass modes (section rotation with an interior bubble,
+  // as in an incompatible-modes hex) below the axial ones, and these tests are about
+  // the axial chain.
+  const HourglassControl fb{1.0, 0.0, HourglassForm::FlanaganBelytschko};
+  Model model(make_box_mesh(spec), {BlockSettings{m, {}, fb}}, quiet_options());
   std::vector<Index> all(model.num_nodes());
   for (Index i = 0; i < model.num_nodes(); ++i) all[i] = i;
   model.fix_nodes(all, 6u);  // y and z

@@ -11,9 +11,21 @@ using namespace cosim::fe;
 
 namespace {
 
-SolidElementConstants rubber_constants(double hourglass_stiffness = 0.0) {
+// FB hourglass springs of stiffness k (N/m) by default; with `form` AssumedStrain the
+// coefficient scales the assumed-strain moduli instead (1 = the exact-bending value).
+SolidElementConstants rubber_constants(double hourglass_stiffness = 0.0,
+                                       HourglassForm form = HourglassForm::FlanaganBelytschko) {
   MaterialParameters m;  // E 6.1 MPa, nu 0.49, rho 1000
   SolidElementConstants k{};
+  k.hourglass_form = form;
+  if (form == HourglassForm::AssumedStrain) {
+    const double nu = m.poisson_ratio;
+    k.hourglass_youngs = hourglass_stiffness * m.youngs_modulus;
+    k.hourglass_plane = hourglass_stiffness * m.youngs_modulus / (1.0 - nu * nu);
+    k.hourglass_poisson = nu;
+    k.hourglass_two_mu = hourglass_stiffness * 2.0 * m.shear_modulus();
+    hourglass_stiffness = 0.0;
+  }
   k.shear_modulus = m.shear_modulus();
   k.lame_lambda = m.lame_lambda();
   k.bulk_modulus = m.bulk_modulus();
@@ -188,19 +200,64 @@ void expect_force_is_energy_gradient(double x[N][3], const Evaluate& evaluate) {
 }  // namespace
 
 // The internal force is the gradient of the stored energy (elastic + hourglass),
-// checked by central differences at a random large deformation (relative 1e-6).
+// checked by central differences at a random large deformation (relative 1e-6), for
+// both hourglass forms (the assumed-strain one at 1, i.e. its full exact-bending
+// stiffness, the FB one with k = 200 N/m).
 TEST(Hex8, ForceIsGradientOfStoredEnergy) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> jitter(-0.15, 0.15);
-  double X[8][3], x[8][3], v[8][3] = {};
-  distorted_hex(X);
-  const Hex8Reference ref = make_hex8_reference(X);
-  for (int a = 0; a < 8; ++a)
-    for (int i = 0; i < 3; ++i) x[a][i] = X[a][i] * (1.0 + jitter(rng)) + 0.001 * jitter(rng);
-  const auto k = rubber_constants(200.0);
-  expect_force_is_energy_gradient<8>(x, [&](const double (*xs)[3], SolidElementResult& r) {
-    return hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(xs).v, Cm8(v).v, k, r);
-  });
+  for (const auto& [coefficient, form] : {std::pair{200.0, HourglassForm::FlanaganBelytschko},
+                                          std::pair{1.0, HourglassForm::AssumedStrain}}) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+    double X[8][3], x[8][3], v[8][3] = {};
+    distorted_hex(X);
+    const Hex8Reference ref = make_hex8_reference(X);
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) x[a][i] = X[a][i] * (1.0 + jitter(rng)) + 0.001 * jitter(rng);
+    const auto k = rubber_constants(coefficient, form);
+    SolidElementResult probe;
+    ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, probe));
+    EXPECT_GT(probe.hourglass_energy, 0.01 * probe.elastic_energy) << to_string(form) << ": hourglass modes excited";
+    expect_force_is_energy_gradient<8>(x, [&](const double (*xs)[3], SolidElementResult& r) {
+      return hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(xs).v, Cm8(v).v, k, r);
+    });
+  }
+}
+
+// Objectivity of a deformed, hourglassed element (not only the undeformed one): a
+// large rigid rotation and translation of the deformed state rotates every nodal
+// force (f -> R f, to 1e-9 of the largest force) and leaves the elastic and hourglass
+// energies unchanged (relative 1e-12), for both forms.
+TEST(Hex8, RotatingADeformedHourglassedElementRotatesItsForces) {
+  for (const auto& [coefficient, form] : {std::pair{200.0, HourglassForm::FlanaganBelytschko},
+                                          std::pair{1.0, HourglassForm::AssumedStrain}}) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+    double X[8][3], x[8][3], xr[8][3], v[8][3] = {};
+    distorted_hex(X);
+    const Hex8Reference ref = make_hex8_reference(X);
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) x[a][i] = X[a][i] * (1.0 + jitter(rng));
+    const Mat3 R = Eigen::AngleAxisd(2.1, Eigen::Vector3d(-0.4, 1, 0.7).normalized()).toRotationMatrix();
+    for (int a = 0; a < 8; ++a) {
+      const Eigen::Vector3d p = R * Eigen::Vector3d(x[a][0], x[a][1], x[a][2]) + Eigen::Vector3d(0.3, -2, 1);
+      for (int i = 0; i < 3; ++i) xr[a][i] = p[i];
+    }
+    const auto k = rubber_constants(coefficient, form);
+    SolidElementResult r, rr;
+    ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, r));
+    ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(xr).v, Cm8(v).v, k, rr));
+    ASSERT_GT(r.hourglass_energy, 0.01 * r.elastic_energy) << to_string(form);
+    double scale = 0.0;
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) scale = std::max(scale, std::abs(r.force[i][a]));
+    for (int a = 0; a < 8; ++a) {
+      const Eigen::Vector3d f(r.force[0][a], r.force[1][a], r.force[2][a]);
+      const Eigen::Vector3d fr(rr.force[0][a], rr.force[1][a], rr.force[2][a]);
+      EXPECT_LT((fr - R * f).norm(), 1e-9 * scale) << to_string(form) << " node " << a;
+    }
+    EXPECT_NEAR(rr.elastic_energy, r.elastic_energy, 1e-12 * r.elastic_energy);
+    EXPECT_NEAR(rr.hourglass_energy, r.hourglass_energy, 1e-12 * r.hourglass_energy) << to_string(form);
+  }
 }
 
 TEST(Tet4, ForceIsGradientOfStoredEnergy) {
