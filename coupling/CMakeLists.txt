@@ -4,7 +4,6 @@ add_library(cosim_coupling STATIC
   contact.cpp
   cosimulation.cpp
   friction.cpp
-  simple_rigid.cpp
   surface_samples.cpp
   world_rigid_system.cpp)
 target_include_directories(cosim_coupling PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,7 +1,7 @@
 #pragma once
 // The narrow interface through which the coupling layer sees rigid bodies: poses,
 // point velocities, signed distance to the body's surface, world bounding boxes, and
-// a sink for contact forces. coupling/simple_rigid.hpp implements it with analytic
+// a sink for contact forces. tests/coupling/simple_rigid.hpp (a test double) implements it with analytic
 // shapes (tests, scenes without Bullet); an adapter over rigid::World (Bullet) only
 // has to forward these calls body by body.
 //

@@ -1,6 +1,8 @@
 # Rigid multibody world on Bullet (double precision). Knows nothing about FE.
-file(GLOB COSIM_RIGID_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(cosim_rigid STATIC ${COSIM_RIGID_SOURCES})
+add_library(cosim_rigid STATIC
+  motion_profile.cpp
+  shapes.cpp
+  world.cpp)
 target_include_directories(cosim_rigid PUBLIC ${PROJECT_SOURCE_DIR})
 # PkgConfig::BULLET is an imported target: its include directory is a SYSTEM one for
 # consumers, so Bullet's own header warnings do not show up under -Wall -Wextra. It

@@ -25,6 +25,7 @@ foreach(module fe rigid coupling src)
   gtest_discover_tests(test_${module} TEST_FILTER "*Long*" TEST_SUFFIX ".long"
                        PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
 endforeach()
+target_sources(test_coupling PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/coupling/simple_rigid.cpp)
 
 if(COSIM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "coupling/cosimulation.hpp"
-#include "coupling/simple_rigid.hpp"
+#include "tests/coupling/simple_rigid.hpp"
 #include "fe/mesh_generators.hpp"
 #include "fe/model.hpp"
 

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "coupling/cosimulation.hpp"
-#include "coupling/simple_rigid.hpp"
+#include "tests/coupling/simple_rigid.hpp"
 #include "tests/coupling/contact_fixtures.hpp"
 
 using namespace cosim;

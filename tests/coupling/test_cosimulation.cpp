@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "coupling/simple_rigid.hpp"
+#include "tests/coupling/simple_rigid.hpp"
 #include "coupling/world_rigid_system.hpp"
 #include "rigid/world.hpp"
 #include "tests/coupling/contact_fixtures.hpp"

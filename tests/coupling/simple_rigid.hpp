@@ -1,6 +1,6 @@
 #pragma once
-// A minimal rigid-body system with analytic shapes (sphere, box, plane), for tests of
-// the coupling layer and for scenes that need no Bullet: static bodies, kinematic
+// A minimal rigid-body system with analytic shapes (sphere, box, plane): a test double
+// of coupling::RigidSystem, compiled into test_coupling only. Static bodies, kinematic
 // bodies driven by functions of time, and dynamic bodies integrated with the same
 // staggered (symplectic Euler / central difference) scheme as the FE side:
 //   v_{n+1/2} = v_{n-1/2} + dt (F_n / m + g),  x_{n+1} = x_n + dt v_{n+1/2}
@@ -33,8 +33,9 @@ struct PlaneShape {
 using RigidShape = std::variant<SphereShape, BoxShape, PlaneShape>;
 
 // Exact signed distance (negative inside), outward normal and closest surface point
-// of a shape at a body-local point. Box: Quilez's exact box SDF with the closest
-// face for interior points. Throws std::invalid_argument for a non-positive size.
+// of a shape at a body-local point, from rigid/shapes (rigid::signed_distance; the box
+// takes the closest face for interior points). Throws std::invalid_argument for a
+// non-positive size.
 SurfacePoint shape_signed_distance(const RigidShape& shape, const Vec3& local_point);
 Aabb shape_local_aabb(const RigidShape& shape);
 

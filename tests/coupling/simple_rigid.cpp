@@ -1,10 +1,11 @@
-#include "coupling/simple_rigid.hpp"
+#include "tests/coupling/simple_rigid.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
 
 #include "coupling/surface_samples.hpp"
+#include "rigid/shapes.hpp"
 
 namespace cosim::coupling {
 
@@ -19,44 +20,24 @@ const char* to_string(RigidMotion motion) {
 
 namespace {
 
+// Signed distances from rigid/shapes (one implementation of each): the sphere as
+// an ellipsoid of equal semi-axes, the box directly, and the half-space z <= 0 as
+// rigid::Plane (y <= 0) in a frame turned by -90 degrees about x.
+Vec3 to_plane_frame(const Vec3& p) { return {p.x(), p.z(), -p.y()}; }    // e_z -> e_y
+Vec3 from_plane_frame(const Vec3& q) { return {q.x(), -q.z(), q.y()}; }  // its inverse
+SurfacePoint surface_point(const rigid::SignedDistance& d) { return {d.distance, d.normal, d.closest}; }
+
 struct DistanceVisitor {
   const Vec3& p;
   SurfacePoint operator()(const SphereShape& s) const {
-    const double r = p.norm();
-    SurfacePoint out;
-    out.normal = r > 0.0 ? Vec3(p / r) : Vec3::UnitZ();
-    out.distance = r - s.radius;
-    out.closest = s.radius * out.normal;
-    return out;
+    return surface_point(rigid::signed_distance(rigid::Ellipsoid{Vec3::Constant(s.radius)}, p));
   }
-  // Exact box SDF (I. Quilez, "distance functions"): q = |p| - h,
-  // d = |max(q, 0)| + min(max_i q_i, 0).
   SurfacePoint operator()(const BoxShape& b) const {
-    const Vec3& h = b.half_extents;
-    const Vec3 q = p.cwiseAbs() - h;
-    SurfacePoint out;
-    if ((q.array() > 0.0).any()) {
-      out.closest = p.cwiseMax(-h).cwiseMin(h);
-      const Vec3 d = p - out.closest;
-      out.distance = d.norm();
-      out.normal = d / out.distance;
-    } else {
-      int axis = 0;
-      q.maxCoeff(&axis);
-      out.distance = q[axis];
-      out.normal = Vec3::Zero();
-      out.normal[axis] = p[axis] >= 0.0 ? 1.0 : -1.0;
-      out.closest = p;
-      out.closest[axis] = out.normal[axis] * h[axis];
-    }
-    return out;
+    return surface_point(rigid::signed_distance(rigid::Box{b.half_extents}, p));
   }
   SurfacePoint operator()(const PlaneShape&) const {
-    SurfacePoint out;
-    out.distance = p.z();
-    out.normal = Vec3::UnitZ();
-    out.closest = Vec3(p.x(), p.y(), 0.0);
-    return out;
+    const rigid::SignedDistance d = rigid::signed_distance(rigid::Plane{}, to_plane_frame(p));
+    return {d.distance, from_plane_frame(d.normal), from_plane_frame(d.closest)};
   }
 };
 
