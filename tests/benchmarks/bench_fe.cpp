@@ -65,9 +65,14 @@ static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
     refs[e] = make_hex8_reference(X);
   }
   MaterialParameters m;
+  // state.range(0): 0 = FB springs (k = 10 N/m), 1 = the assumed-strain form (default).
+  const bool fb = state.range(0) == 0;
+  const double nu = m.poisson_ratio;
   SolidElementConstants k{m.shear_modulus(), m.lame_lambda(), m.bulk_modulus(),
                           dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio),
-                          m.density, 0.0, BulkViscosity{}, 10.0, 0.0};
+                          m.density, 0.0, BulkViscosity{}, fb ? 10.0 : 0.0, 0.0,
+                          fb ? HourglassForm::FlanaganBelytschko : HourglassForm::AssumedStrain,
+                          m.youngs_modulus, m.youngs_modulus / (1.0 - nu * nu), nu, 2.0 * m.shear_modulus()};
   std::vector<SolidElementResult> results(ne);  // every output kept: nothing is dead code
   for (auto _ : state) {
     for (Index e = 0; e < ne; ++e)
@@ -80,7 +85,7 @@ static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
   state.counters["element_updates_per_s"] =
       benchmark::Counter(static_cast<double>(ne) * state.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Hex8NeoHookeanKernel)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Hex8NeoHookeanKernel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // Gather -> kernel -> scatter over the whole finger (internal forces only).
 static void BM_FingerInternalForces(benchmark::State& state) {

@@ -334,23 +334,34 @@ TEST(ExplicitModel, TetsNeedMoreStepsThanHexesAtEqualEdgeLength) {
 // Patch test on a mesh of distorted elements (interior nodes moved randomly): a
 // linear displacement field gives every element the same F = A to 1e-10, and the
 // interior nodes, loaded by neighbouring elements only, are in equilibrium.
-TEST(ExplicitModel, PatchTestOnDistortedMeshes) {
+namespace {
+
+// A 30 mm box of 3 x 3 x 3 hexes; its 8 interior nodes moved randomly by up to 2 mm.
+bool interior_of_box(const Mesh& m, Index i) {
+  auto inside = [](double c) { return c > 1e-9 && c < 0.03 - 1e-9; };
+  return inside(m.x[i]) && inside(m.y[i]) && inside(m.z[i]);
+}
+Mesh jittered_box(unsigned seed) {
   BoxMeshSpec spec;
   spec.lx = spec.ly = spec.lz = 0.03;
   spec.nx = spec.ny = spec.nz = 3;
   Mesh hexes = make_box_mesh(spec);
-  std::mt19937 rng(5);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.002, 0.002);
-  auto interior = [&](Index i) {
-    auto inside = [](double c) { return c > 1e-9 && c < 0.03 - 1e-9; };
-    return inside(hexes.x[i]) && inside(hexes.y[i]) && inside(hexes.z[i]);
-  };
   for (Index i = 0; i < hexes.num_nodes(); ++i)
-    if (interior(i)) {
+    if (interior_of_box(hexes, i)) {
       hexes.x[i] += jitter(rng);
       hexes.y[i] += jitter(rng);
       hexes.z[i] += jitter(rng);
     }
+  return hexes;
+}
+
+}  // namespace
+
+TEST(ExplicitModel, PatchTestOnDistortedMeshes) {
+  const Mesh hexes = jittered_box(5);
+  auto interior = [&](Index i) { return interior_of_box(hexes, i); };
   Mat3 A;
   A << 1.003, 0.002, -0.001, 0.001, 0.998, 0.002, -0.002, 0.001, 1.004;
   for (const Mesh& mesh : {hexes, split_hex_to_tets(hexes)}) {
@@ -426,4 +437,41 @@ TEST(ExplicitModel, RelativeDampingLeavesTheReferenceMotionUndamped) {
   EXPECT_NEAR(v_absolute.x() / v0.x(), std::exp(-alpha * end), 0.01);
   EXPECT_LT(error_relative, 1e-3);
   EXPECT_LT(error_absolute, 1e-3);
+}
+
+// Patch test of the nodal-pressure tet (Bonet & Burton) on a multi-element mesh with
+// interior nodes (the single-element version cannot fail: one element is its own
+// nodal patch): a 3 x 3 x 3 hex box with jittered interior nodes, Kuhn-split into 162
+// tets, under a finite affine deformation x = A X + c (J = 1.02). Every element then
+// has F = A, every nodal volume ratio J_n = det A, so the pressure is uniform and the
+// interior nodes, loaded by their neighbouring elements only, are in equilibrium to
+// 1e-9 of the element force scale; the stored energy is V (W_dev(A) + U(det A)).
+TEST(ExplicitModel, NodalPressureTetPatchTestWithInteriorNodes) {
+  const Mesh hexes = jittered_box(9);
+  auto interior = [](const Mesh& m, Index i) { return interior_of_box(m, i); };
+  const Mesh mesh = split_hex_to_tets(hexes);
+  MaterialParameters m;  // Neo-Hookean rubber, nu = 0.49
+  Model model(mesh, {BlockSettings{m, TetFormulation::NodalPressure, {}}});
+  model.initialize();
+  Mat3 A;
+  A << 1.03, 0.02, -0.01, 0.01, 0.995, 0.02, -0.02, 0.01, 0.995;
+  const double J = A.determinant();
+  ASSERT_GT(std::abs(J - 1.0), 0.01);
+  for (Index i = 0; i < mesh.num_nodes(); ++i)
+    model.set_position(i, A * Vec3(mesh.x[i], mesh.y[i], mesh.z[i]) + Vec3(0.01, -0.02, 0.005));
+  model.compute_internal_forces();
+  int checked = 0;
+  const double scale = m.youngs_modulus * 0.03 * 1e-4;  // E strain h^2
+  for (Index i = 0; i < mesh.num_nodes(); ++i) {
+    if (!interior(mesh, i)) continue;
+    ++checked;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(model.internal_forces()[c][i], 0.0, 1e-9 * scale) << "node " << i;
+  }
+  EXPECT_EQ(checked, 8);  // the 2 x 2 x 2 interior grid nodes
+  // Stored energy: the whole volume at F = A.
+  const PointStress dev = neo_hookean_deviatoric_stress(A, J, m.shear_modulus());
+  const double volume = 0.03 * 0.03 * 0.03;
+  const double expected = volume * (dev.energy_density + neo_hookean_volumetric_energy(J, m.bulk_modulus()));
+  model.step(1e-12);  // the report's stored energies are those of this state
+  EXPECT_NEAR(model.energies().internal / expected, 1.0, 1e-9);
 }

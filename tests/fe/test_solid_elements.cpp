@@ -199,13 +199,17 @@ void expect_force_is_energy_gradient(double x[N][3], const Evaluate& evaluate) {
 
 }  // namespace
 
+// Both hourglass forms at their test strengths: FB springs k = 200 N/m, the assumed-
+// strain form at 1 (its full exact-bending stiffness).
+constexpr std::pair<double, HourglassForm> kHourglassForms[] = {{200.0, HourglassForm::FlanaganBelytschko},
+                                                                {1.0, HourglassForm::AssumedStrain}};
+
 // The internal force is the gradient of the stored energy (elastic + hourglass),
 // checked by central differences at a random large deformation (relative 1e-6), for
 // both hourglass forms (the assumed-strain one at 1, i.e. its full exact-bending
 // stiffness, the FB one with k = 200 N/m).
 TEST(Hex8, ForceIsGradientOfStoredEnergy) {
-  for (const auto& [coefficient, form] : {std::pair{200.0, HourglassForm::FlanaganBelytschko},
-                                          std::pair{1.0, HourglassForm::AssumedStrain}}) {
+  for (const auto& [coefficient, form] : kHourglassForms) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> jitter(-0.15, 0.15);
     double X[8][3], x[8][3], v[8][3] = {};
@@ -228,8 +232,7 @@ TEST(Hex8, ForceIsGradientOfStoredEnergy) {
 // force (f -> R f, to 1e-9 of the largest force) and leaves the elastic and hourglass
 // energies unchanged (relative 1e-12), for both forms.
 TEST(Hex8, RotatingADeformedHourglassedElementRotatesItsForces) {
-  for (const auto& [coefficient, form] : {std::pair{200.0, HourglassForm::FlanaganBelytschko},
-                                          std::pair{1.0, HourglassForm::AssumedStrain}}) {
+  for (const auto& [coefficient, form] : kHourglassForms) {
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> jitter(-0.2, 0.2);
     double X[8][3], x[8][3], xr[8][3], v[8][3] = {};
