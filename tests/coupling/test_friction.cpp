@@ -243,6 +243,7 @@ TEST(Friction, BlockSlidesDownInclineAtDynamicFrictionAcceleration) {
   s.build();
   const double theta = 30.0 * std::numbers::pi / 180.0;
   s.set_gravity(theta);
+  const double x0 = centroid(*s.model).x();
   std::vector<double> t, x;
   while (s.sim->time() < 0.04) {
     s.sim->step();
@@ -259,9 +260,15 @@ TEST(Friction, BlockSlidesDownInclineAtDynamicFrictionAcceleration) {
   const ContactPairOutput& out = s.sim->pair_outputs()[0];
   EXPECT_EQ(out.slipping, out.active);
   EXPECT_NEAR(out.tangential_force / out.normal_force, 0.3, 1e-9);
-  // Sliding dissipates: the friction work grows like mu_d N times the slip distance.
+  // Sliding dissipates mu_d N times the slip distance: the friction work equals
+  // 0.3 m g cos(theta) times the centroid's travel within 5% (the nodes' slip differs
+  // from the centroid's travel by the block's elastic shear and rocking, and the first
+  // steps' breakaway adds the released stick spring energy).
   const CoSimEnergy& E = s.sim->energies();
-  EXPECT_GT(E.contact.friction_work, 0.0);
+  const double slide = centroid(*s.model).x() - x0;
+  const double expected_work = 0.3 * s.model->total_mass() * s.g * std::cos(theta) * slide;
+  EXPECT_NEAR(E.contact.friction_work / expected_work, 1.0, 0.05);
+  RecordProperty("friction_work_over_mu_d_N_slide", std::to_string(E.contact.friction_work / expected_work));
   EXPECT_LT(E.relative_balance_error(), 0.01);
 }
 
