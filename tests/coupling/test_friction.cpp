@@ -400,10 +400,15 @@ PadRun pad_on_slope(double tan_theta, double mu_s, double mu_d, double t_begin, 
 // g (sin - mu_d cos) = 0.46 m/s^2 covers 640 um (the review's failure: nodes switched
 // to slipping by the transient never recover mu_s, and the pad slides away).
 // KNOWN FAILURE, disabled: the return-to-stick-at-rest rule (friction.hpp) does not
-// catch this case. Measured: within the first 10 steps the pad's nodes reach a
-// tangential speed (2e-4 - 4e-4 m/s) above the rule's rest speed
-// (mu_s - mu_d) N / (k_t dt) = 1.6e-4 m/s, all 25 contacts slip from 0.6 ms on, and the
-// pad slides at 0.475 m/s^2 (771 um over 20-60 ms). An open defect (issue 10, item 3).
+// catch this case. Measured (with the FB hourglass form, the same with the assumed-
+// strain one): within the first 10 steps the pad's nodes reach a tangential speed
+// (2e-4 - 4e-4 m/s) above the rule's rest speed (mu_s - mu_d) N / (k_t dt) = 1.6e-4 m/s,
+// all 25 contacts slip from 0.6 ms on, and the pad slides at 0.47 m/s^2 (0.79 mm over 20-60 ms). Raising the rest speed to
+// 2 mu_s N / (k_t dt) changed nothing (same displacement to 6 digits): the bottom
+// nodes' tangential speeds come from the undamped pad's vibration after the sudden
+// load (the normal force swings by +-50%), not from a slow creep, so no nodal
+// rest-speed rule catches them. An open defect (issue 10, item 3); a fix likely needs
+// damping of the stick spring or a stick test on the pair as a whole.
 TEST(Friction, DISABLED_RubberPadUnderSuddenGravityHoldsOnSlopeBelowStaticFriction) {
   const PadRun r = pad_on_slope(0.35, 0.4, 0.3, 0.02, 0.06);
   RecordProperty("displacement_m", sci(r.displacement));
