@@ -2,6 +2,7 @@
 add_library(cosim_rigid STATIC
   motion_profile.cpp
   shapes.cpp
+  surface_mesh_io.cpp
   world.cpp)
 target_include_directories(cosim_rigid PUBLIC ${PROJECT_SOURCE_DIR})
 # PkgConfig::BULLET is an imported target: its include directory is a SYSTEM one for
