@@ -31,17 +31,21 @@ endfunction()
 
 cosim_test_suite(fe cosim_fe
   fe/test_boundary.cpp
+  fe/test_hourglass.cpp
+  fe/test_material.cpp
   fe/test_mesh_generators.cpp
   fe/test_mesh_io.cpp
   fe/test_modal.cpp
   fe/test_model.cpp
   fe/test_solid_elements.cpp
   fe/test_stable_time_step.cpp
+  fe/test_step_stability.cpp
   fe/test_stiffness.cpp
 )
 cosim_test_suite(rigid cosim_rigid
   rigid/test_motion_profile.cpp
   rigid/test_shapes.cpp
+  rigid/test_surface_mesh_io.cpp
   rigid/test_world.cpp
 )
 cosim_test_suite(coupling cosim_coupling
@@ -51,6 +55,7 @@ cosim_test_suite(coupling cosim_coupling
   coupling/test_friction.cpp
   coupling/test_rigid_contact.cpp
   coupling/test_rotating_finger.cpp
+  coupling/simple_rigid.cpp  # a test double of the rigid system
 )
 cosim_app_test_suite(scene cosim_scene
   scene/test_enum_names.cpp

@@ -19,8 +19,11 @@ const FrictionLaw kPaperLaw{0.4, 0.3, 0.0};  // rubber on rubber, paper Sec. IV
 }
 
 // Below mu_s N the elastic stick spring carries the load; past it the contact slips
-// at mu_d N along the trial direction and dissipates mu_d N times the slip
-// increment |F* - F| / k_t.
+// at mu_d N along the trial direction. The breakaway step dissipates what the spring
+// releases: D = (|F_old|^2 - |F|^2) / (2 k_t) - (F_old + F) / 2 . v dt (friction.hpp),
+// here (16 - 9) / (2 k_t) + 3.5 N x 0.05 mm = 5.25e-4 J, more than mu_d N times the
+// slip increment (4.5e-4 J, all that was booked before: the released spring energy
+// was missing from the balance).
 TEST(Friction, StickUpToStaticLimitThenSlipAtDynamicForce) {
   const double N = 10.0, kt = 1e4, dt = 1e-4;
   const Vec3 v(0.3, 0.4, 0.0);  // |v| = 0.5 m/s: one step loads the spring by 0.5 N
@@ -38,26 +41,77 @@ TEST(Friction, StickUpToStaticLimitThenSlipAtDynamicForce) {
   EXPECT_TRUE(r.state.slipping);
   EXPECT_NEAR(r.state.force.norm(), 3.0, 1e-12);
   EXPECT_TRUE(r.state.force.normalized().isApprox(-v.normalized(), 1e-12));
-  EXPECT_NEAR(r.dissipated, 3.0 * (4.5 - 3.0) / kt, 1e-15);
+  EXPECT_NEAR(r.dissipated, (16.0 - 9.0) / (2 * kt) + 0.5 * (4.0 + 3.0) * 0.5 * dt, 1e-15);
+  EXPECT_GT(r.dissipated, 3.0 * (4.5 - 3.0) / kt);  // more than the slip work alone
 }
 
-// A slipping contact stays at mu_d N while it keeps sliding even though the trial
-// force is below mu_s N (the two-state law: no creeping average of mu_s and mu_d),
-// and sticks again when the sliding reverses.
+// A slipping contact faster than the stick spring resolves (k_t |v| dt = 1.5 N per
+// step > (mu_s - mu_d) N = 1 N) stays at mu_d N and dissipates mu_d N |v| dt per
+// step; it sticks again when the sliding reverses.
 TEST(Friction, SlidingStaysAtDynamicForceAndResticksOnReversal) {
   const double N = 10.0, kt = 1e4, dt = 1e-4;
-  const Vec3 v(0.1, 0.0, 0.0);  // 0.1 N per step: trial 3.1 N < mu_s N = 4 N
+  const Vec3 v(1.5, 0.0, 0.0);
   TangentialState slipping{Vec3(-3.0, 0.0, 0.0), true};
   for (int i = 0; i < 20; ++i) {
     const FrictionResult r = coulomb_friction_update(kPaperLaw, slipping, N, v, kt, dt);
     ASSERT_TRUE(r.state.slipping);
     ASSERT_NEAR(r.state.force.x(), -3.0, 1e-12);
-    ASSERT_NEAR(r.dissipated, 3.0 * 0.1 / kt, 1e-15);  // mu_d N |v| dt
+    ASSERT_NEAR(r.dissipated, 3.0 * 1.5 * dt, 1e-15);  // mu_d N |v| dt
     slipping = r.state;
   }
-  const FrictionResult back = coulomb_friction_update(kPaperLaw, slipping, N, -v, kt, dt);
+  const FrictionResult back = coulomb_friction_update(kPaperLaw, slipping, N, -0.1 * v, kt, dt);
   EXPECT_FALSE(back.state.slipping);
-  EXPECT_NEAR(back.state.force.x(), -2.9, 1e-12);
+  EXPECT_NEAR(back.state.force.x(), -2.85, 1e-12);
+  EXPECT_EQ(back.dissipated, 0.0);
+}
+
+// Return to sticking at rest (friction.hpp): a slipping contact that slides by less
+// than the spring's range between the limits per step (0.5 N < 1 N) sticks and is
+// held to mu_s N again: the load it then carries rises to 4 N before it slips. Under
+// the old rule it stayed at mu_d N = 3 N forever (mu_s never recovered).
+TEST(Friction, SlowSlipRecoversTheStaticLimit) {
+  const double N = 10.0, kt = 1e4, dt = 1e-4;
+  const Vec3 v(0.5, 0.0, 0.0);
+  FrictionResult r{{Vec3(-3.0, 0.0, 0.0), true}, 0.0};
+  r = coulomb_friction_update(kPaperLaw, r.state, N, v, kt, dt);
+  EXPECT_FALSE(r.state.slipping);
+  EXPECT_NEAR(r.state.force.x(), -3.5, 1e-12);
+  r = coulomb_friction_update(kPaperLaw, r.state, N, v, kt, dt);
+  EXPECT_FALSE(r.state.slipping);
+  EXPECT_NEAR(r.state.force.x(), -4.0, 1e-12);
+  r = coulomb_friction_update(kPaperLaw, r.state, N, v, kt, dt);
+  EXPECT_TRUE(r.state.slipping);
+  EXPECT_NEAR(r.state.force.x(), -3.0, 1e-12);
+}
+
+// The two conventions for decay = 0 (friction.hpp): stick_slip slides at mu_d,
+// lsdyna at mu = FS throughout (LS-DYNA: mu = FD + (FS - FD) exp(-DC |v|)).
+TEST(Friction, DecayZeroMeansDynamicForStickSlipAndStaticForLsDyna) {
+  FrictionLaw lsdyna = kPaperLaw;
+  lsdyna.convention = FrictionConvention::LsDyna;
+  EXPECT_DOUBLE_EQ(kPaperLaw.slip_coefficient(1.0), 0.3);
+  EXPECT_DOUBLE_EQ(lsdyna.slip_coefficient(1.0), 0.4);
+  const double N = 10.0, kt = 1e6, dt = 1e-3;
+  const Vec3 v(1.0, 0.0, 0.0);
+  const FrictionResult a = coulomb_friction_update(kPaperLaw, {}, N, v, kt, dt);
+  const FrictionResult b = coulomb_friction_update(lsdyna, {}, N, v, kt, dt);
+  EXPECT_TRUE(a.state.slipping && b.state.slipping);
+  EXPECT_NEAR(a.state.force.norm(), 3.0, 1e-12);
+  EXPECT_NEAR(b.state.force.norm(), 4.0, 1e-12);
+  lsdyna.decay = 2.0;  // at |v| = 1 m/s: 0.3 + 0.1 exp(-2)
+  const FrictionResult c = coulomb_friction_update(lsdyna, {}, N, v, kt, dt);
+  EXPECT_NEAR(c.state.force.norm(), N * (0.3 + 0.1 * std::exp(-2.0)), 1e-12);
+  EXPECT_EQ(parse_friction_convention("lsdyna", "p"), FrictionConvention::LsDyna);
+  EXPECT_EQ(parse_friction_convention("stick_slip", "p"), FrictionConvention::StickSlip);
+  EXPECT_THROW(parse_friction_convention("coulomb", "p"), InvalidContactParameter);
+}
+
+// The stored force turns with the spin about the normal (Rodrigues): a quarter turn
+// about z takes x to y with the magnitude kept.
+TEST(Friction, StoredForceTurnsWithTheSpinAboutTheNormal) {
+  const Vec3 r = rotate_about_normal(Vec3(2.0, 0.0, 0.0), Vec3::UnitZ(), std::numbers::pi / 2);
+  EXPECT_TRUE(r.isApprox(Vec3(0.0, 2.0, 0.0), 1e-14)) << r.transpose();
+  EXPECT_EQ(rotate_about_normal(Vec3(1.0, 2.0, 0.0), Vec3::UnitZ(), 0.0), Vec3(1.0, 2.0, 0.0));
 }
 
 // LS-DYNA's decay: mu(v) = FD + (FS - FD) exp(-DC v) while slipping.
@@ -189,6 +243,7 @@ TEST(Friction, BlockSlidesDownInclineAtDynamicFrictionAcceleration) {
   s.build();
   const double theta = 30.0 * std::numbers::pi / 180.0;
   s.set_gravity(theta);
+  const double x0 = centroid(*s.model).x();
   std::vector<double> t, x;
   while (s.sim->time() < 0.04) {
     s.sim->step();
@@ -205,9 +260,15 @@ TEST(Friction, BlockSlidesDownInclineAtDynamicFrictionAcceleration) {
   const ContactPairOutput& out = s.sim->pair_outputs()[0];
   EXPECT_EQ(out.slipping, out.active);
   EXPECT_NEAR(out.tangential_force / out.normal_force, 0.3, 1e-9);
-  // Sliding dissipates: the friction work grows like mu_d N times the slip distance.
+  // Sliding dissipates mu_d N times the slip distance: the friction work equals
+  // 0.3 m g cos(theta) times the centroid's travel within 5% (the nodes' slip differs
+  // from the centroid's travel by the block's elastic shear and rocking, and the first
+  // steps' breakaway adds the released stick spring energy).
   const CoSimEnergy& E = s.sim->energies();
-  EXPECT_GT(E.contact.friction_work, 0.0);
+  const double slide = centroid(*s.model).x() - x0;
+  const double expected_work = 0.3 * s.model->total_mass() * s.g * std::cos(theta) * slide;
+  EXPECT_NEAR(E.contact.friction_work / expected_work, 1.0, 0.05);
+  RecordProperty("friction_work_over_mu_d_N_slide", std::to_string(E.contact.friction_work / expected_work));
   EXPECT_LT(E.relative_balance_error(), 0.01);
 }
 
@@ -301,4 +362,68 @@ TEST(Friction, BlockOnConveyorSlipsAtDynamicFrictionAboveStaticLimit) {
   RecordProperty("a_over_mu_d_g", std::to_string(a / mu_d_g));
   EXPECT_NEAR(centroid_velocity(*c.model).x() / c.speed, 1.0, 0.03);
   EXPECT_EQ(c.sim->pair_outputs()[0].slipping, 0) << "the block should stick once it has caught up";
+}
+
+namespace {
+
+// A rubber pad (Neo-Hookean, E 2 MPa, nu 0.49, 20 x 20 x 4 mm, 4 x 4 x 2 hexes) set on
+// the rigid slope with gravity applied at t = 0 (no ramp: the penalty transient at
+// first contact loads the interface suddenly). Returns the centroid's displacement
+// along the slope over [t_begin, t_end] and its fitted acceleration there.
+struct PadRun {
+  double displacement, acceleration;
+  int slipping, active;
+};
+PadRun pad_on_slope(double tan_theta, double mu_s, double mu_d, double t_begin, double t_end) {
+  Incline s;
+  s.block.material = material(fe::MaterialModel::NeoHookean, 2e6, 0.49, 1000.0);
+  s.law = {mu_s, mu_d, 0.0};
+  s.build();
+  const double theta = std::atan(tan_theta);
+  s.set_gravity(theta);
+  std::vector<double> t, x;
+  while (s.sim->time() < t_end) {
+    s.sim->step();
+    if (s.sim->time() >= t_begin) {
+      t.push_back(s.sim->time());
+      x.push_back(centroid(*s.model).x());
+    }
+  }
+  const ContactPairOutput& out = s.sim->pair_outputs()[0];
+  return {x.back() - x.front(), fit_acceleration(t, x), out.slipping, out.active};
+}
+
+}  // namespace
+
+// mu_s = 0.4 > tan(theta) = 0.35 > mu_d = 0.3: the pad should hold. Between 20 and 60
+// ms its centroid should move less than 2 um along the slope; sliding at
+// g (sin - mu_d cos) = 0.46 m/s^2 covers 640 um (the review's failure: nodes switched
+// to slipping by the transient never recover mu_s, and the pad slides away).
+// KNOWN FAILURE, disabled: the return-to-stick-at-rest rule (friction.hpp) does not
+// catch this case. Measured (with the FB hourglass form, the same with the assumed-
+// strain one): within the first 10 steps the pad's nodes reach a tangential speed
+// (2e-4 - 4e-4 m/s) above the rule's rest speed (mu_s - mu_d) N / (k_t dt) = 1.6e-4 m/s,
+// all 25 contacts slip from 0.6 ms on, and the pad slides at 0.47 m/s^2 (0.79 mm over 20-60 ms). Raising the rest speed to
+// 2 mu_s N / (k_t dt) changed nothing (same displacement to 6 digits): the bottom
+// nodes' tangential speeds come from the undamped pad's vibration after the sudden
+// load (the normal force swings by +-50%), not from a slow creep, so no nodal
+// rest-speed rule catches them. An open defect (issue 10, item 3); a fix likely needs
+// damping of the stick spring or a stick test on the pair as a whole.
+TEST(Friction, DISABLED_RubberPadUnderSuddenGravityHoldsOnSlopeBelowStaticFriction) {
+  const PadRun r = pad_on_slope(0.35, 0.4, 0.3, 0.02, 0.06);
+  RecordProperty("displacement_m", sci(r.displacement));
+  EXPECT_LT(std::abs(r.displacement), 2e-6) << "a = " << r.acceleration << " m/s^2";
+  EXPECT_EQ(r.slipping, 0);
+  EXPECT_EQ(r.active, 25);
+}
+
+// mu_s = 0.33 <= tan(theta) = 0.35: the pad slides; its acceleration along the slope
+// (fit over 10-60 ms, the pad's rocking averaged out) is g (sin - mu_d cos) =
+// 0.46 m/s^2 within 3%.
+TEST(Friction, RubberPadUnderSuddenGravitySlidesAtDynamicFrictionAboveStaticLimit) {
+  const PadRun r = pad_on_slope(0.35, 0.33, 0.3, 0.01, 0.06);
+  const double theta = std::atan(0.35);
+  const double expected = 9.81 * (std::sin(theta) - 0.3 * std::cos(theta));
+  RecordProperty("a_over_analytic", std::to_string(r.acceleration / expected));
+  EXPECT_NEAR(r.acceleration / expected, 1.0, 0.03) << "a = " << r.acceleration;
 }
