@@ -1,6 +1,7 @@
 # Scene files: the spec as plain data, one description per setting, YAML reading,
 # parameters, `when:` and `--set` overrides. The only layer that includes yaml-cpp.
 add_library(cosim_scene STATIC
+  archive.cpp
   channel_map.cpp
   conditions.cpp
   finger_recipe.cpp
@@ -8,7 +9,6 @@ add_library(cosim_scene STATIC
   overrides.cpp
   parameters.cpp
   parser.cpp
-  read_bodies.cpp
   read_scene.cpp
   scene_error.cpp
   scene_parameters.cpp

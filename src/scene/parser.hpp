@@ -3,14 +3,16 @@
 // header: it brings the spec, SceneError (scene_error.hpp), the schema table
 // (schema.hpp) and node selectors (selectors.hpp).
 //
-// Every key is described once, in a schema table (scene_schema()): its path pattern,
-// type, unit, default, range, whether it is required, and a doc string. The same
-// table drives validation, the defaults, `--set` overrides and the generated
-// documentation (scene_schema_markdown(), `cosim scene-schema`). Files, one job each:
-// schema.cpp (the table), validator.cpp, overrides.cpp, scene_parameters.cpp
-// (parameters.cpp, conditions: `when:`), reader.hpp + read_bodies.cpp + read_scene.cpp,
-// json_writer.cpp, schema_doc.cpp, finger_recipe.cpp, spec.cpp (enum names, `auto`
-// choices, load histories).
+// Every key is described once, in one visit function per spec struct (visit.hpp): its
+// name, unit, range and doc; its type is the field's C++ type, its default the member
+// initialiser. The archives (archive.hpp) turn the visits into the schema table
+// (scene_schema(): validation, `--set` overrides, the generated documentation
+// scene_schema_markdown(), `cosim scene-schema`), the reader and the JSON writer.
+// Files, one job each: visit.hpp (the settings and the rules that join them),
+// archive.hpp/.cpp (schema, read and JSON archives), schema.cpp (the table),
+// validator.cpp, overrides.cpp, scene_parameters.cpp (parameters.cpp, conditions:
+// `when:`), reader.hpp + read_scene.cpp, json_writer.cpp, schema_doc.cpp,
+// finger_recipe.cpp, spec.cpp (enum names, `auto` choices, load histories).
 //
 // Errors are SceneError with the file, the 1-based line and column of the offending
 // YAML node (yaml-cpp's Mark) and the dotted key path, in the same syntax as --set

@@ -1,7 +1,7 @@
 #pragma once
-// Internal to src/scene: reading a validated YAML tree into the spec. Reader gives a
-// key's value or its schema default; the read_* functions fill one section each and
-// check the rules that join fields (src/scene/read_bodies.cpp, read_scene.cpp).
+// Internal to src/scene: reading a validated YAML tree. Reader gives the value of a key
+// the file has, as the C++ type the visit functions (src/scene/visit.hpp) ask for; the
+// ReadArchive (src/scene/archive.hpp) drives it.
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -67,27 +67,14 @@ class Reader {
     }
     return out;
   }
-  // The value of `key` or its schema default (a key with neither: logic_error).
+  // The value of `key` (present: the archive reads only keys the file gives; a key left
+  // out keeps the spec's initialiser).
   YAML::Node get(const Level& m, const std::string& key) const {
-    const SchemaEntry& e = schema_.at(join_pattern(m.pattern, key));
-    if (has(m, key)) return m.node[key];
-    if (e.default_value.empty()) throw std::logic_error("scene key " + e.path + " has no value and no default");
-    return YAML::Load(e.default_value);
+    schema_.at(join_pattern(m.pattern, key));
+    if (!has(m, key)) throw std::logic_error("scene key " + join_pattern(m.path, key) + " is not in the file");
+    return m.node[key];
   }
-  double number(const Level& m, const std::string& key) const { return *as_number(get(m, key)); }
-  int integer(const Level& m, const std::string& key) const { return static_cast<int>(*as_integer(get(m, key))); }
-  bool boolean(const Level& m, const std::string& key) const { return *as_bool(get(m, key)); }
   std::string string(const Level& m, const std::string& key) const { return get(m, key).Scalar(); }
-  std::optional<double> optional_number(const Level& m, const std::string& key) const {
-    schema_.at(join_pattern(m.pattern, key));
-    if (!has(m, key)) return std::nullopt;
-    return number(m, key);
-  }
-  std::optional<int> optional_integer(const Level& m, const std::string& key) const {
-    schema_.at(join_pattern(m.pattern, key));
-    if (!has(m, key)) return std::nullopt;
-    return integer(m, key);
-  }
   Vec3d vec3(const Level& m, const std::string& key) const {
     const YAML::Node n = get(m, key);
     return {*as_number(n[0]), *as_number(n[1]), *as_number(n[2])};
@@ -122,12 +109,6 @@ class Reader {
   Enum enumeration(const Level& m, const std::string& key, const NameTable<Enum, N>& names) const {
     return parse_enum(names, string(m, key));
   }
-  std::optional<std::string> optional_string(const Level& m, const std::string& key) const {
-    schema_.at(join_pattern(m.pattern, key));
-    if (!has(m, key)) return std::nullopt;
-    return string(m, key);
-  }
-
   // A file path relative to the scene's directory; must exist.
   std::string existing_file(const Level& m, const std::string& key) const {
     std::filesystem::path p(string(m, key));
@@ -146,9 +127,6 @@ class Reader {
 
 using Level = Reader::Level;
 
-PlacementSpec read_placement(const Reader& r, const Level& m);
-FeBodySpec read_fe_body(const Reader& r, const Level& m);
-RigidBodySpec read_rigid_body(const Reader& r, const Level& m);
 // " (did you mean 'X'?)", or "; known: a, b" / " (there are none)".
 std::string suggestion(const std::string& name, const std::vector<std::string>& names);
 

@@ -1,11 +1,11 @@
 #pragma once
 // The scene file's keys, one entry each (scene_schema()): path pattern, type, unit,
-// default, range, whether it is required, and a doc string. The table drives
-// validation (src/scene/validator.cpp), `--set` (src/scene/overrides.cpp), the
-// defaults the reader fills in and the generated documentation
+// default, range, whether it is required, and a doc string, built by the visit
+// functions (src/scene/visit.hpp) on a default-constructed spec: the default text is
+// the member initialiser. The table drives validation (src/scene/validator.cpp),
+// `--set` (src/scene/overrides.cpp) and the generated documentation
 // (scene_schema_markdown(), `cosim scene-schema`, the README's scene file reference).
-// Enum values come from the spec's name tables; a test checks that every default
-// text equals the default-constructed spec as the JSON writer prints it.
+// Enum values come from the spec's name tables.
 #include <string>
 #include <vector>
 

@@ -2,10 +2,10 @@
 // A whole run as plain data: what a scene file (YAML) says, every value in SI units
 // with its default filled in by the parser (src/scene/parser.hpp), nothing built yet.
 // The runtime builder turns a SceneSpec into FE models, the rigid world, contact
-// pairs and outputs. Defaults are the member initialisers; the schema table
-// (src/scene/schema.cpp) states each key's type, unit, range and doc, and a test
-// (tests/scene/test_schema.cpp) checks that its default text equals the initialiser
-// as the JSON writer prints it.
+// pairs and outputs. Defaults are the member initialisers; one visit function per
+// struct (src/scene/visit.hpp) states each key's name, unit, range and doc and drives
+// the schema table (default text formatted from the initialiser), the reader and the
+// JSON writer.
 //
 // No derived values: a value the file leaves to a rule (a finger recipe, `auto`
 // element / tet formulation / load shape, a finger_tip probe's node set) stays empty

@@ -72,8 +72,9 @@ void substitute_parameters(YAML::Node node, const SceneParameters& params, const
 std::vector<OverrideRecord> apply_override(YAML::Node& root, const std::string& arg, const std::string& file);
 // Checks the tree against the schema (src/scene/validator.cpp).
 void validate_tree(Context& ctx, const YAML::Node& root);
-// Reads a validated tree into a spec, with the cross-field and cross-reference checks
-// (src/scene/read_scene.cpp); relative paths are resolved against `base_dir`.
+// Reads a validated tree into a spec through the visit functions (src/scene/visit.hpp),
+// with their cross-field and cross-reference checks (src/scene/read_scene.cpp); relative
+// paths are resolved against `base_dir`.
 SceneSpec read_scene(const Context& ctx, const std::filesystem::path& base_dir, const YAML::Node& root);
 
 }  // namespace cosim::app::scene_detail

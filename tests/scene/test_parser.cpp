@@ -1,4 +1,4 @@
-// Scene files (src/scene/parser.cpp, read_scene.cpp, read_bodies.cpp): a valid scene
+// Scene files (src/scene/parser.cpp, read_scene.cpp, visit.hpp): a valid scene
 // with its defaults filled, relative mesh files, did-you-mean suggestions, node
 // selectors, and the `cosim check-scene` / `cosim scene-schema` commands. Errors:
 // test_validator.cpp; --set: test_overrides.cpp; the schema: test_schema.cpp.

@@ -1,0 +1,622 @@
+#pragma once
+// Internal to src/scene: every scene setting, once. One visit function per spec struct
+// states each field's key, unit, range and doc (a Meta; the type is the field's C++
+// type, the default its member initialiser in src/scene/spec.hpp), and the rules that
+// join fields in check() hooks beside them. The archives (src/scene/archive.hpp) turn
+// the same visits into the schema table (validation, --set, the docs), the reader and
+// the JSON writer.
+#include <algorithm>
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rigid/error.hpp"
+#include "rigid/motion_profile.hpp"
+#include "src/common/text.hpp"
+#include "src/scene/archive.hpp"
+
+namespace cosim::app::scene_detail {
+
+// ---- simulation -------------------------------------------------------------------
+template <class A>
+void visit(A& a, fe::BulkViscosity& s) {
+  a.field("linear", s.linear, Meta("-", "linear coefficient C1").ge(0));
+  a.field("quadratic", s.quadratic, Meta("-", "quadratic coefficient C0").ge(0));
+}
+
+template <class A>
+void visit(A& a, SimulationSpec& s) {
+  a.field("end_time_s", s.end_time_s, Meta("s", "simulated time").required().gt(0));
+  a.field("dt_scale", s.dt_scale, Meta("-", "a in dt = a min_e dt_e (paper eq. 4)").gt(0).le(1));
+  a.field("mass_scaling_target_dt_s", s.mass_scaling_target_dt_s,
+          Meta("s", "mass-scale elements whose scaled stable step is below this; 0 = off").ge(0));
+  a.field("threads", s.threads, Meta("-", "threads for the element loops").ge(1).le(1024));
+  a.field("global_step_estimate", s.global_step_estimate,
+          Meta("", "check the Table 1 step against the mesh's highest frequency at t = 0 (power iteration)"));
+  a.field("gravity", s.gravity, Meta("m/s^2", "gravitational acceleration (y is up)"));
+  a.map("bulk_viscosity", s.bulk_viscosity, Meta("", "bulk viscosity of the solid elements (Table 1 Q)"));
+}
+
+// ---- placement and pose ---------------------------------------------------------------
+template <class A>
+void visit_axis_angle(A& a, Vec3d& axis, double& angle_deg) {
+  a.field("axis", axis, Meta("-", "rotation axis (normalised)").required().nonzero().unit_vector());
+  a.field("angle_deg", angle_deg, Meta("deg", "rotation angle, right-handed").required());
+}
+template <class A>
+void visit(A& a, PlacementSpec::AxisAngle& s) {
+  visit_axis_angle(a, s.axis, s.angle_deg);
+}
+
+// `what`: "the body" (placement) or "the body frame" (pose).
+template <class A>
+void visit(A& a, PlacementSpec& p, const std::string& what) {
+  using R = PlacementSpec::Rotation;
+  a.field("translation_m", p.translation_m, Meta("m", "translation of " + what));
+  a.selects(p.rotation, R::AxisAngle)
+      .map_with("rotation", Meta("", "rotation about an axis through the local origin").no_default(),
+                [&](auto& r) { visit_axis_angle(r, p.axis, p.angle_deg); });
+  a.selects(p.rotation, R::Euler)
+      .field("euler_deg", p.euler_deg,
+             Meta("deg",
+                  "rotations about the fixed x, y, z axes applied in that order (R = Rz Ry Rx); "
+                  "alternative to rotation")
+                 .no_default());
+  a.selects(p.rotation, R::Sequence)
+      .list("rotations", p.sequence,
+            Meta("", "a sequence of rotations about fixed world axes through the local origin, the first applied first "
+                     "(R = R_n ... R_1); alternative to rotation and euler_deg")
+                .no_default());
+}
+inline std::vector<std::string> rotation_keys() { return {"rotation", "euler_deg", "rotations"}; }
+
+// ---- FE bodies ----------------------------------------------------------------------------
+template <class A>
+void visit(A& a, BoxGeneratorSpec& s) {
+  a.field("lengths_m", s.lengths_m, Meta("m", "edge lengths").required().gt(0));
+  a.field("divisions", s.divisions, Meta("-", "elements along x, y, z").required().ge(1).le(10000));
+  a.field("origin_m", s.origin_m, Meta("m", "lower corner"));
+}
+
+template <class A>
+void visit(A& a, FingerGeneratorSpec& g) {
+  const std::string recipe = "model's recipe";
+  // JSON: the values that run (the recipe's where the scene leaves them out).
+  auto runs = [&g](auto member) { return [&g, member] { return std::optional<Json>(Json(effective_finger(g).*member)); }; };
+  a.enumeration("model", g.model, kFingerModelNames,
+                Meta("", "finger model: SM-A (hex ~4 mm), SM-B (hex ~2 mm), SM-C (tets of SM-A), DM (tapered root, ribs)"));
+  a.field("length_m", g.length_m, Meta("m", "finger length (4.5 in)").gt(0));
+  a.field("semi_axis_y_m", g.semi_axis_y_m, Meta("m", "section semi-axis in y (bending)").gt(0));
+  a.field("semi_axis_z_m", g.semi_axis_z_m, Meta("m", "section semi-axis in z").gt(0));
+  a.optional("divisions_section", g.divisions_section,
+             Meta("-", "elements across each section direction").recipe(recipe).ge(1).le(1000).json_shows(
+                 runs(&FingerRecipe::divisions_section)));
+  a.optional("divisions_length", g.divisions_length,
+             Meta("-", "elements along the finger").recipe(recipe).ge(1).le(100000).json_shows(
+                 runs(&FingerRecipe::divisions_length)));
+  a.optional("root_taper_length_m", g.root_taper_length_m,
+             Meta("m", "length of the root taper; 0 = none").recipe(recipe).ge(0).json_shows(
+                 runs(&FingerRecipe::root_taper_length_m)));
+  a.optional("root_taper_scale", g.root_taper_scale,
+             Meta("-", "section scale at the root (> 1: thicker)").recipe(recipe).gt(0).json_shows(
+                 runs(&FingerRecipe::root_taper_scale)));
+  a.optional("rib_count", g.rib_count,
+             Meta("-", "transverse ribs on the +y side").recipe(recipe).ge(0).le(1000).json_shows(
+                 runs(&FingerRecipe::rib_count)));
+  a.optional("rib_height_m", g.rib_height_m,
+             Meta("m", "rib height").recipe(recipe).ge(0).json_shows(runs(&FingerRecipe::rib_height_m)));
+  a.optional("rib_width_m", g.rib_width_m,
+             Meta("m", "rib axial width (>= 2 axial elements)").recipe(recipe).ge(0).json_shows(
+                 runs(&FingerRecipe::rib_width_m)));
+}
+
+template <class A>
+void visit(A& a, EllipsoidGeneratorSpec& s) {
+  a.field("semi_axes_m", s.semi_axes_m, Meta("m", "semi-axes along x, y, z").required().gt(0));
+  a.field("divisions", s.divisions, Meta("-", "divisions of the cube grid").ge(1).le(1000));
+  a.half("half", s.half_axis, s.half_positive,
+         Meta("", "keep one half for a half-symmetric model (+z: the half z >= 0; divisions must be even); node set cut "
+                  "holds the nodes on the cut plane"));
+  a.check([&](const Check& c) {
+    if (s.half_axis >= 0 && s.divisions % 2 != 0)
+      c.fail("divisions", "a half ellipsoid needs an even number of divisions (the cut is a grid plane), got " +
+                              std::to_string(s.divisions));
+  });
+}
+
+template <class A>
+void visit(A& a, MeshSourceSpec& m) {
+  using K = MeshSourceSpec::Kind;
+  a.selects(m.kind, K::Box)
+      .map("box", m.box, Meta("", "box generator; node sets xmin, xmax, ymin, ymax, zmin, zmax").no_default());
+  a.selects(m.kind, K::Finger)
+      .map("finger", m.finger,
+           Meta("", "finger generator (paper Table 5), along +x from the root at x = 0; node sets root, tip, "
+                    "tip_center")
+               .no_default());
+  a.selects(m.kind, K::Ellipsoid)
+      .map("ellipsoid", m.ellipsoid,
+           Meta("", "solid ellipsoid generator centred on the origin; node set surface").no_default());
+  a.selects(m.kind, K::File)
+      .field("file", m.file,
+             Meta("", "Gmsh 4.1 (.msh) or Abaqus (.inp) mesh, relative to the scene file")
+                 .path({".msh", ".inp"})
+                 .existing_file()
+                 .no_default());
+}
+
+template <class A>
+void visit(A& a, fe::MaterialParameters& s) {
+  a.enumeration("model", s.model, kMaterialModelNames, Meta("", "constitutive law"));
+  a.field("E", s.youngs_modulus, Meta("Pa", "Young's modulus").gt(0));
+  a.field("nu", s.poisson_ratio, Meta("-", "Poisson's ratio").gt(-1).lt(0.5));
+  a.field("rho", s.density, Meta("kg/m^3", "density").gt(0));
+}
+
+template <class A>
+void visit(A& a, fe::HourglassControl& s) {
+  a.field("stiffness", s.stiffness, Meta("-", "stiffness-form coefficient").ge(0));
+  a.field("viscous", s.viscous, Meta("-", "viscous-form coefficient").ge(0));
+}
+
+template <class A>
+void visit(A& a, fe::RayleighDamping& s) {
+  a.field("alpha", s.alpha, Meta("1/s", "mass-proportional coefficient").ge(0));
+  a.field("beta", s.beta, Meta("s", "stiffness-proportional coefficient").ge(0));
+}
+
+template <class A>
+void visit(A& a, SymmetryPlaneSpec& s) {
+  a.enumeration("normal", s.normal, kAxisNames, Meta("", "plane normal (world axis)").required());
+  a.field("at_m", s.at_m, Meta("m", "plane position along the normal"));
+  a.field("tolerance_m", s.tolerance_m, Meta("m", "nodes within this distance of the plane are constrained").ge(0));
+}
+
+template <class A>
+void visit(A& a, ConstraintSpec& s) {
+  a.field("fixed", s.fixed,
+          Meta("", "nodes with all components fixed: node set names or local-frame predicates like \"x<=0\""));
+  a.list("symmetry_planes", s.symmetry_planes,
+         Meta("", "world planes whose nodes keep the normal displacement component zero"));
+}
+
+template <class A>
+void visit(A& a, AttachSpec& s) {
+  a.field("body", s.body, Meta("", "rigid body name").name().required());
+  a.field("node_set", s.node_set, Meta("", "attached nodes: set name or predicate").required());
+}
+
+template <class A>
+void visit(A& a, PointMassSpec& s) {
+  a.field("node_set", s.node_set, Meta("", "nodes carrying the mass (split equally)").required());
+  a.field("mass_kg", s.mass_kg, Meta("kg", "total mass (0 = none, for sweeps)").required().ge(0));
+}
+
+template <class A>
+void visit(A& a, LoadSpec& l) {
+  a.field("node_set", l.node_set, Meta("", "loaded nodes: set name or predicate").required());
+  a.selects(l.impulse, false)
+      .field("force_N", l.vector, Meta("N", "total force (world frame), scaled by the shape's history").no_default());
+  a.selects(l.impulse, true)
+      .field("impulse_N_s", l.vector,
+             Meta("N s", "total impulse (world frame) delivered over duration_s with the shape's history").no_default());
+  a.enumeration("shape", l.shape, LoadSpec::kShapeNames,
+                Meta("", "time history over [start_s, start_s + duration_s]: constant, half_sine (sin(pi tau / T)), ramp "
+                         "(linear rise, then held); auto = constant for a force, half_sine for an impulse")
+                    .json_shows([&l] { return std::optional<Json>(Json(to_string(l.effective_shape()))); }));
+  a.field("start_s", l.start_s, Meta("s", "time the load starts").ge(0));
+  a.field("duration_s", l.duration_s,
+          Meta("s", "length of the history; 0 = a force held to the end (an impulse or half_sine needs > 0)").ge(0));
+  a.check([&](const Check& c) {
+    const LoadSpec::Shape history = l.effective_shape();
+    if (l.impulse && history == LoadSpec::Shape::Ramp)
+      c.fail("shape", "an impulse needs a history that ends: constant or half_sine, not ramp");
+    if ((l.impulse || history == LoadSpec::Shape::HalfSine) && !(l.duration_s > 0.0))
+      c.fail("duration_s", std::string(l.impulse ? "an impulse" : "a half_sine force") + " needs duration_s > 0");
+  });
+}
+
+template <class A>
+void visit(A& a, FeBodySpec& b) {
+  a.field("name", b.name, Meta("", "unique body name").name().required());
+  a.map("mesh", b.mesh,
+        Meta("", "the mesh, built in the body's local frame: one generator or a file")
+            .required()
+            .one_of(names_of(MeshSourceSpec::kKindNames), true));
+  a.enumeration("element", b.element, kElementChoiceNames,
+                Meta("", "element type: auto (the source's own; SM-C fingers are tets), hex8, tet4 (hexes split into 6 tets)")
+                    .json_shows([&b] { return std::optional<Json>(Json(to_string(effective_element(b)))); }));
+  a.check([&](const Check& c) {
+    const bool sm_c = b.mesh.kind == MeshSourceSpec::Kind::Finger && b.mesh.finger.model == FingerModel::SmC;
+    if (sm_c && b.element == ElementChoice::Hex8)
+      c.fail("element", "an SM-C finger is a tet model; use SM-A for hexes or element: tet4");
+  });
+  a.enumeration("tet_formulation", b.tet_formulation, kTetFormulationChoiceNames,
+                Meta("", "tet kernel: auto (nodal-pressure for neo-hookean, else constant-strain), constant-strain, "
+                         "nodal-pressure (neo-hookean only)")
+                    .json_shows([&b] { return std::optional<Json>(Json(fe::to_string(effective_tet_formulation(b)))); }));
+  a.map("material", b.material, Meta("", "material (paper Table 8 rubber by default)"));
+  a.check([&](const Check& c) {
+    if (b.tet_formulation == TetFormulationChoice::NodalPressure && b.material.model != fe::MaterialModel::NeoHookean)
+      c.fail("tet_formulation", "nodal-pressure tets need material.model: neo-hookean");
+  });
+  a.map("hourglass", b.hourglass, Meta("", "hourglass control of the one-point hex"));
+  a.map("damping", b.damping, Meta("", "Rayleigh damping C = alpha M + beta K (paper eq. 5)"));
+  a.map_with("placement",
+             Meta("", "placement of the local frame in the world: x = R x_local + t").one_of(rotation_keys(), false),
+             [&](auto& p) { visit(p, b.placement, "the body"); });
+  a.map("constraints", b.constraints, Meta("", "displacement constraints"));
+  a.optional_map("attach_to", b.attach_to,
+                 Meta("", "nodes that follow a rigid body exactly (finger root on a drum)"));
+  a.list("point_masses", b.point_masses, Meta("", "concentrated masses (a tip magnet)"));
+  a.list("loads", b.loads,
+         Meta("", "applied nodal loads: each a force history or an impulse (one of force_N, impulse_N_s), split "
+                  "equally over the selected nodes")
+             .one_of({"force_N", "impulse_N_s"}, true));
+  a.field("initial_velocity_m_s", b.initial_velocity_m_s, Meta("m/s", "initial velocity of all nodes"));
+}
+
+// ---- rigid bodies ---------------------------------------------------------------------------
+template <class A>
+void visit(A& a, RigidShapeSpec& s) {
+  using K = RigidShapeSpec::Kind;
+  a.selects(s.kind, K::Box).map_with("box", Meta("", "box centred on the origin").no_default(), [&](auto& m) {
+    m.field("half_extents_m", s.half_extents_m, Meta("m", "half edge lengths").required().gt(0));
+  });
+  a.selects(s.kind, K::Cylinder)
+      .map_with("cylinder", Meta("", "cylinder along local y, centred on the origin").no_default(), [&](auto& m) {
+        m.field("radius_m", s.radius_m, Meta("m", "radius").required().gt(0));
+        m.field("half_height_m", s.half_height_m, Meta("m", "half height").required().gt(0));
+      });
+  a.selects(s.kind, K::Plane)
+      .map_with("plane", Meta("", "the plane y = 0, solid below (write `plane: {}`)").no_default(), [](auto&) {});
+  a.selects(s.kind, K::Ellipsoid)
+      .map_with("ellipsoid", Meta("", "ellipsoid centred on the origin").no_default(), [&](auto& m) {
+        m.field("semi_axes_m", s.semi_axes_m, Meta("m", "semi-axes along x, y, z").required().gt(0));
+      });
+  a.selects(s.kind, K::Mesh).map_with("mesh", Meta("", "closed triangle surface").no_default(), [&](auto& m) {
+    m.field("file", s.mesh_file,
+            Meta("", "surface file (.stl, .obj), relative to the scene file")
+                .path({".stl", ".obj"})
+                .existing_file()
+                .required());
+  });
+}
+
+// A motion profile; rotation profiles take levels_rpm or levels_rad_s.
+template <class A>
+void visit(A& a, rigid::MotionProfileSpec& p, bool rotation) {
+  a.enumeration("kind", p.kind, kProfileKindNames,
+                Meta("", "how the rate switches between levels: instantly, with a constant-acceleration ramp, or a "
+                         "jerk-limited ramp"));
+  if (rotation) {
+    a.field("levels_rpm", p.levels,
+            Meta("s, rpm", "[t_start, rate] levels: the rate in effect from t_start (0 before the first)")
+                .scaled(rigid::rpm_to_rad_per_s(1.0))
+                .json_if(false));
+    a.field("levels_rad_s", p.levels, Meta("s, rad/s", "as levels_rpm, rates in rad/s"));
+  } else {
+    a.field("levels", p.levels,
+            Meta("s, m/s", "[t_start, speed] levels: the speed in effect from t_start (0 before the first)").required());
+  }
+  a.field("a_max", p.a_max,
+          Meta(rotation ? "rad/s^2" : "m/s^2", "acceleration limit, > 0 for trapezoidal and s_curve").ge(0));
+  a.field("j_max", p.j_max, Meta(rotation ? "rad/s^3" : "m/s^3", "jerk limit, > 0 for s_curve").ge(0));
+  a.check([&](const Check& c) {
+    const std::string levels_key = !rotation ? "levels" : c.has("levels_rpm") ? "levels_rpm" : "levels_rad_s";
+    try {
+      rigid::MotionProfile profile(p);
+    } catch (const rigid::InvalidParameter& ex) {
+      // "levels[2].t_start" -> levels_key.2.0; "a_max" -> a_max.
+      std::string param = ex.parameter(), key = param;
+      const std::size_t bracket = param.find('[');
+      if (bracket != std::string::npos) {
+        const std::size_t close = param.find(']');
+        key = levels_key + "." + param.substr(bracket + 1, close - bracket - 1) +
+              (param.find("t_start") != std::string::npos ? ".0" : ".1");
+      }
+      c.fail(key, std::string(ex.what()).substr(param.size() + 2));
+    }
+  });
+}
+
+template <class A>
+void visit(A& a, MotionSpec& s) {
+  a.selects(s.has_translation, true)
+      .map_with("translation", Meta("", "translation s(t) along direction").no_default(), [&](auto& t) {
+        t.field("direction", s.direction, Meta("-", "direction (normalised)").nonzero().unit_vector());
+        t.map_with("profile", Meta("", "speed profile").required(), [&](auto& p) { visit(p, s.translation, false); });
+      });
+  a.selects(s.has_rotation, true)
+      .map_with("rotation", Meta("", "rotation theta(t) about axis through pivot_m").no_default(), [&](auto& t) {
+        t.field("axis", s.axis, Meta("-", "rotation axis (normalised)").nonzero().unit_vector());
+        t.field("pivot_m", s.pivot_m, Meta("m", "a world point of the axis at t = 0"));
+        t.map_with("profile",
+                   Meta("", "angular rate profile: levels_rpm or levels_rad_s")
+                       .required()
+                       .one_of({"levels_rpm", "levels_rad_s"}, true),
+                   [&](auto& p) { visit(p, s.rotation, true); });
+      });
+}
+
+template <class A>
+void visit(A& a, RigidBodySpec& b) {
+  a.field("name", b.name, Meta("", "unique body name").name().required());
+  a.map("shape", b.shape,
+        Meta("", "exact contact geometry in the body frame: one of the shapes")
+            .required()
+            .one_of(names_of(RigidShapeSpec::kKindNames), true));
+  a.enumeration("type", b.type, kRigidBodyTypeNames,
+                Meta("", "static (fixed), kinematic (moved by `motion`), dynamic (moved by forces and gravity)"));
+  const bool dynamic = b.type == RigidBodyType::Dynamic;
+  a.check([&](const Check& c) {
+    const std::string type = to_string(b.type);
+    if (dynamic && !c.has("mass_kg")) c.fail("mass_kg", "a dynamic body needs mass_kg (kg)");
+    if (!dynamic)
+      for (const char* key : {"mass_kg", "initial_velocity_m_s", "initial_angular_velocity_rad_s", "locked_dofs"})
+        if (c.has(key)) c.fail(key, std::string("applies to dynamic bodies only (this one is ") + type + ")");
+    if (b.shape.kind == RigidShapeSpec::Kind::Plane && dynamic)
+      c.fail("shape", "a plane has no mass: it can only be static or kinematic");
+  });
+  a.field("mass_kg", b.mass_kg, Meta("kg", "mass, dynamic bodies only (required there)").gt(0).no_default().json_if(dynamic));
+  // JSON: the pose after the dynamic bodies' keys and sampled_half.
+  a.map_with("pose", Meta("", "pose at t = 0: x = R x_body + t").one_of(rotation_keys(), false).json_after("sampled_half"),
+             [&](auto& p) { visit(p, b.pose, "the body frame"); });
+  a.field("initial_velocity_m_s", b.initial_velocity_m_s,
+          Meta("m/s", "dynamic bodies: velocity of the body origin").json_if(dynamic));
+  a.field("initial_angular_velocity_rad_s", b.initial_angular_velocity_rad_s,
+          Meta("rad/s", "dynamic bodies: angular velocity").json_if(dynamic));
+  a.dofs("locked_dofs", b.locked_translation, b.locked_rotation,
+         Meta("", "dynamic bodies: world-axis translations (ux uy uz) and rotations (rx ry rz) held at zero velocity; a "
+                  "body cut by the symmetry plane z = const of a half model: [uz, rx, ry]")
+             .json_if(dynamic));
+  a.half("sampled_half", b.sampled_half_axis, b.sampled_half_positive,
+         Meta("", "half-symmetric model: only this half of the surface (body frame; -z: z <= 0) is sampled when the body "
+                  "is the sampled side of a rigid-rigid contact")
+             .json_if(b.sampled_half_axis >= 0));
+  a.check([&](const Check& c) {
+    if (c.has("motion") && b.type != RigidBodyType::Kinematic)
+      c.fail("motion", std::string("only kinematic bodies have a motion (this one is ") + to_string(b.type) + ")");
+  });
+  a.optional_map("motion", b.motion,
+                 Meta("", "kinematic bodies: commanded motion x(t) = Rot(axis, theta(t)) (x0 - pivot) + pivot + "
+                          "direction s(t)"));
+}
+
+// ---- contacts, probes: the cross-references ---------------------------------------------------
+// The names a scene's entries refer to, and those seen so far (duplicates).
+struct SceneNames {
+  std::vector<std::string> fe, rigid, all;
+  std::vector<const RigidBodySpec*> rigid_bodies;
+  std::set<std::pair<std::string, std::string>> pairs;
+  std::map<std::string, std::string> contact_names, probe_names;
+  std::vector<std::string> contacts;  // "[a, b]" of each contact read
+
+  explicit SceneNames(const SceneSpec& s) {
+    for (const auto& b : s.fe_bodies) fe.push_back(b.name), all.push_back(b.name);
+    for (const auto& b : s.rigid_bodies) rigid.push_back(b.name), all.push_back(b.name), rigid_bodies.push_back(&b);
+  }
+  static bool in(const std::string& n, const std::vector<std::string>& v) {
+    return std::find(v.begin(), v.end(), n) != v.end();
+  }
+  bool rigid_pair(const std::array<std::string, 2>& p) const { return !in(p[0], fe) && !in(p[1], fe); }
+  bool dynamic(const std::string& n) const {
+    for (const RigidBodySpec* b : rigid_bodies)
+      if (b->name == n) return b->type == RigidBodyType::Dynamic;
+    return false;
+  }
+};
+
+template <class A>
+void visit(A& a, ContactSpec& c, SceneNames& names) {
+  a.field("name", c.name,
+          Meta("", "optional unique name; the summary's contact_impulse_Ns is keyed by it").name().no_default().json_if(
+              !c.name.empty()));
+  a.field("pair", c.pair,
+          Meta("", "the two bodies (FE or rigid; two rigid bodies: at least one dynamic, the dynamic one is sampled)")
+              .required());
+  a.field("mu_static", c.mu_static, Meta("-", "static friction coefficient").ge(0));
+  a.field("mu_dynamic", c.mu_dynamic, Meta("-", "dynamic friction coefficient, <= mu_static").ge(0));
+  a.field("decay", c.decay, Meta("s/m", "friction decay: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|)").ge(0));
+  a.field("penalty_scale", c.penalty_scale, Meta("-", "penalty stiffness scale factor").gt(0));
+  a.field("damping_ratio", c.damping_ratio, Meta("-", "contact damping ratio").ge(0));
+  a.field("thickness_m", c.thickness_m, Meta("m", "contact thickness (gap at which contact starts)").ge(0));
+  const bool rigid_rigid = names.rigid_pair(c.pair);
+  a.field("sample_spacing_m", c.sample_spacing_m,
+          Meta("m", "rigid-rigid pairs: spacing of the points sampled on the slave body's surface").gt(0).json_if(
+              rigid_rigid));
+  a.field("rigid_stiffness_N_m3", c.rigid_stiffness_N_m3,
+          Meta("N/m^3",
+               "rigid-rigid pairs: Winkler foundation modulus K_f (pressure per penetration; E / h of a surface layer)")
+              .gt(0)
+              .json_if(rigid_rigid));
+  a.check([&](const Check& k) {
+    if (k.has("name")) {
+      const auto [it, fresh] = names.contact_names.emplace(c.name, k.path() + ".name");
+      if (!fresh) k.fail("name", "duplicate contact name '" + c.name + "' (also " + it->second + ")");
+    }
+    for (int i = 0; i < 2; ++i)
+      if (!SceneNames::in(c.pair[i], names.all))
+        k.fail("pair." + std::to_string(i), "no body named '" + c.pair[i] + "'" + suggestion(c.pair[i], names.all));
+    if (c.pair[0] == c.pair[1]) k.fail("pair", "a body cannot be in contact with itself (self-contact is not supported)");
+    if (rigid_rigid) {
+      if (!names.dynamic(c.pair[0]) && !names.dynamic(c.pair[1]))
+        k.fail("pair", "rigid-rigid contact needs a dynamic body: '" + c.pair[0] + "' and '" + c.pair[1] +
+                           "' are both static or kinematic");
+    } else {
+      for (const char* key : {"sample_spacing_m", "rigid_stiffness_N_m3"})
+        if (k.has(key)) k.fail(key, "applies to rigid-rigid pairs only");
+    }
+    const auto key = std::minmax(c.pair[0], c.pair[1]);
+    if (!names.pairs.insert({key.first, key.second}).second)
+      k.fail("pair", "duplicate contact pair [" + c.pair[0] + ", " + c.pair[1] + "]");
+    names.contacts.push_back("[" + c.pair[0] + ", " + c.pair[1] + "]");
+    if (c.mu_dynamic > c.mu_static)
+      k.fail("mu_dynamic",
+             "must be <= mu_static (" + format_number(c.mu_static) + "), got " + format_number(c.mu_dynamic));
+  });
+}
+
+// Which keys each probe kind takes, and the names they refer to.
+inline void check_probe(const Check& c, const ProbeSpec& p, SceneNames& names) {
+  const auto [it, fresh] = names.probe_names.emplace(p.name, c.path() + ".name");
+  if (!fresh) c.fail("name", "duplicate probe name '" + p.name + "' (also " + it->second + ")");
+  const std::string kind = to_string(p.kind);
+  std::vector<std::string> takes;
+  switch (p.kind) {
+    case ProbeKind::Point:
+    case ProbeKind::FingerTip: takes = {"body", "node_set", "nearest_to_m"}; break;
+    case ProbeKind::BodyCenter:
+    case ProbeKind::MaxStress: takes = {"body"}; break;
+    case ProbeKind::ContactForce: takes = {"pair"}; break;
+    case ProbeKind::Energies: break;
+  }
+  for (const char* key : {"body", "node_set", "nearest_to_m", "pair"})
+    if (c.has(key) && !SceneNames::in(key, takes))
+      c.fail(key, "does not apply to a " + kind + " probe" +
+                      (takes.empty() ? std::string(" (it takes no keys)") : " (it takes " + join(takes) + ")"));
+  if (SceneNames::in("body", takes)) {
+    if (!c.has("body")) c.fail("body", "missing required key 'body' for a " + kind + " probe");
+    const bool fe_only = p.kind != ProbeKind::BodyCenter;
+    const std::vector<std::string>& known = fe_only ? names.fe : names.all;
+    if (!SceneNames::in(p.body, known))
+      c.fail("body", std::string("no ") + (fe_only ? "FE " : "") + "body named '" + p.body + "'" +
+                         suggestion(p.body, known));
+  }
+  if (p.kind == ProbeKind::Point || p.kind == ProbeKind::FingerTip) {
+    const bool has_set = c.has("node_set"), has_point = c.has("nearest_to_m");
+    if (has_set && has_point) c.fail("nearest_to_m", "give node_set or nearest_to_m, not both");
+    // A finger_tip probe with neither: effective_node_set().
+    if (!has_set && !has_point && p.kind == ProbeKind::Point) c.fail("", "a point probe needs node_set or nearest_to_m");
+  }
+  if (p.kind == ProbeKind::ContactForce) {
+    if (!c.has("pair")) c.fail("pair", "missing required key 'pair' for a contact_force probe");
+    const auto key = std::minmax(p.pair[0], p.pair[1]);
+    if (!names.pairs.count({key.first, key.second}))
+      c.fail("pair", "no contacts entry for [" + p.pair[0] + ", " + p.pair[1] + "]" +
+                         (names.contacts.empty() ? std::string(" (there are none)")
+                                                 : "; contacts: " + join(names.contacts)));
+  }
+}
+
+template <class A>
+void visit(A& a, ProbeSpec& p, SceneNames& names) {
+  a.field("name", p.name, Meta("", "unique probe name (the HDF5 dataset /probes/NAME)").name().required());
+  a.enumeration("kind", p.kind, kProbeKindNames,
+                Meta("", "point / finger_tip: displacement of FE nodes; body_center: position of a body; contact_force: "
+                         "normal, tangential force, stick, slip of a pair; max_stress: max von Mises of an FE body; "
+                         "energies: global energies")
+                    .required());
+  a.field("body", p.body,
+          Meta("", "the body (point, finger_tip, body_center, max_stress)").name().no_default().json_if(!p.body.empty()));
+  a.optional("node_set", p.node_set,
+             Meta("", "point / finger_tip: the nodes whose mean displacement is recorded (finger_tip: tip_center)")
+                 .json_shows([&p]() -> std::optional<Json> {
+                   if (const auto nodes = p.effective_node_set()) return Json(nodes->text);
+                   return std::nullopt;
+                 }));
+  a.optional("nearest_to_m", p.nearest_to_m, Meta("m", "point / finger_tip: the node nearest this local-frame point"));
+  a.field("pair", p.pair,
+          Meta("", "contact_force: the pair of a contacts entry (either order)").json_if(p.kind == ProbeKind::ContactForce));
+  a.check([&](const Check& c) { check_probe(c, p, names); });
+}
+
+// ---- analysis, output ---------------------------------------------------------------------------
+template <class A>
+void visit(A& a, LiftAnalysisSpec& s) {
+  a.field("body", s.body, Meta("", "the lifted body (FE or rigid)").name().required());
+  a.enumeration("axis", s.axis, kAxisNames, Meta("", "the up axis"));
+  a.field("threshold_m", s.threshold_m, Meta("m", "lift_duration_s: longest time continuously above").gt(0));
+  a.field("rest_time_s", s.rest_time_s,
+          Meta("s", "time of the resting height (after settling, before anything lifts)").ge(0));
+}
+
+template <class A>
+void visit(A& a, AnalysisSpec& s) {
+  a.optional_map("lift", s.lift,
+                 Meta("", "lift of a body: its centre's rise above the resting height (lift_max_mm, lift_duration_s)"));
+  a.field("release_contacts", s.release_contacts,
+          Meta("", "contact names; release_time_s = the last time any of them carried load"));
+}
+
+template <class A>
+void visit(A& a, FieldOutputSpec& s) {
+  a.field("every_s", s.every_s, Meta("s", "snapshot interval; 0 = none").ge(0));
+  a.field("bodies", s.bodies, Meta("", "FE bodies to write; empty = all"));
+  a.enumeration("format", s.format, kFieldFormatNames,
+                Meta("", "xdmf (one HDF5 + XDMF 3 file) or vtu (VTU files + PVD)"));
+}
+
+template <class A>
+void visit(A& a, OutputSpec& s) {
+  a.field("file", s.file,
+          Meta("", "time-history HDF5 file; empty = OUT/SCENE.h5 (OUT: the --out directory, SCENE: the scene file name), "
+                   "relative = to OUT")
+              .path({".h5"}));
+  a.field("every_s", s.every_s, Meta("s", "time-history (probe) sampling interval").gt(0));
+  a.map("fields", s.fields, Meta("", "field snapshots for ParaView"));
+  a.field("plots", s.plots, Meta("", "run the plot scripts after the run"));
+  a.field("keep_partial", s.keep_partial, Meta("", "keep the temporary HDF5 file of a run that fails"));
+}
+
+// ---- the whole scene ------------------------------------------------------------------------------
+template <class A>
+void visit(A& a, SceneSpec& s) {
+  a.field("description", s.description, Meta("", "free text describing the scene"));
+  a.parameters("parameters", s.parameters,
+               Meta("", "named values used anywhere as ${NAME} or ${EXPRESSION} and set with --set NAME=VALUE (see "
+                        "src/scene/parameters.hpp); names [A-Za-z_][A-Za-z0-9_.]*, values numbers or text")
+                   .json_after("fe_bodies"));
+  a.map("simulation", s.simulation, Meta("", "time integration settings").required());
+  a.list("fe_bodies", s.fe_bodies, Meta("", "deformable bodies (explicit FE)").with_when());
+  a.list("rigid_bodies", s.rigid_bodies,
+         Meta("", "rigid bodies (Bullet): drums, conveyor pallet, ground").with_when());
+  SceneNames names(s);
+  a.check([&](const Check& c) {
+    // Body names: unique over FE and rigid bodies; attach_to names a rigid body.
+    std::map<std::string, std::string> name_path;
+    const std::vector<std::string> fe_paths = c.item_paths("fe_bodies"), rigid_paths = c.item_paths("rigid_bodies");
+    auto add_name = [&](const std::string& name, const std::string& path) {
+      const auto [it, fresh] = name_path.emplace(name, path);
+      if (!fresh) c.fail(path, "duplicate body name '" + name + "' (also " + it->second + ")");
+    };
+    for (std::size_t i = 0; i < s.fe_bodies.size(); ++i) add_name(s.fe_bodies[i].name, fe_paths[i] + ".name");
+    for (std::size_t i = 0; i < s.rigid_bodies.size(); ++i) add_name(s.rigid_bodies[i].name, rigid_paths[i] + ".name");
+    for (std::size_t i = 0; i < s.fe_bodies.size(); ++i) {
+      const auto& at = s.fe_bodies[i].attach_to;
+      if (at && !SceneNames::in(at->body, names.rigid))
+        c.fail(fe_paths[i] + ".attach_to.body",
+               "no rigid body named '" + at->body + "'" + suggestion(at->body, names.rigid));
+    }
+  });
+  a.list("contacts", s.contacts, Meta("", "penalty contact pairs with Coulomb friction").with_when(),
+         [&](auto& e, ContactSpec& c) { visit(e, c, names); });
+  a.list("probes", s.probes, Meta("", "time-history probes, sampled every output.every_s").with_when(),
+         [&](auto& e, ProbeSpec& p) { visit(e, p, names); });
+  a.map("analysis", s.analysis, Meta("", "derived measures in the run summary"));
+  a.check([&](const Check& c) {
+    if (s.analysis.lift && !SceneNames::in(s.analysis.lift->body, names.all))
+      c.fail("analysis.lift.body",
+             "no body named '" + s.analysis.lift->body + "'" + suggestion(s.analysis.lift->body, names.all));
+    std::vector<std::string> named;
+    for (const auto& ct : s.contacts)
+      if (!ct.name.empty()) named.push_back(ct.name);
+    for (std::size_t i = 0; i < s.analysis.release_contacts.size(); ++i) {
+      const std::string& n = s.analysis.release_contacts[i];
+      if (!SceneNames::in(n, named))
+        c.fail("analysis.release_contacts." + std::to_string(i), "no contact named '" + n + "'" + suggestion(n, named));
+    }
+  });
+  a.map("output", s.output, Meta("", "output files"));
+  a.check([&](const Check& c) {
+    for (std::size_t i = 0; i < s.output.fields.bodies.size(); ++i) {
+      const std::string& n = s.output.fields.bodies[i];
+      if (!SceneNames::in(n, names.fe))
+        c.fail("output.fields.bodies." + std::to_string(i), "no FE body named '" + n + "'" + suggestion(n, names.fe));
+    }
+  });
+}
+
+}  // namespace cosim::app::scene_detail
