@@ -1,8 +1,8 @@
-// The schema table (src/scene/schema.cpp): its documentation, its consistency, the JSON
-// round trip, and the spec (src/scene/spec.hpp): every
-// default the table documents is the default-constructed spec's value as the JSON
-// writer prints it, so a default is stated once (the member initialiser) and the
-// docs cannot drift from it.
+// The schema table (built by the visit functions, src/scene/visit.hpp): its
+// documentation, its consistency, the JSON round trip, and the spec
+// (src/scene/spec.hpp): every default the table documents is the default-constructed
+// spec's value as the JSON writer prints it (the schema archive formats the member
+// initialiser; this checks that formatting against the JSON archive).
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
