@@ -41,6 +41,7 @@ struct Meta {
   std::vector<std::string> file_extensions, one_of_keys;
   bool one_of_required = false;
   bool in_json = true;      // false: JSON leaves the key out
+  std::string applies_to;   // set: the key is not allowed here ("applies to " + applies_to)
   std::string after_key;    // JSON: written after this key (the order the writer has always had)
   std::function<std::optional<Json>()> shown;  // JSON: what runs instead of the field (effective_*())
 
@@ -63,6 +64,12 @@ struct Meta {
   }
   Meta& with_when() { return has_when = true, *this; }
   Meta& json_if(bool print) { return in_json = print, *this; }
+  // A key that only some entries take: JSON writes it only where `holds`; a file giving
+  // it elsewhere is an error "applies to WHAT".
+  Meta& only_for(bool holds, std::string what) {
+    if (!holds) applies_to = std::move(what);
+    return json_if(holds);
+  }
   Meta& json_after(std::string key) { return after_key = std::move(key), *this; }
   Meta& json_shows(std::function<std::optional<Json>()> f) { return shown = std::move(f), *this; }
 };
@@ -244,7 +251,7 @@ class ReadArchive {
 
   template <class T>
   void field(const std::string& key, T& v, const Meta& m) {
-    if (!present(key)) return;
+    if (!present(key, m)) return;
     read(key, v, m);
   }
   template <class T>
@@ -265,8 +272,8 @@ class ReadArchive {
     axis = h[1] - 'x';
     positive = h[0] == '+';
   }
-  void dofs(const std::string& key, DofFlags& t, DofFlags& r, const Meta&) {
-    if (!present(key)) return;
+  void dofs(const std::string& key, DofFlags& t, DofFlags& r, const Meta& m) {
+    if (!present(key, m)) return;
     const std::vector<std::string> names = r_.strings(m_, key);
     for (std::size_t i = 0; i < names.size(); ++i) {
       const std::optional<int> dof = find_enum(kDofNames, names[i]);
@@ -323,6 +330,11 @@ class ReadArchive {
     return true;
   }
   bool present(const std::string& key) { return gate(key) && r_.has(m_, key); }
+  bool present(const std::string& key, const Meta& m) {
+    if (!present(key)) return false;
+    if (!m.applies_to.empty()) r_.ctx().fail(join_pattern(m_.path, key), "applies to " + m.applies_to);
+    return true;
+  }
   YAML::Node node(const std::string& key) const { return r_.get(m_, key); }
   void read(const std::string& key, double& v, const Meta&) { v = *as_number(node(key)); }
   void read(const std::string& key, int& v, const Meta&) { v = static_cast<int>(*as_integer(node(key))); }

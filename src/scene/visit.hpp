@@ -351,27 +351,25 @@ void visit(A& a, RigidBodySpec& b) {
   a.enumeration("type", b.type, kRigidBodyTypeNames,
                 Meta("", "static (fixed), kinematic (moved by `motion`), dynamic (moved by forces and gravity)"));
   const bool dynamic = b.type == RigidBodyType::Dynamic;
+  const std::string dynamic_only = std::string("dynamic bodies only (this one is ") + to_string(b.type) + ")";
   a.check([&](const Check& c) {
-    const std::string type = to_string(b.type);
     if (dynamic && !c.has("mass_kg")) c.fail("mass_kg", "a dynamic body needs mass_kg (kg)");
-    if (!dynamic)
-      for (const char* key : {"mass_kg", "initial_velocity_m_s", "initial_angular_velocity_rad_s", "locked_dofs"})
-        if (c.has(key)) c.fail(key, std::string("applies to dynamic bodies only (this one is ") + type + ")");
     if (b.shape.kind == RigidShapeSpec::Kind::Plane && dynamic)
       c.fail("shape", "a plane has no mass: it can only be static or kinematic");
   });
-  a.field("mass_kg", b.mass_kg, Meta("kg", "mass, dynamic bodies only (required there)").gt(0).no_default().json_if(dynamic));
+  a.field("mass_kg", b.mass_kg,
+          Meta("kg", "mass, dynamic bodies only (required there)").gt(0).no_default().only_for(dynamic, dynamic_only));
   // JSON: the pose after the dynamic bodies' keys and sampled_half.
   a.map_with("pose", Meta("", "pose at t = 0: x = R x_body + t").one_of(rotation_keys(), false).json_after("sampled_half"),
              [&](auto& p) { visit(p, b.pose, "the body frame"); });
   a.field("initial_velocity_m_s", b.initial_velocity_m_s,
-          Meta("m/s", "dynamic bodies: velocity of the body origin").json_if(dynamic));
+          Meta("m/s", "dynamic bodies: velocity of the body origin").only_for(dynamic, dynamic_only));
   a.field("initial_angular_velocity_rad_s", b.initial_angular_velocity_rad_s,
-          Meta("rad/s", "dynamic bodies: angular velocity").json_if(dynamic));
+          Meta("rad/s", "dynamic bodies: angular velocity").only_for(dynamic, dynamic_only));
   a.dofs("locked_dofs", b.locked_translation, b.locked_rotation,
          Meta("", "dynamic bodies: world-axis translations (ux uy uz) and rotations (rx ry rz) held at zero velocity; a "
                   "body cut by the symmetry plane z = const of a half model: [uz, rx, ry]")
-             .json_if(dynamic));
+             .only_for(dynamic, dynamic_only));
   a.half("sampled_half", b.sampled_half_axis, b.sampled_half_positive,
          Meta("", "half-symmetric model: only this half of the surface (body frame; -z: z <= 0) is sampled when the body "
                   "is the sampled side of a rigid-rigid contact")
