@@ -147,6 +147,8 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     options.mass_scaling_target_step = sim_spec.mass_scaling_target_dt_s;
     options.gravity = to_vector(sim_spec.gravity);
     options.global_step_estimate = sim_spec.global_step_estimate;
+    options.global_step_interval = sim_spec.global_step_interval;
+    options.global_step_iterations = sim_spec.global_step_iterations;
     options.threads = sim_spec.threads;
     fe::BlockSettings block{b.material, effective_tet_formulation(b), b.hourglass};
     const fe::Index n = mesh.num_nodes();
@@ -237,7 +239,10 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     }
     d.parameters.penalty_scale = cs.penalty_scale;
     d.parameters.damping_ratio = cs.damping_ratio;
-    d.parameters.friction = {cs.mu_static, cs.mu_dynamic, cs.decay};
+    d.parameters.friction = {cs.mu_static, cs.mu_dynamic, cs.decay,
+                             cs.friction_convention == FrictionConvention::LsDyna
+                                 ? coupling::FrictionConvention::LsDyna
+                                 : coupling::FrictionConvention::StickSlip};
     try {
       sim_->add_contact(d);
     } catch (const coupling::ContactError& e) {

@@ -45,6 +45,8 @@ struct SimulationSpec {
   double mass_scaling_target_dt_s = 0.0;  // s, >= 0; 0 = no mass scaling
   int threads = 1;                        // element-loop threads (-), >= 1
   bool global_step_estimate = true;       // power-iteration max-frequency check at t = 0
+  int global_step_interval = 1000;        // steps between re-estimates of it (-), >= 1
+  int global_step_iterations = 20;        // warm-started iterations per re-estimate (-), >= 1
   Vec3d gravity{0.0, -9.81, 0.0};         // m/s^2
   fe::BulkViscosity bulk_viscosity;       // linear C1 = 0.06, quadratic C0 = 1.5 (-)
 };
@@ -141,6 +143,10 @@ inline constexpr NameTable<TetFormulationChoice, 3> kTetFormulationChoiceNames{{
     {TetFormulationChoice::Auto, "auto"},
     {TetFormulationChoice::ConstantStrain, "constant-strain"},
     {TetFormulationChoice::NodalPressure, "nodal-pressure"}}};
+
+// The hex hourglass forms by their scene names (fe::to_string gives the same names).
+inline constexpr NameTable<fe::HourglassForm, 2> kHourglassFormNames{{
+    {fe::HourglassForm::AssumedStrain, "assumed-strain"}, {fe::HourglassForm::FlanaganBelytschko, "flanagan-belytschko"}}};
 
 // The material laws by their scene names (fe::to_string gives the same names).
 inline constexpr NameTable<fe::MaterialModel, 2> kMaterialModelNames{{
@@ -272,12 +278,21 @@ struct RigidBodySpec {
 };
 
 // ---- contacts ----------------------------------------------------------------------
+// What the friction coefficients mean (coupling::FrictionConvention, same names):
+// stick_slip: mu_s while sticking, mu_d + (mu_s - mu_d) exp(-decay |v|) while slipping;
+// lsdyna: FD + (FS - FD) exp(-DC |v|) in every state (LS-DYNA *CONTACT), so decay 0
+// gives mu_s throughout.
+enum class FrictionConvention { StickSlip, LsDyna };
+inline constexpr NameTable<FrictionConvention, 2> kFrictionConventionNames{
+    {{FrictionConvention::StickSlip, "stick_slip"}, {FrictionConvention::LsDyna, "lsdyna"}}};
+
 struct ContactSpec {
   std::string name;                 // optional, unique among contacts ("A": finger A on the football)
   std::array<std::string, 2> pair;  // body names (FE or rigid), distinct; two rigid: one dynamic
   double mu_static = 0.4;           // (-), >= 0
   double mu_dynamic = 0.3;          // (-), >= 0, <= mu_static
   double decay = 0.0;               // s/m, >= 0: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|)
+  FrictionConvention friction_convention = FrictionConvention::StickSlip;
   double penalty_scale = 0.1;       // (-), > 0
   double damping_ratio = 0.0;       // (-), >= 0
   double thickness_m = 0.0;         // m, >= 0

@@ -35,6 +35,10 @@ void visit(A& a, SimulationSpec& s) {
   a.field("threads", s.threads, Meta("-", "threads for the element loops").ge(1).le(1024));
   a.field("global_step_estimate", s.global_step_estimate,
           Meta("", "check the Table 1 step against the mesh's highest frequency at t = 0 (power iteration)"));
+  a.field("global_step_interval", s.global_step_interval,
+          Meta("-", "steps between re-estimates of the highest frequency as the mesh deforms").ge(1).le(1000000000));
+  a.field("global_step_iterations", s.global_step_iterations,
+          Meta("-", "warm-started power iterations per re-estimate").ge(1).le(100000));
   a.field("gravity", s.gravity, Meta("m/s^2", "gravitational acceleration (y is up)"));
   a.map("bulk_viscosity", s.bulk_viscosity, Meta("", "bulk viscosity of the solid elements (Table 1 Q)"));
 }
@@ -157,7 +161,10 @@ void visit(A& a, fe::MaterialParameters& s) {
 
 template <class A>
 void visit(A& a, fe::HourglassControl& s) {
-  a.field("stiffness", s.stiffness, Meta("-", "stiffness-form coefficient").ge(0));
+  a.enumeration("form", s.form, kHourglassFormNames,
+                Meta("", "hex hourglass stabilisation: assumed-strain (Belytschko & Bindeman 1993; exact in pure "
+                         "bending of rectangular elements) or flanagan-belytschko (isotropic springs)"));
+  a.field("stiffness", s.stiffness, Meta("-", "scale of the stabilisation stiffness (1 = the form's own)").ge(0));
   a.field("viscous", s.viscous, Meta("-", "viscous-form coefficient").ge(0));
 }
 
@@ -417,7 +424,13 @@ void visit(A& a, ContactSpec& c, SceneNames& names) {
               .required());
   a.field("mu_static", c.mu_static, Meta("-", "static friction coefficient").ge(0));
   a.field("mu_dynamic", c.mu_dynamic, Meta("-", "dynamic friction coefficient, <= mu_static").ge(0));
-  a.field("decay", c.decay, Meta("s/m", "friction decay: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|)").ge(0));
+  a.field("decay", c.decay,
+          Meta("s/m", "friction decay: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|) while slipping (stick_slip); "
+                      "0 gives mu_d (stick_slip) or mu_s (lsdyna)")
+              .ge(0));
+  a.enumeration("friction_convention", c.friction_convention, kFrictionConventionNames,
+                Meta("", "stick_slip: mu_s sticking, the decay law slipping; lsdyna: FD + (FS - FD) exp(-DC |v|) "
+                         "always (LS-DYNA *CONTACT)"));
   a.field("penalty_scale", c.penalty_scale, Meta("-", "penalty stiffness scale factor").gt(0));
   a.field("damping_ratio", c.damping_ratio, Meta("-", "contact damping ratio").ge(0));
   a.field("thickness_m", c.thickness_m, Meta("m", "contact thickness (gap at which contact starts)").ge(0));

@@ -355,3 +355,29 @@ output: {plots: false}
   // Displacement of the centre of mass in z: F t^2 / (2 m), t = 2 ms.
   EXPECT_NEAR(moved_z, 0.5 * 0.002 * 0.002 / (2.0 * mass), 0.02 * 0.5 * 0.002 * 0.002 / (2.0 * mass));
 }
+
+// The scene's friction convention names are the contact layer's, and the settings that
+// choose engine forms reach the built model.
+TEST(SceneRuntime, EngineChoicesReachTheModel) {
+  for (const auto& e : kFrictionConventionNames) {
+    const auto engine = e.value == FrictionConvention::LsDyna ? cosim::coupling::FrictionConvention::LsDyna
+                                                              : cosim::coupling::FrictionConvention::StickSlip;
+    EXPECT_STREQ(cosim::coupling::to_string(engine), e.name);
+  }
+  const SceneSpec spec = parse_scene(R"(
+simulation: {end_time_s: 0.001, global_step_interval: 7}
+fe_bodies:
+  - name: box
+    mesh: {box: {lengths_m: [0.01, 0.01, 0.01], divisions: [1, 1, 1]}}
+    hourglass: {form: flanagan-belytschko}
+rigid_bodies:
+  - {name: ground, shape: {plane: {}}}
+contacts:
+  - {pair: [box, ground], friction_convention: lsdyna}
+)",
+                                     "inline.yaml");
+  EXPECT_EQ(spec.simulation.global_step_interval, 7);
+  EXPECT_EQ(spec.contacts[0].friction_convention, FrictionConvention::LsDyna);
+  SceneRuntime rt(spec);
+  EXPECT_EQ(rt.fe_model(0).block_settings().front().hourglass.form, cosim::fe::HourglassForm::FlanaganBelytschko);
+}

@@ -54,6 +54,9 @@ TEST(SceneEnumNames, EveryTableRoundTrips) {
   // The engine's own names agree with the scene's tables.
   for (const auto& e : kMaterialModelNames) EXPECT_STREQ(cosim::fe::to_string(e.value), e.name);
   for (const auto& e : kProfileKindNames) EXPECT_STREQ(cosim::rigid::to_string(e.value), e.name);
+  for (const auto& e : kHourglassFormNames) EXPECT_STREQ(cosim::fe::to_string(e.value), e.name);
+  expect_round_trip(kHourglassFormNames);
+  expect_round_trip(kFrictionConventionNames);
 }
 
 TEST(SceneEnumNames, SchemaOffersTheTablesNames) {
