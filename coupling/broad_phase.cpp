@@ -1,9 +1,9 @@
 #include "coupling/broad_phase.hpp"
 
-#include <algorithm>
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -61,7 +61,7 @@ bool collect(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
 struct BroadPhase::Fcl {
   std::shared_ptr<fcl::CollisionGeometryd> geometry = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
   std::vector<std::unique_ptr<BoxObject>> objects;
-  std::vector<std::pair<int, int>> owner;  // object index -> (body, patch)
+  std::vector<std::pair<int, int>> owner;                                        // object index -> (body, patch)
   std::vector<std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd>> managers;  // per body
 };
 

@@ -98,8 +98,10 @@ ContactSurface::ContactSurface(const fe::Model& model, double contact_thickness)
     const fe::BoundaryFace& face = boundary_.faces[f];
     double p[8][3];
     for (int a = 0; a < face.num_nodes; ++a)
-      for (int c = 0; c < 3; ++c) p[a][c] = c == 0 ? mesh.x[face.nodes[a]] : c == 1 ? mesh.y[face.nodes[a]] : mesh.z[face.nodes[a]];
-    const double area = face.num_nodes == 4 ? fe::quad_area(p[0], p[1], p[2], p[3]) : fe::triangle_area(p[0], p[1], p[2]);
+      for (int c = 0; c < 3; ++c)
+        p[a][c] = c == 0 ? mesh.x[face.nodes[a]] : c == 1 ? mesh.y[face.nodes[a]] : mesh.z[face.nodes[a]];
+    const double area =
+        face.num_nodes == 4 ? fe::quad_area(p[0], p[1], p[2], p[3]) : fe::triangle_area(p[0], p[1], p[2]);
     const auto [b, e] = owner[face.element];
     const fe::ElementBlock& block = mesh.blocks[b];
     const int npe = fe::nodes_per_element(block.type);
@@ -221,8 +223,9 @@ void ContactSolver::initialize() {
     require(b != a, prefix + ".b", "a body cannot be in contact with itself");
     if (d.rigid_rigid_pair())
       require(rigid_->motion(d.a.index) == RigidMotion::Dynamic || rigid_->motion(d.b.index) == RigidMotion::Dynamic,
-              prefix, "rigid bodies " + rigid_->body_name(d.a.index) + " and " + rigid_->body_name(d.b.index) +
-                          " are both static or kinematic: neither can respond to their contact");
+              prefix,
+              "rigid bodies " + rigid_->body_name(d.a.index) + " and " + rigid_->body_name(d.b.index) +
+                  " are both static or kinematic: neither can respond to their contact");
     const std::pair<int, int> key = std::minmax(a, b);
     require(std::find(seen.begin(), seen.end(), key) == seen.end(), prefix,
             "the two bodies already have a contact definition");
@@ -269,7 +272,8 @@ void ContactSolver::initialize() {
       sampled = rigid_->sample_surface(d.a.index, d.rigid_rigid.sample_spacing, d.rigid_rigid.half, samples_[p]);
     } catch (const InvalidContactParameter& e) {
       const std::string what = e.what();
-      throw InvalidContactParameter(prefix + "." + e.parameter(), what.substr(std::min(what.size(), e.parameter().size() + 2)));
+      throw InvalidContactParameter(prefix + "." + e.parameter(),
+                                    what.substr(std::min(what.size(), e.parameter().size() + 2)));
     }
     require(sampled && !samples_[p].points.empty(), prefix + ".a",
             "rigid body " + rigid_->body_name(d.a.index) +
@@ -299,7 +303,8 @@ void ContactSolver::detect(double dt) {
   for (const ContactPairDefinition& d : definitions_) {
     if (d.b.kind != BodyRef::Kind::Fe) continue;
     const double f = d.parameters.search_depth_factor;
-    const double h = std::min(surfaces_[d.a.index].max_element_thickness(), surfaces_[d.b.index].max_element_thickness());
+    const double h =
+        std::min(surfaces_[d.a.index].max_element_thickness(), surfaces_[d.b.index].max_element_thickness());
     depth[d.b.index] = std::max(depth[d.b.index], f * h);
     if (d.two_way) depth[d.a.index] = std::max(depth[d.a.index], f * h);
   }
@@ -312,7 +317,8 @@ void ContactSolver::detect(double dt) {
     broad_.update_surface(b, fe_[b].model->positions(), margin);
   }
   if (rigid_)
-    for (std::size_t r = 0; r < rigid_->num_bodies(); ++r) broad_.update_box(nfe + static_cast<int>(r), rigid_->world_aabb(r));
+    for (std::size_t r = 0; r < rigid_->num_bodies(); ++r)
+      broad_.update_box(nfe + static_cast<int>(r), rigid_->world_aabb(r));
   const std::vector<CandidatePair>& candidates = broad_.find_pairs();
   candidates_ = candidates.size();
 
@@ -334,8 +340,8 @@ void ContactSolver::detect(double dt) {
   min_dt_ = std::numeric_limits<double>::infinity();
   for (const ActiveContact& c : contacts_)
     if (c.stiffness > 0.0)
-      min_dt_ = std::min(min_dt_, contact_critical_step(c.stiffness, c.mass,
-                                                        definitions_[c.pair].parameters.damping_ratio));
+      min_dt_ =
+          std::min(min_dt_, contact_critical_step(c.stiffness, c.mass, definitions_[c.pair].parameters.damping_ratio));
 }
 
 void ContactSolver::narrow_rigid(int pair, int slave, int rigid_body, const std::vector<CandidatePair>& candidates) {
@@ -417,8 +423,7 @@ void ContactSolver::narrow_rigid_rigid(int pair, const std::vector<CandidatePair
   // m_eff,i = m k_i / sum k (header comment), m the dynamic bodies' reduced mass.
   const double ma = rigid_->mass(d.a.index), mb = rigid_->mass(d.b.index);
   const double m = ma > 0.0 && mb > 0.0 ? ma * mb / (ma + mb) : std::max(ma, mb);
-  for (std::size_t k = first; k < contacts_.size(); ++k)
-    contacts_[k].mass = m * contacts_[k].stiffness / stiffness_sum;
+  for (std::size_t k = first; k < contacts_.size(); ++k) contacts_[k].mass = m * contacts_[k].stiffness / stiffness_sum;
 }
 
 void ContactSolver::narrow_fe(int pair, int slave, int master, const std::vector<CandidatePair>& candidates) {
@@ -439,8 +444,10 @@ void ContactSolver::narrow_fe(int pair, int slave, int master, const std::vector
   // that a slave node shared by several slave patches meets each master patch once.
   pass_pairs_.clear();
   for (const CandidatePair& c : candidates) {
-    if (c.body_a == slave && c.body_b == master) pass_pairs_.emplace_back(c.patch_b, c.patch_a);
-    else if (c.body_a == master && c.body_b == slave) pass_pairs_.emplace_back(c.patch_a, c.patch_b);
+    if (c.body_a == slave && c.body_b == master)
+      pass_pairs_.emplace_back(c.patch_b, c.patch_a);
+    else if (c.body_a == master && c.body_b == slave)
+      pass_pairs_.emplace_back(c.patch_a, c.patch_b);
   }
   std::sort(pass_pairs_.begin(), pass_pairs_.end());
   // Search depth: a fraction of the thinner of the two sides' elements.
@@ -523,7 +530,8 @@ void ContactSolver::narrow_fe(int pair, int slave, int master, const std::vector
     const double normal_offset = offset.dot(n);
     const double gap = normal_offset - thickness;
     const double size = std::sqrt(msurface.face_area(face));
-    const double depth = params.search_depth_factor * std::min(msurface.face_element_thickness(face), slave_h) + thickness;
+    const double depth =
+        params.search_depth_factor * std::min(msurface.face_element_thickness(face), slave_h) + thickness;
     if (!(gap < 0.0) || body.best_distance[local] > depth) continue;
     // The node must lie over the master surface (projection tolerance 10% of the
     // face size, as node-to-segment codes use): past a free edge of the master, the
@@ -647,7 +655,8 @@ void ContactSolver::apply_forces(double dt, double dt_avg) {
       old.slipping = prev->tangential.slipping;
       // The stored force turns with the pair's spin about the normal over the step
       // since it was stored (LS-DYNA rotates it with the segment).
-      if (old.force.squaredNorm() > 0.0) old.force = rotate_about_normal(old.force, c.normal, pair_spin(c) * previous_dt_);
+      if (old.force.squaredNorm() > 0.0)
+        old.force = rotate_about_normal(old.force, c.normal, pair_spin(c) * previous_dt_);
     }
     const double kt = params.tangential_stiffness_ratio * c.stiffness;
     const FrictionResult fr = coulomb_friction_update(params.friction, old, c.normal_force, v_t, kt, dt);

@@ -87,7 +87,6 @@
 
 namespace cosim::coupling {
 
-
 struct ContactParameters {
   double penalty_scale = 0.1;               // f_s (-), > 0
   double damping_ratio = 0.0;               // zeta_c (-), >= 0
@@ -143,8 +142,7 @@ class ContactSurface {
 // Critical step of one penalty contact (see the header comment): stiffness k (N/m),
 // effective mass m (kg), damping ratio zeta (-).
 inline double contact_critical_step(double stiffness, double mass, double damping_ratio) {
-  return 2.0 / std::sqrt(stiffness / mass) *
-         (std::sqrt(1.0 + damping_ratio * damping_ratio) - damping_ratio);
+  return 2.0 / std::sqrt(stiffness / mass) * (std::sqrt(1.0 + damping_ratio * damping_ratio) - damping_ratio);
 }
 
 // Body reference in a contact pair definition.
@@ -159,10 +157,10 @@ struct BodyRef {
 // Rigid-rigid pairs (see the header comment): the slave's sampling and the
 // foundation modulus.
 struct RigidRigidParameters {
-  double sample_spacing = 0.004;     // m, > 0: distance between the slave's samples
-  double foundation_modulus = 1e8;   // K_f (N/m^3), > 0: pressure per penetration
-  double thickness = 0.0;            // m, >= 0: gap at which contact starts
-  SampleHalf half;                   // half-symmetric model: the slave half sampled
+  double sample_spacing = 0.004;    // m, > 0: distance between the slave's samples
+  double foundation_modulus = 1e8;  // K_f (N/m^3), > 0: pressure per penetration
+  double thickness = 0.0;           // m, >= 0: gap at which contact starts
+  SampleHalf half;                  // half-symmetric model: the slave half sampled
   void validate(const std::string& prefix) const;
 };
 
@@ -172,7 +170,7 @@ struct ContactPairDefinition {
   std::string name;
   BodyRef a, b;
   ContactParameters parameters;
-  bool two_way = true;  // FE-FE: also b's nodes against a's faces (symmetric)
+  bool two_way = true;               // FE-FE: also b's nodes against a's faces (symmetric)
   RigidRigidParameters rigid_rigid;  // rigid-rigid pairs only
   bool rigid_rigid_pair() const { return a.kind == BodyRef::Kind::Rigid && b.kind == BodyRef::Kind::Rigid; }
 };
@@ -180,22 +178,22 @@ struct ContactPairDefinition {
 // Per-definition results of the last force evaluation.
 struct ContactPairOutput {
   int active = 0, sticking = 0, slipping = 0;
-  double normal_force = 0.0;      // sum of N (N)
-  double tangential_force = 0.0;  // sum of |F_t| (N)
-  Vec3 force_on_a = Vec3::Zero();  // resultant contact force on body a (N)
-  double max_penetration = 0.0;   // max(-g) (m)
+  double normal_force = 0.0;                                       // sum of N (N)
+  double tangential_force = 0.0;                                   // sum of |F_t| (N)
+  Vec3 force_on_a = Vec3::Zero();                                  // resultant contact force on body a (N)
+  double max_penetration = 0.0;                                    // max(-g) (m)
   double min_time_step = std::numeric_limits<double>::infinity();  // min dt_c with damping (s)
 };
 
 // Contact energies (J), reported at t_n like fe::EnergyReport: stored energies at
 // the current state, works summed through the previous step plus half the current.
 struct ContactEnergy {
-  double penalty = 0.0;        // sum 1/2 k g^2 of the active contacts
-  double stick = 0.0;          // sum |F_t|^2 / (2 k_t)
-  double friction_work = 0.0;  // dissipated by slip (and stick springs dropped on release)
-  double damping_work = 0.0;   // dissipated by contact damping
-  double work_on_fe = 0.0;     // work of the contact forces on the FE nodes
-  double work_on_rigid = 0.0;  // on rigid bodies (all kinds)
+  double penalty = 0.0;               // sum 1/2 k g^2 of the active contacts
+  double stick = 0.0;                 // sum |F_t|^2 / (2 k_t)
+  double friction_work = 0.0;         // dissipated by slip (and stick springs dropped on release)
+  double damping_work = 0.0;          // dissipated by contact damping
+  double work_on_fe = 0.0;            // work of the contact forces on the FE nodes
+  double work_on_rigid = 0.0;         // on rigid bodies (all kinds)
   double work_on_driven_rigid = 0.0;  // the part on static/kinematic bodies
   double stored() const { return penalty + stick; }
   // Interface balance: what the forces did to the bodies plus what the interface
@@ -205,20 +203,20 @@ struct ContactEnergy {
 
 // One active contact (slave node against a master) of the current step.
 struct ActiveContact {
-  std::int32_t slave_body = 0;   // broad-phase body id: FE index, or num_fe + rigid index
-  fe::Index slave_node = 0;      // mesh node of an FE slave, sample index of a rigid one
-  std::int32_t master = 0;       // broad-phase body id: FE index, or num_fe + rigid index
-  std::int32_t pair = 0;         // definition index
-  std::int32_t face = -1;        // master face (FE master), -1 for rigid
+  std::int32_t slave_body = 0;              // broad-phase body id: FE index, or num_fe + rigid index
+  fe::Index slave_node = 0;                 // mesh node of an FE slave, sample index of a rigid one
+  std::int32_t master = 0;                  // broad-phase body id: FE index, or num_fe + rigid index
+  std::int32_t pair = 0;                    // definition index
+  std::int32_t face = -1;                   // master face (FE master), -1 for rigid
   std::array<fe::Index, 3> master_nodes{};  // FE master triangle
-  Vec3 weights = Vec3::Zero();               // barycentric weights on them
-  Vec3 normal = Vec3::UnitZ();   // master outward unit normal
-  Vec3 point = Vec3::Zero();     // contact point on the master surface (rigid slave: the sample)
-  double gap = 0.0;              // < 0
-  double stiffness = 0.0;        // k (N/m)
-  double mass = 0.0;             // m_eff (kg)
-  double normal_force = 0.0;     // N (N)
-  double damping_force = 0.0;    // its damping part (N)
+  Vec3 weights = Vec3::Zero();              // barycentric weights on them
+  Vec3 normal = Vec3::UnitZ();              // master outward unit normal
+  Vec3 point = Vec3::Zero();                // contact point on the master surface (rigid slave: the sample)
+  double gap = 0.0;                         // < 0
+  double stiffness = 0.0;                   // k (N/m)
+  double mass = 0.0;                        // m_eff (kg)
+  double normal_force = 0.0;                // N (N)
+  double damping_force = 0.0;               // its damping part (N)
   TangentialState tangential;
   Vec3 master_velocity = Vec3::Zero();
   Vec3 slave_velocity = Vec3::Zero();  // rigid slave: its point velocity before the step
@@ -288,7 +286,7 @@ class ContactSolver {
     // Current triangle geometry of the boundary faces (quads: (0,1,2), (0,2,3)),
     // computed once per detect() for the faces of candidate patches.
     struct TriangleGeometry {
-      Vec3 normal = Vec3::Zero();  // unit (zero when degenerate)
+      Vec3 normal = Vec3::Zero();                       // unit (zero when degenerate)
       Vec3 lower = Vec3::Zero(), upper = Vec3::Zero();  // bounding box
     };
     std::vector<std::uint32_t> face_stamp;
@@ -307,7 +305,9 @@ class ContactSolver {
   void narrow_rigid(int pair, int slave, int rigid_body, const std::vector<CandidatePair>& candidates);
   void narrow_fe(int pair, int slave, int master, const std::vector<CandidatePair>& candidates);
   void narrow_rigid_rigid(int pair, const std::vector<CandidatePair>& candidates);
-  int body_id(const BodyRef& ref) const { return ref.kind == BodyRef::Kind::Fe ? ref.index : num_fe_bodies() + ref.index; }
+  int body_id(const BodyRef& ref) const {
+    return ref.kind == BodyRef::Kind::Fe ? ref.index : num_fe_bodies() + ref.index;
+  }
   void add_node_force(int body, fe::Index node, const Vec3& f);
   // Spin (rad/s) about the contact normal of the master surface at the contact (the
   // mean of both bodies' for a rigid slave), with the velocities v_{n-1/2}.
@@ -323,10 +323,10 @@ class ContactSolver {
   std::vector<ActiveContact> contacts_, previous_;
   std::vector<RigidForce> rigid_forces_;
   std::vector<ContactPairOutput> outputs_;
-  std::vector<std::int32_t> pass_nodes_;  // slave boundary nodes seen in a pass
+  std::vector<std::int32_t> pass_nodes_;                           // slave boundary nodes seen in a pass
   std::vector<std::pair<std::int32_t, std::int32_t>> pass_pairs_;  // (master patch, slave patch)
-  std::vector<double> depth_scratch_;     // per FE body: search depth as a master
-  std::vector<SurfaceSamples> samples_;   // per definition: the rigid slave's samples (rigid-rigid)
+  std::vector<double> depth_scratch_;                              // per FE body: search depth as a master
+  std::vector<SurfaceSamples> samples_;  // per definition: the rigid slave's samples (rigid-rigid)
   std::uint32_t stamp_ = 0, detect_stamp_ = 0;
   std::size_t candidates_ = 0;
   double min_dt_ = std::numeric_limits<double>::infinity();

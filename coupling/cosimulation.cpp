@@ -130,8 +130,7 @@ void CoSimulation::step(double dt) {
   // t_{n-1/2} and t_{n+1/2} values averaged (works: through step n-1 plus half of
   // step n). On the first step, like fe::Model, the initial value itself.
   const double half = steps_ == 0 ? 0.0 : 0.5;
-  const double rigid_energy =
-      rigid_ ? (1.0 - half) * rigid_energy_before + half * rigid_->mechanical_energy() : 0.0;
+  const double rigid_energy = rigid_ ? (1.0 - half) * rigid_energy_before + half * rigid_->mechanical_energy() : 0.0;
   const double rigid_work = rigid_ ? (1.0 - half) * rigid_work_before + half * rigid_->external_work() : 0.0;
   contact_.accumulate_work(dt_avg);
   const Clock::time_point t5 = Clock::now();

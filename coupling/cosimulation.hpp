@@ -52,8 +52,8 @@ enum class ContactTimeStepLimit { Off, Contact, Combined };
 
 struct CoSimulationOptions {
   ContactTimeStepLimit contact_time_step_limit = ContactTimeStepLimit::Off;
-  double contact_time_step_scale = 0.9;   // a_c
-  double contact_time_step_growth = 1.01; // max ratio of successive contact limits
+  double contact_time_step_scale = 0.9;    // a_c
+  double contact_time_step_growth = 1.01;  // max ratio of successive contact limits
   // (s); required (finite) for a co-simulation of rigid bodies only, without FE bodies
   double max_time_step = std::numeric_limits<double>::infinity();
 };
@@ -109,8 +109,8 @@ class CoSimulation {
   // --- stepping ---
   // dt the next step() will take before the contact limit (min FE stable step).
   double next_time_step() const;
-  void step();                 // one step of the global stable dt
-  void step(double dt);        // one step of at most dt (contact limit still applies)
+  void step();           // one step of the global stable dt
+  void step(double dt);  // one step of at most dt (contact limit still applies)
   void run_until(double end_time, const std::function<void(const CoSimulation&)>& after_step = {});
 
   double time() const { return time_; }

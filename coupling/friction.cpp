@@ -22,8 +22,8 @@ const char* to_string(FrictionConvention convention) {
 FrictionConvention parse_friction_convention(const std::string& name, const std::string& parameter) {
   if (name == "stick_slip") return FrictionConvention::StickSlip;
   if (name == "lsdyna") return FrictionConvention::LsDyna;
-  throw InvalidContactParameter(parameter, "unknown friction convention '" + name +
-                                               "' (expected stick_slip or lsdyna)");
+  throw InvalidContactParameter(parameter,
+                                "unknown friction convention '" + name + "' (expected stick_slip or lsdyna)");
 }
 
 void FrictionLaw::validate(const std::string& prefix) const {
@@ -39,8 +39,7 @@ void FrictionLaw::validate(const std::string& prefix) const {
 // LS-DYNA *CONTACT: mu = FD + (FS - FD) exp(-DC |v_rel|); DC = 0 means FS there, mu_d
 // in the two-state convention (FrictionConvention).
 double FrictionLaw::slip_coefficient(double slip_speed) const {
-  if (decay <= 0.0)
-    return convention == FrictionConvention::LsDyna ? static_coefficient : dynamic_coefficient;
+  if (decay <= 0.0) return convention == FrictionConvention::LsDyna ? static_coefficient : dynamic_coefficient;
   return dynamic_coefficient + (static_coefficient - dynamic_coefficient) * std::exp(-decay * slip_speed);
 }
 

@@ -80,8 +80,7 @@ Vec3 rotate_about_normal(const Vec3& force, const Vec3& normal, double angle);
 // contact never recovers mu_s while the load exceeds mu_d N (a rubber pad on a slope
 // with mu_d < tan < mu_s slid away). A body that keeps sliding faster than that
 // feels mu_d. `tangential_velocity` is v_t (slave minus master, in the plane).
-FrictionResult coulomb_friction_update(const FrictionLaw& law, const TangentialState& old_state,
-                                       double normal_force, const Vec3& tangential_velocity,
-                                       double tangential_stiffness, double dt);
+FrictionResult coulomb_friction_update(const FrictionLaw& law, const TangentialState& old_state, double normal_force,
+                                       const Vec3& tangential_velocity, double tangential_stiffness, double dt);
 
 }  // namespace cosim::coupling

@@ -65,7 +65,7 @@ struct SurfacePoint {
 
 // Points on a body's surface in its body frame, each with the area it stands for:
 // the sampled (slave) side of rigid-rigid contact (coupling/surface_samples.hpp).
-struct SampleHalf {  // which half of the surface (body frame) is sampled
+struct SampleHalf {      // which half of the surface (body frame) is sampled
   int axis = -1;         // 0, 1, 2 = x, y, z; -1 = all of it
   bool positive = true;  // keep axis >= 0 (true) or <= 0 (false)
 };
@@ -107,8 +107,7 @@ class RigidSystem {
   virtual double mass(std::size_t body) const = 0;
   // Samples of the body's surface about `spacing` (m) apart, in its body frame
   // (coupling/surface_samples.hpp). False when its shape cannot be sampled (a plane).
-  virtual bool sample_surface(std::size_t body, double spacing, const SampleHalf& half,
-                              SurfaceSamples& out) const = 0;
+  virtual bool sample_surface(std::size_t body, double spacing, const SampleHalf& half, SurfaceSamples& out) const = 0;
   virtual Aabb world_aabb(std::size_t body) const = 0;
 
   // Contact force (N) acting on the body at a world point (force and torque about

@@ -16,8 +16,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 void too_many(double spacing) {
-  throw InvalidContactParameter("sample_spacing_m", "a spacing of " + std::to_string(spacing) +
-                                                        " m needs more than " + std::to_string(kMaxSurfaceSamples) +
+  throw InvalidContactParameter("sample_spacing_m", "a spacing of " + std::to_string(spacing) + " m needs more than " +
+                                                        std::to_string(kMaxSurfaceSamples) +
                                                         " sample points; use a larger spacing");
 }
 
@@ -79,16 +79,17 @@ void sample(const rigid::Ellipsoid& s, double h, Collector& out) {
       const int i = (k + 1) % 3, j = (k + 2) % 3;
       // A cube face spans a quarter of a great circle: pi s / 2 along an axis of semi-axis s.
       const int ni = divisions(0.5 * kPi * e[i], h), nj = divisions(0.5 * kPi * e[j], h);
-      add_grid(ni, nj,
-               [&](double u, double v) {
-                 double c[3];
-                 c[k] = sign;
-                 c[i] = 2.0 * u - 1.0;
-                 c[j] = 2.0 * v - 1.0;
-                 const auto b = fe::cube_to_ball(c[0], c[1], c[2]);
-                 return Vec3(e[0] * b[0], e[1] * b[1], e[2] * b[2]);
-               },
-               out);
+      add_grid(
+          ni, nj,
+          [&](double u, double v) {
+            double c[3];
+            c[k] = sign;
+            c[i] = 2.0 * u - 1.0;
+            c[j] = 2.0 * v - 1.0;
+            const auto b = fe::cube_to_ball(c[0], c[1], c[2]);
+            return Vec3(e[0] * b[0], e[1] * b[1], e[2] * b[2]);
+          },
+          out);
     }
 }
 
@@ -97,15 +98,16 @@ void sample(const rigid::Box& s, double h, Collector& out) {
   for (int k = 0; k < 3; ++k)
     for (double sign : {-1.0, 1.0}) {
       const int i = (k + 1) % 3, j = (k + 2) % 3;
-      add_grid(divisions(2.0 * e[i], h), divisions(2.0 * e[j], h),
-               [&](double u, double v) {
-                 Vec3 p;
-                 p[k] = sign * e[k];
-                 p[i] = (2.0 * u - 1.0) * e[i];
-                 p[j] = (2.0 * v - 1.0) * e[j];
-                 return p;
-               },
-               out);
+      add_grid(
+          divisions(2.0 * e[i], h), divisions(2.0 * e[j], h),
+          [&](double u, double v) {
+            Vec3 p;
+            p[k] = sign * e[k];
+            p[i] = (2.0 * u - 1.0) * e[i];
+            p[j] = (2.0 * v - 1.0) * e[j];
+            return p;
+          },
+          out);
     }
 }
 

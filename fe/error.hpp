@@ -13,6 +13,14 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// "FILE:LINE: reason" (":LINE" only when line > 0). Built with append(): GCC 12 warns
+// falsely (-Wrestrict) on ":" + std::to_string(...).
+inline std::string located(const std::string& file, int line, const std::string& reason) {
+  std::string s = file;
+  if (line > 0) s.append(":").append(std::to_string(line));
+  return s.append(": ").append(reason);
+}
+
 // A user-supplied value outside its valid range (material constants, mesh sizes...).
 class InvalidParameter : public Error {
  public:
@@ -28,7 +36,7 @@ class InvalidParameter : public Error {
 class MeshFileError : public Error {
  public:
   MeshFileError(std::string file, int line, const std::string& reason)
-      : Error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + reason),
+      : Error(located(file, line, reason)),
         file_(std::move(file)),
         line_(line) {}
   const std::string& file() const { return file_; }
@@ -43,8 +51,8 @@ class MeshFileError : public Error {
 class InvertedElementError : public Error {
  public:
   InvertedElementError(std::int64_t element, std::int64_t step, double time, double jacobian)
-      : Error("element " + std::to_string(element) + " inverted (J = " + std::to_string(jacobian) +
-              ") at step " + std::to_string(step) + ", t = " + std::to_string(time) + " s"),
+      : Error("element " + std::to_string(element) + " inverted (J = " + std::to_string(jacobian) + ") at step " +
+              std::to_string(step) + ", t = " + std::to_string(time) + " s"),
         element_(element),
         step_(step),
         time_(time),
@@ -63,8 +71,8 @@ class InvertedElementError : public Error {
 class NonFiniteStateError : public Error {
  public:
   NonFiniteStateError(std::int64_t node, std::int64_t step, double time, const std::string& what)
-      : Error("non-finite " + what + " at node " + std::to_string(node) + " at step " +
-              std::to_string(step) + ", t = " + std::to_string(time) + " s"),
+      : Error("non-finite " + what + " at node " + std::to_string(node) + " at step " + std::to_string(step) +
+              ", t = " + std::to_string(time) + " s"),
         node_(node),
         step_(step),
         time_(time) {}

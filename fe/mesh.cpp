@@ -43,20 +43,18 @@ void Mesh::validate() const {
   for (const auto& block : blocks) {
     const int npe = nodes_per_element(block.type);
     if (block.connectivity.size() % npe != 0)
-      throw InvalidParameter("mesh", "block '" + block.name + "' connectivity is not a multiple of " +
-                                         std::to_string(npe));
+      throw InvalidParameter("mesh",
+                             "block '" + block.name + "' connectivity is not a multiple of " + std::to_string(npe));
     for (Index e = 0; e < block.num_elements(); ++e, ++global) {
       const Index* nodes = block.element_nodes(e);
       for (int a = 0; a < npe; ++a)
         if (nodes[a] < 0 || nodes[a] >= n)
           throw InvalidParameter("mesh", "element " + std::to_string(global) + " refers to node " +
-                                             std::to_string(nodes[a]) + " outside 0.." +
-                                             std::to_string(n - 1));
+                                             std::to_string(nodes[a]) + " outside 0.." + std::to_string(n - 1));
       const double volume = element_volume(*this, block, e);
       if (!(volume > 0.0))
-        throw InvalidParameter("mesh", "element " + std::to_string(global) +
-                                           " has non-positive volume " + std::to_string(volume) +
-                                           " (inverted or degenerate node order)");
+        throw InvalidParameter("mesh", "element " + std::to_string(global) + " has non-positive volume " +
+                                           std::to_string(volume) + " (inverted or degenerate node order)");
     }
   }
   for (const auto& [name, nodes] : node_sets)
@@ -67,8 +65,7 @@ void Mesh::validate() const {
   for (const auto& [name, elements] : element_sets)
     for (Index i : elements)
       if (i < 0 || i >= ne)
-        throw InvalidParameter("mesh",
-                               "element set '" + name + "' refers to element " + std::to_string(i));
+        throw InvalidParameter("mesh", "element set '" + name + "' refers to element " + std::to_string(i));
 }
 
 void element_coordinates(const Mesh& mesh, const ElementBlock& block, Index e, double p[8][3]) {

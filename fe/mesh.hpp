@@ -28,9 +28,7 @@ struct ElementBlock {
   ElementType type = ElementType::Hex8;
   std::vector<Index> connectivity;
 
-  Index num_elements() const {
-    return static_cast<Index>(connectivity.size() / nodes_per_element(type));
-  }
+  Index num_elements() const { return static_cast<Index>(connectivity.size() / nodes_per_element(type)); }
   const Index* element_nodes(Index e) const {
     return connectivity.data() + static_cast<std::size_t>(e) * nodes_per_element(type);
   }

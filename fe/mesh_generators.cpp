@@ -27,8 +27,8 @@ void require_divisions(const char* name, int value) {
 // Node and element counts must fit Index (int32) for the connectivity arrays.
 void require_index_range(const char* name, std::int64_t nodes) {
   if (nodes > std::numeric_limits<Index>::max())
-    throw InvalidParameter(name, "mesh would have " + std::to_string(nodes) +
-                                     " nodes, more than the 32-bit index range");
+    throw InvalidParameter(name,
+                           "mesh would have " + std::to_string(nodes) + " nodes, more than the 32-bit index range");
 }
 
 // Parent coordinate of grid line i of n on [-1, 1].
@@ -42,9 +42,9 @@ void append_structured_hexes(ElementBlock& block, int ni, int nj, int nk, NodeId
   for (int k = 0; k < nk; ++k)
     for (int j = 0; j < nj; ++j)
       for (int i = 0; i < ni; ++i) {
-        const Index hex[8] = {node(i, j, k),         node(i + 1, j, k),     node(i + 1, j + 1, k),
-                              node(i, j + 1, k),     node(i, j, k + 1),     node(i + 1, j, k + 1),
-                              node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
+        const Index hex[8] = {
+            node(i, j, k),     node(i + 1, j, k),     node(i + 1, j + 1, k),     node(i, j + 1, k),
+            node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
         block.connectivity.insert(block.connectivity.end(), hex, hex + 8);
       }
 }
@@ -109,8 +109,7 @@ double tet4_scaled_jacobian(const double p[4][3]) {
 // monotone edge path 0 -> a -> b -> 6 of the parent cube, i.e. per permutation of the
 // three axes. The middle nodes of three of them are swapped so that every tet has the
 // positive C3D4 orientation (verified on the unit cube in test_mesh_generators).
-constexpr int kKuhnTets[6][4] = {{0, 1, 2, 6}, {0, 5, 1, 6}, {0, 2, 3, 6},
-                                 {0, 3, 7, 6}, {0, 4, 5, 6}, {0, 7, 4, 6}};
+constexpr int kKuhnTets[6][4] = {{0, 1, 2, 6}, {0, 5, 1, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 4, 5, 6}, {0, 7, 4, 6}};
 
 // Smooth plateau of the ribs: 1 on |d| <= w/4, cosine flank to 0 at |d| = w/2 (C1
 // continuous, so the raised surface has no kinks along x).
@@ -132,8 +131,7 @@ Mesh make_box_mesh(const BoxMeshSpec& spec) {
   require_divisions("nz", spec.nz);
   for (double o : spec.origin)
     if (!std::isfinite(o)) throw InvalidParameter("origin", "must be finite");
-  require_index_range("box divisions",
-                      std::int64_t{spec.nx + 1} * (spec.ny + 1) * (spec.nz + 1));
+  require_index_range("box divisions", std::int64_t{spec.nx + 1} * (spec.ny + 1) * (spec.nz + 1));
 
   Mesh mesh;
   const int nx = spec.nx, ny = spec.ny, nz = spec.nz;
@@ -225,15 +223,12 @@ Mesh make_finger_mesh(const FingerMeshSpec& spec) {
   require_positive_length("semi_axis_z", spec.semi_axis_z);
   require_divisions("divisions_section", spec.divisions_section);
   require_divisions("divisions_length", spec.divisions_length);
-  if (!std::isfinite(spec.root_taper_length) || spec.root_taper_length < 0.0 ||
-      spec.root_taper_length > spec.length)
-    throw InvalidParameter("root_taper_length", "must lie in [0, length] m, got " +
-                                                    std::to_string(spec.root_taper_length));
+  if (!std::isfinite(spec.root_taper_length) || spec.root_taper_length < 0.0 || spec.root_taper_length > spec.length)
+    throw InvalidParameter("root_taper_length",
+                           "must lie in [0, length] m, got " + std::to_string(spec.root_taper_length));
   if (!std::isfinite(spec.root_taper_scale) || !(spec.root_taper_scale > 0.0))
-    throw InvalidParameter("root_taper_scale",
-                           "must be finite and > 0, got " + std::to_string(spec.root_taper_scale));
-  if (spec.rib_count < 0)
-    throw InvalidParameter("rib_count", "must be >= 0, got " + std::to_string(spec.rib_count));
+    throw InvalidParameter("root_taper_scale", "must be finite and > 0, got " + std::to_string(spec.root_taper_scale));
+  if (spec.rib_count < 0) throw InvalidParameter("rib_count", "must be >= 0, got " + std::to_string(spec.rib_count));
   const double axial_step = spec.length / spec.divisions_length;
   if (spec.rib_count > 0) {
     if (!std::isfinite(spec.rib_height) || spec.rib_height < 0.0)
@@ -323,8 +318,7 @@ std::array<double, 3> cube_to_ball(double u, double v, double w) {
           w * std::sqrt(1.0 - 0.5 * u2 - 0.5 * v2 + u2 * v2 / 3.0)};
 }
 
-Mesh make_ellipsoid_mesh(const std::array<double, 3>& semi_axes, int divisions,
-                         const std::array<double, 3>& centre) {
+Mesh make_ellipsoid_mesh(const std::array<double, 3>& semi_axes, int divisions, const std::array<double, 3>& centre) {
   require_positive_length("semi_axes[0]", semi_axes[0]);
   require_positive_length("semi_axes[1]", semi_axes[1]);
   require_positive_length("semi_axes[2]", semi_axes[2]);
@@ -346,8 +340,7 @@ Mesh make_ellipsoid_mesh(const std::array<double, 3>& semi_axes, int divisions,
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) {
         const auto [px, py, pz] = cube_to_ball(parent(i, n), parent(j, n), parent(k, n));
-        mesh.add_node(centre[0] + semi_axes[0] * px, centre[1] + semi_axes[1] * py,
-                      centre[2] + semi_axes[2] * pz);
+        mesh.add_node(centre[0] + semi_axes[0] * px, centre[1] + semi_axes[1] * py, centre[2] + semi_axes[2] * pz);
         if (i == 0 || i == n || j == 0 || j == n || k == 0 || k == n) surface.push_back(node(i, j, k));
       }
 
@@ -447,9 +440,8 @@ Mesh split_hex_to_tets(const Mesh& mesh) {
           for (int a = 0; a < 4; ++a) {
             const Index id = hex[local[a]];
             if (id < 0 || id >= mesh.num_nodes())
-              throw InvalidParameter("mesh", "element " + std::to_string(old_first[b] + e) +
-                                                 " refers to node " + std::to_string(id) +
-                                                 " outside the node range");
+              throw InvalidParameter("mesh", "element " + std::to_string(old_first[b] + e) + " refers to node " +
+                                                 std::to_string(id) + " outside the node range");
             p[a][0] = mesh.x[id];
             p[a][1] = mesh.y[id];
             p[a][2] = mesh.z[id];

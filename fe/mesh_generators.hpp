@@ -11,7 +11,7 @@ namespace cosim::fe {
 // Axis-aligned box [origin, origin + (lx, ly, lz)] with nx x ny x nz hex8 elements.
 struct BoxMeshSpec {
   std::array<double, 3> origin{0.0, 0.0, 0.0};  // m
-  double lx = 1.0, ly = 1.0, lz = 1.0;           // m
+  double lx = 1.0, ly = 1.0, lz = 1.0;          // m
   int nx = 1, ny = 1, nz = 1;
 };
 
@@ -23,9 +23,9 @@ Mesh make_box_mesh(const BoxMeshSpec& spec);
 // Straight finger along +x from the clamped root (x = 0) to the tip (x = length), with
 // an elliptical cross-section in the y-z plane. y is the bending direction.
 struct FingerMeshSpec {
-  double length;       // m
-  double semi_axis_y;  // m, section semi-axis in y (bending direction)
-  double semi_axis_z;  // m, section semi-axis in z
+  double length;          // m
+  double semi_axis_y;     // m, section semi-axis in y (bending direction)
+  double semi_axis_z;     // m, section semi-axis in z
   int divisions_section;  // elements across each of the two section directions
   int divisions_length;   // elements along x
   // Section scale at the root (x = 0), blending linearly to 1 at x = root_taper_length;

@@ -65,7 +65,6 @@ std::string xml_escape(std::string_view text) {
   return out;
 }
 
-
 Mesh read_mesh(const std::string& path) {
   const std::string extension = upper(std::filesystem::path(path).extension().string());
   if (extension == ".MSH") return read_gmsh_msh(path);
@@ -73,16 +72,15 @@ Mesh read_mesh(const std::string& path) {
   throw InvalidParameter("--mesh", "'" + path + "' has an unsupported extension (expected .msh or .inp)");
 }
 
-void write_vtu(const std::string& path, const Mesh& mesh, std::span<const double> x,
-               std::span<const double> y, std::span<const double> z,
-               const std::map<std::string, std::vector<double>>& point_fields,
+void write_vtu(const std::string& path, const Mesh& mesh, std::span<const double> x, std::span<const double> y,
+               std::span<const double> z, const std::map<std::string, std::vector<double>>& point_fields,
                const std::map<std::string, std::vector<double>>& cell_fields) {
   const std::size_t num_points = mesh.x.size();
   const std::size_t num_cells = static_cast<std::size_t>(mesh.num_elements());
   if (x.size() != num_points || y.size() != num_points || z.size() != num_points)
     throw InvalidParameter("coordinates", "need " + std::to_string(num_points) + " values per component, got " +
-                                              std::to_string(x.size()) + ", " + std::to_string(y.size()) +
-                                              ", " + std::to_string(z.size()));
+                                              std::to_string(x.size()) + ", " + std::to_string(y.size()) + ", " +
+                                              std::to_string(z.size()));
   auto components_of = [](const std::string& field, std::size_t size, std::size_t count,
                           std::initializer_list<std::size_t> allowed) {
     for (std::size_t c : allowed)
@@ -97,22 +95,21 @@ void write_vtu(const std::string& path, const Mesh& mesh, std::span<const double
   std::ostringstream xml;
   xml << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\""
-      << (std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian")
-      << "\" header_type=\"UInt64\">\n"
+      << (std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian") << "\" header_type=\"UInt64\">\n"
       << "  <UnstructuredGrid>\n"
       << "    <Piece NumberOfPoints=\"" << num_points << "\" NumberOfCells=\"" << num_cells << "\">\n";
 
   xml << "      <PointData>\n";
   for (const auto& [name, values] : point_fields) {
     const std::size_t components = components_of(name, values.size(), num_points, {1, 3});
-    xml << "        <DataArray type=\"Float64\" Name=\"" << xml_escape(name) << "\" NumberOfComponents=\""
-        << components << "\" format=\"appended\" " << arrays.add(values) << "/>\n";
+    xml << "        <DataArray type=\"Float64\" Name=\"" << xml_escape(name) << "\" NumberOfComponents=\"" << components
+        << "\" format=\"appended\" " << arrays.add(values) << "/>\n";
   }
   xml << "      </PointData>\n      <CellData>\n";
   for (const auto& [name, values] : cell_fields) {
     const std::size_t components = components_of(name, values.size(), num_cells, {1, 3, 6, 9});
-    xml << "        <DataArray type=\"Float64\" Name=\"" << xml_escape(name) << "\" NumberOfComponents=\""
-        << components << "\" format=\"appended\" " << arrays.add(values) << "/>\n";
+    xml << "        <DataArray type=\"Float64\" Name=\"" << xml_escape(name) << "\" NumberOfComponents=\"" << components
+        << "\" format=\"appended\" " << arrays.add(values) << "/>\n";
   }
   xml << "      </CellData>\n";
 
@@ -169,8 +166,8 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
         << "  <Collection>\n";
     for (const auto& [time, file] : series) {
       if (!std::isfinite(time)) throw InvalidParameter("time", "non-finite time for '" + file + "'");
-      out << "    <DataSet timestep=\"" << format_real(time) << "\" group=\"\" part=\"0\" file=\""
-          << xml_escape(file) << "\"/>\n";
+      out << "    <DataSet timestep=\"" << format_real(time) << "\" group=\"\" part=\"0\" file=\"" << xml_escape(file)
+          << "\"/>\n";
     }
     out << "  </Collection>\n</VTKFile>\n";
   });

@@ -58,9 +58,8 @@ void write_inp(const Mesh& mesh, const std::string& path, const std::string& ele
 // element, component-interleaved (node 0 x, y, z, node 1 x, ...). Other sizes throw
 // InvalidParameter(field name, ...). Writes path + ".tmp" and renames it, so a failure
 // never leaves a half-written `path`; I/O failures throw Error.
-void write_vtu(const std::string& path, const Mesh& mesh, std::span<const double> x,
-               std::span<const double> y, std::span<const double> z,
-               const std::map<std::string, std::vector<double>>& point_fields = {},
+void write_vtu(const std::string& path, const Mesh& mesh, std::span<const double> x, std::span<const double> y,
+               std::span<const double> z, const std::map<std::string, std::vector<double>>& point_fields = {},
                const std::map<std::string, std::vector<double>>& cell_fields = {});
 
 // ParaView collection of (time s, .vtu file name as referenced from the .pvd) for an

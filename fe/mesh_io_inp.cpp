@@ -36,7 +36,7 @@ namespace {
 // ---------------------------------------------------------------------------------
 
 struct Keyword {
-  std::string name;                          // upper case, e.g. "ELEMENT"
+  std::string name;                           // upper case, e.g. "ELEMENT"
   std::map<std::string, std::string> params;  // upper-case key -> value as written
   bool has(const std::string& key) const { return params.count(key) != 0; }
   std::string get(const std::string& key) const {
@@ -50,7 +50,8 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    fields.push_back(
+        trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -94,7 +95,7 @@ struct InpReader {
   std::vector<double> x, y, z;
   std::unordered_map<std::int64_t, Index> node_index;  // label -> dense, definition order
   std::vector<InpBlock> blocks;
-  std::map<std::pair<std::string, int>, std::size_t> block_of;  // (name, type) -> block
+  std::map<std::pair<std::string, int>, std::size_t> block_of;                 // (name, type) -> block
   std::unordered_map<std::int64_t, std::pair<std::size_t, Index>> element_of;  // label -> (block, local)
   // Sets keep their labels until the end, when every label is known.
   std::map<std::string, std::vector<SetEntry>> node_sets, element_sets;
@@ -248,8 +249,7 @@ struct InpReader {
         if (type_name.empty()) throw error("*ELEMENT without TYPE=");
         bool known = false;
         const ElementType type = element_type_of(type_name, known);
-        if (!known)
-          throw error("unsupported element type " + type_name + " (supported: C3D8, C3D8R, C3D8I, C3D4)");
+        if (!known) throw error("unsupported element type " + type_name + " (supported: C3D8, C3D8R, C3D8I, C3D4)");
         const std::string block_name = keyword.has("ELSET") ? keyword.get("ELSET") : type_name;
         auto [slot, created] = block_of.emplace(std::pair{upper(block_name), static_cast<int>(type)}, blocks.size());
         if (created) blocks.push_back(InpBlock{block_name, type_name, type, {}, {}, {}});
@@ -276,7 +276,8 @@ struct InpReader {
           }
           InpBlock& block = blocks[b];
           const std::int64_t label = record[0];
-          const auto [it, inserted] = element_of.emplace(label, std::pair{b, static_cast<Index>(block.element_labels.size())});
+          const auto [it, inserted] =
+              element_of.emplace(label, std::pair{b, static_cast<Index>(block.element_labels.size())});
           if (!inserted) throw error("duplicate element label " + std::to_string(label), record_line);
           block.element_labels.push_back(label);
           block.node_labels.insert(block.node_labels.end(), record.begin() + 1, record.end());
@@ -285,9 +286,9 @@ struct InpReader {
           record.clear();
         }
         if (!record.empty())
-          throw error("element record ends after " + std::to_string(record.size()) + " of " +
-                          std::to_string(npe + 1) + " values (label + " + std::to_string(npe) +
-                          " nodes for " + type_name + "; continue a record by ending its line with a comma)",
+          throw error("element record ends after " + std::to_string(record.size()) + " of " + std::to_string(npe + 1) +
+                          " values (label + " + std::to_string(npe) + " nodes for " + type_name +
+                          "; continue a record by ending its line with a comma)",
                       record_line);
         continue;
       }
@@ -353,9 +354,9 @@ struct InpReader {
       for (const auto& entry : entries) {
         const auto it = node_index.find(entry.label);
         if (it == node_index.end())
-          throw error("node set '" + node_set_name.at(key) + "' refers to undefined node " +
-                          std::to_string(entry.label),
-                      entry.line);
+          throw error(
+              "node set '" + node_set_name.at(key) + "' refers to undefined node " + std::to_string(entry.label),
+              entry.line);
         set.push_back(it->second);
       }
       sort_unique(set);
@@ -421,8 +422,8 @@ void write_inp(const Mesh& mesh, const std::string& path, const std::string& ele
     out << "** cosim mesh: " << mesh.num_nodes() << " nodes, " << mesh.num_elements() << " elements\n";
     out << "*NODE\n";
     for (Index i = 0; i < mesh.num_nodes(); ++i)
-      out << i + 1 << ", " << format_real(mesh.x[i]) << ", " << format_real(mesh.y[i]) << ", "
-          << format_real(mesh.z[i]) << "\n";
+      out << i + 1 << ", " << format_real(mesh.x[i]) << ", " << format_real(mesh.y[i]) << ", " << format_real(mesh.z[i])
+          << "\n";
     Index global = 0;
     for (const auto& block : mesh.blocks) {
       out << "*ELEMENT, TYPE=" << (block.type == ElementType::Hex8 ? hex_type : std::string("C3D4"))

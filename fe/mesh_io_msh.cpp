@@ -101,8 +101,8 @@ class TokenReader {
   MeshFileError error(const std::string& reason) const { return MeshFileError(name_, line_number_, reason); }
   MeshFileError bad_token(std::string_view token, const std::string& expected) const {
     if (!token.empty() && token.front() == '$')
-      return error("section $" + section_ + " is truncated: expected " + expected + ", got '" +
-                   std::string(token) + "'");
+      return error("section $" + section_ + " is truncated: expected " + expected + ", got '" + std::string(token) +
+                   "'");
     return error("bad number: expected " + expected + ", got '" + std::string(token) + "'");
   }
 
@@ -122,8 +122,8 @@ class TokenReader {
 // Nodes per element of the Gmsh element types (GmshDefines.h, MSH_* constants), used
 // to skip types we do not read; -1 for types not listed.
 int gmsh_nodes_per_element(std::int64_t type) {
-  static constexpr int kCounts[] = {-1, 2,  3,  4,  4,  8,  6,  5,  3,  6,  9,  10, 27, 18, 14, 1,
-                                    8,  20, 15, 13, 9,  10, 12, 15, 15, 21, 4,  5,  6,  20, 35, 56};
+  static constexpr int kCounts[] = {-1, 2,  3,  4,  4, 8,  6,  5,  3,  6,  9, 10, 27, 18, 14, 1,
+                                    8,  20, 15, 13, 9, 10, 12, 15, 15, 21, 4, 5,  6,  20, 35, 56};
   if (type >= 1 && type < static_cast<std::int64_t>(std::size(kCounts))) return kCounts[type];
   if (type == 92) return 64;   // MSH_HEX_64
   if (type == 93) return 125;  // MSH_HEX_125
@@ -133,7 +133,7 @@ int gmsh_nodes_per_element(std::int64_t type) {
 struct GmshReader {
   TokenReader tokens;
   Mesh mesh;
-  std::map<std::pair<int, int>, std::string> physical_names;       // (dim, tag) -> name
+  std::map<std::pair<int, int>, std::string> physical_names;         // (dim, tag) -> name
   std::map<std::pair<int, int>, std::vector<int>> entity_physicals;  // (dim, entity) -> tags
   std::unordered_map<std::int64_t, Index> node_index;                // node tag -> dense
   std::map<std::pair<int, int>, std::size_t> block_of;               // (type, physical) -> block
@@ -164,8 +164,7 @@ struct GmshReader {
     if (version != "4.1")
       throw tokens.error("MSH version " + version +
                          " is not supported, only 4.1 ASCII (re-export with gmsh -format msh41)");
-    if (file_type != 0)
-      throw tokens.error("binary MSH is not supported, only 4.1 ASCII (save with Mesh.Binary = 0)");
+    if (file_type != 0) throw tokens.error("binary MSH is not supported, only 4.1 ASCII (save with Mesh.Binary = 0)");
     tokens.expect_end("MeshFormat");
   }
 
@@ -340,19 +339,24 @@ struct GmshReader {
       if (first && section != "MeshFormat")
         throw tokens.error("not a Gmsh MSH file: expected $MeshFormat first, got '" + std::string(token) + "'");
       first = false;
-      if (section == "MeshFormat") read_format();
-      else if (section == "PhysicalNames") read_physical_names();
-      else if (section == "Entities") read_entities();
-      else if (section == "Nodes") read_nodes();
-      else if (section == "Elements") read_elements();
-      else skip_section(section);
+      if (section == "MeshFormat")
+        read_format();
+      else if (section == "PhysicalNames")
+        read_physical_names();
+      else if (section == "Entities")
+        read_entities();
+      else if (section == "Nodes")
+        read_nodes();
+      else if (section == "Elements")
+        read_elements();
+      else
+        skip_section(section);
       tokens.set_section("");
     }
     if (first) throw MeshFileError(tokens.name(), 0, "empty file");
     if (!have_nodes) throw MeshFileError(tokens.name(), 0, "no $Nodes section");
     if (!have_elements) throw MeshFileError(tokens.name(), 0, "no $Elements section");
-    if (mesh.num_elements() == 0)
-      throw MeshFileError(tokens.name(), 0, "no volume elements (type 5 hex8 or 4 tet4)");
+    if (mesh.num_elements() == 0) throw MeshFileError(tokens.name(), 0, "no volume elements (type 5 hex8 or 4 tet4)");
 
     std::vector<Index> offsets(mesh.blocks.size(), 0);
     for (std::size_t b = 1; b < mesh.blocks.size(); ++b)

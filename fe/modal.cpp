@@ -1,9 +1,9 @@
 #include "fe/modal.hpp"
 
+#include <Spectra/SymEigsShiftSolver.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
-#include <Spectra/SymEigsShiftSolver.h>
 
 #include <algorithm>
 #include <cmath>
@@ -67,7 +67,7 @@ class LdltShiftInvert {
 };
 
 struct EigenPairs {
-  VectorXd values;    // ascending
+  VectorXd values;          // ascending
   Eigen::MatrixXd vectors;  // orthonormal columns
   double shift = 0.0;
   int iterations = 0, operations = 0;
@@ -133,13 +133,12 @@ std::vector<int> slice_of_nodes(const Mesh& mesh, const Vec3& e, int bins, int& 
   slices = bins + 1;
   std::vector<int> out(n, 0);
   if (!(width > 0.0)) return out;
-  for (Index i = 0; i < n; ++i)
-    out[i] = std::clamp(static_cast<int>(std::lround((s[i] - lo) / width)), 0, bins);
+  for (Index i = 0; i < n; ++i) out[i] = std::clamp(static_cast<int>(std::lround((s[i] - lo) / width)), 0, bins);
   return out;
 }
 
-SliceFit fit_slices(const Mesh& mesh, const std::vector<double>& m, const Eigen::Ref<const VectorXd>& u,
-                    const Vec3& e, const std::vector<int>& slice, int slices) {
+SliceFit fit_slices(const Mesh& mesh, const std::vector<double>& m, const Eigen::Ref<const VectorXd>& u, const Vec3& e,
+                    const std::vector<int>& slice, int slices) {
   SliceFit f;
   f.mass.assign(slices, 0.0);
   f.inertia.assign(slices, 0.0);
@@ -233,8 +232,8 @@ ModeShapeMeasures classify_mode_shape(const Mesh& mesh, const std::vector<double
                                       const Eigen::Ref<const VectorXd>& shape, const Vec3& axis, int bins) {
   const Index n = mesh.num_nodes();
   if (static_cast<Index>(nodal_mass.size()) != n || shape.size() != 3 * static_cast<Eigen::Index>(n))
-    throw InvalidParameter("shape", "expected " + std::to_string(n) + " nodal masses and " +
-                                        std::to_string(3 * n) + " shape entries");
+    throw InvalidParameter(
+        "shape", "expected " + std::to_string(n) + " nodal masses and " + std::to_string(3 * n) + " shape entries");
   if (bins < 1) throw InvalidParameter("length_bins", "must be >= 1, got " + std::to_string(bins));
   if (!(axis.norm() > 0.0) || !axis.allFinite()) throw InvalidParameter("axis", "must be a finite non-zero vector");
   const Vec3 e = axis.normalized();
@@ -248,8 +247,8 @@ ModalResult compute_modes(const Model& model, int count, ModalOptions options) {
   if (!(options.rigid_tolerance >= 0.0) || !std::isfinite(options.rigid_tolerance))
     throw InvalidParameter("rigid_tolerance", "must be finite and >= 0");
   if (!(options.shift <= 0.0) || !std::isfinite(options.shift))
-    throw InvalidParameter("shift", "must be finite and <= 0 1/s^2 (below the spectrum), got " +
-                                        std::to_string(options.shift));
+    throw InvalidParameter("shift",
+                           "must be finite and <= 0 1/s^2 (below the spectrum), got " + std::to_string(options.shift));
   if (options.length_bins < 0) throw InvalidParameter("length_bins", "must be >= 0 (0: automatic)");
   if (options.max_iterations < 1) throw InvalidParameter("max_iterations", "must be >= 1");
   if (!(options.tolerance > 0.0)) throw InvalidParameter("tolerance", "must be > 0");

@@ -56,12 +56,12 @@ struct ModalOptions {
 // How much of a mode shape is of each kind: sums over slices of the slice mass times
 // the squared slice measure (m^2 kg per unit modal amplitude), see classify_mode_shape.
 struct ModeShapeMeasures {
-  double elongation = 0.0;  // mean axial displacement
-  double bending = 0.0;     // mean transverse displacement
-  double torsion = 0.0;     // rotation about the axis times the slice radius of gyration
-  ModeKind kind = ModeKind::Bending;       // the largest of the three
-  Vec3 bending_direction = Vec3::Zero();   // unit principal direction of the transverse
-                                           // motion (bending modes), zero otherwise
+  double elongation = 0.0;                // mean axial displacement
+  double bending = 0.0;                   // mean transverse displacement
+  double torsion = 0.0;                   // rotation about the axis times the slice radius of gyration
+  ModeKind kind = ModeKind::Bending;      // the largest of the three
+  Vec3 bending_direction = Vec3::Zero();  // unit principal direction of the transverse
+                                          // motion (bending modes), zero otherwise
 };
 
 struct ModalResult {
@@ -106,7 +106,6 @@ Vec3 long_axis(const Mesh& mesh);
 // sum_s M_s (measure_s)^2 wins (these are the slices' rigid-body kinetic energies per
 // w^2 / 2).
 ModeShapeMeasures classify_mode_shape(const Mesh& mesh, const std::vector<double>& nodal_mass,
-                                      const Eigen::Ref<const Eigen::VectorXd>& shape, const Vec3& axis,
-                                      int bins);
+                                      const Eigen::Ref<const Eigen::VectorXd>& shape, const Vec3& axis, int bins);
 
 }  // namespace cosim::fe

@@ -1,9 +1,9 @@
 #include "fe/model.hpp"
 
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <omp.h>
 #include <type_traits>
 
 #include "fe/error.hpp"
@@ -29,8 +29,10 @@ namespace {
 template <typename Reason>
 void require(bool ok, const char* parameter, const Reason& reason) {
   if (ok) return;
-  if constexpr (std::is_invocable_v<Reason>) throw InvalidParameter(parameter, reason());
-  else throw InvalidParameter(parameter, std::string(reason));
+  if constexpr (std::is_invocable_v<Reason>)
+    throw InvalidParameter(parameter, reason());
+  else
+    throw InvalidParameter(parameter, std::string(reason));
 }
 void require(bool ok, const std::string& parameter, const std::string& reason) {
   if (!ok) throw InvalidParameter(parameter, reason);
@@ -44,14 +46,14 @@ Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
   require(!mesh_.blocks.empty() && mesh_.num_elements() > 0, "mesh", "has no elements");
   if (blocks_.size() == 1 && mesh_.blocks.size() > 1) blocks_.resize(mesh_.blocks.size(), blocks_[0]);
   require(blocks_.size() == mesh_.blocks.size(), "blocks",
-          "got " + std::to_string(blocks_.size()) + " block settings for " +
-              std::to_string(mesh_.blocks.size()) + " mesh blocks");
+          "got " + std::to_string(blocks_.size()) + " block settings for " + std::to_string(mesh_.blocks.size()) +
+              " mesh blocks");
   require(options_.time_step_scale > 0.0 && options_.time_step_scale <= 1.0, "time_step_scale",
           "must be in (0, 1], got " + std::to_string(options_.time_step_scale));
   require(options_.global_step_interval >= 1 && options_.global_step_iterations >= 1, "global_step_interval",
           "the re-estimate interval and iteration count must be >= 1");
-  require(options_.bulk_viscosity.linear >= 0.0 && options_.bulk_viscosity.quadratic >= 0.0,
-          "bulk_viscosity", "coefficients must be >= 0");
+  require(options_.bulk_viscosity.linear >= 0.0 && options_.bulk_viscosity.quadratic >= 0.0, "bulk_viscosity",
+          "coefficients must be >= 0");
   require(options_.rayleigh.alpha >= 0.0 && std::isfinite(options_.rayleigh.alpha), "damping.alpha",
           "must be >= 0 1/s, got " + std::to_string(options_.rayleigh.alpha));
   require(options_.rayleigh.beta >= 0.0 && std::isfinite(options_.rayleigh.beta), "damping.beta",
@@ -82,8 +84,8 @@ Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
     const BlockSettings& settings = blocks_[b];
     const std::string prefix = "blocks." + (mb.name.empty() ? std::to_string(b) : mb.name);
     settings.material.validate(prefix + ".material");
-    require(settings.hourglass.stiffness >= 0.0 && settings.hourglass.viscous >= 0.0,
-            prefix + ".hourglass", "coefficients must be >= 0");
+    require(settings.hourglass.stiffness >= 0.0 && settings.hourglass.viscous >= 0.0, prefix + ".hourglass",
+            "coefficients must be >= 0");
     if (mb.type == ElementType::Tet4 && settings.tet_formulation == TetFormulation::NodalPressure)
       require(settings.material.model == MaterialModel::NeoHookean, prefix + ".tet_formulation",
               "nodal-pressure tets need the neo-hookean material (use constant-strain for linear-elastic)");
@@ -96,7 +98,10 @@ Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
     const Index ne = mb.num_elements();
     const int npe = nodes_per_element(mb.type);
     data.constants.resize(ne);
-    if (mb.type == ElementType::Hex8) data.hex.resize(ne); else data.tet.resize(ne);
+    if (mb.type == ElementType::Hex8)
+      data.hex.resize(ne);
+    else
+      data.tet.resize(ne);
     const MaterialParameters& m = settings.material;
     for (Index e = 0; e < ne; ++e) {
       double X[8][3];
@@ -227,8 +232,8 @@ void Model::initialize() {
         X[i][2] = mesh_.z[nodes[i]];
       }
       const double volume = block.type == ElementType::Hex8 ? block.hex[e].volume : block.tet[e].volume;
-      const double Le = block.type == ElementType::Hex8 ? volume / hex8_max_face_area(X)
-                                                        : 3.0 * volume / tet4_max_face_area(X);
+      const double Le =
+          block.type == ElementType::Hex8 ? volume / hex8_max_face_area(X) : 3.0 * volume / tet4_max_face_area(X);
       k.density = m.density;
       k.wave_speed = dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
       physical_mass_ += m.density * volume;
@@ -246,8 +251,7 @@ void Model::initialize() {
           k.wave_speed = dilatational_wave_speed(m.youngs_modulus, k.density, m.poisson_ratio);
         }
       }
-      k.hourglass_damping = blocks_[b].hourglass.viscous * k.density * k.wave_speed *
-                            std::cbrt(volume * volume) / 32.0;
+      k.hourglass_damping = blocks_[b].hourglass.viscous * k.density * k.wave_speed * std::cbrt(volume * volume) / 32.0;
       const double nodal = k.density * volume / npe;  // row-sum lumped mass
       for (int i = 0; i < npe; ++i) mass_[nodes[i]] += nodal;
     }
@@ -419,11 +423,11 @@ void Model::compute_internal_forces() {
     const ElementBlock& mb = mesh_.blocks[b];
     if (block.type == ElementType::Hex8) {
       if (block.model == MaterialModel::NeoHookean)
-        element_loop<8>(block, [&](Index e, const double (*x)[8], const double (*v)[8], SolidElementResult& r) {
+        element_loop<8>(block, [&](Index e, const double(*x)[8], const double(*v)[8], SolidElementResult& r) {
           return hex8_internal_force<MaterialModel::NeoHookean>(block.hex[e], x, v, block.constants[e], r);
         });
       else
-        element_loop<8>(block, [&](Index e, const double (*x)[8], const double (*v)[8], SolidElementResult& r) {
+        element_loop<8>(block, [&](Index e, const double(*x)[8], const double(*v)[8], SolidElementResult& r) {
           return hex8_internal_force<MaterialModel::LinearElastic>(block.hex[e], x, v, block.constants[e], r);
         });
     } else if (block.tet_formulation == TetFormulation::NodalPressure) {
@@ -451,19 +455,19 @@ void Model::compute_internal_forces() {
         nodal_pressure_[i] = neo_hookean_pressure(J, kappa);
         nodal_volumetric_energy_ += nodal_volume0_[i] * neo_hookean_volumetric_energy(J, kappa);
       }
-      element_loop<4>(block, [&](Index e, const double (*x)[4], const double (*v)[4], SolidElementResult& r) {
+      element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {
         const Index* nodes = mb.element_nodes(e);
-        const double p = 0.25 * (nodal_pressure_[nodes[0]] + nodal_pressure_[nodes[1]] +
-                                 nodal_pressure_[nodes[2]] + nodal_pressure_[nodes[3]]);
+        const double p = 0.25 * (nodal_pressure_[nodes[0]] + nodal_pressure_[nodes[1]] + nodal_pressure_[nodes[2]] +
+                                 nodal_pressure_[nodes[3]]);
         return tet4_nodal_pressure_force(block.tet[e], x, v, p, block.constants[e], r);
       });
     } else {
       if (block.model == MaterialModel::NeoHookean)
-        element_loop<4>(block, [&](Index e, const double (*x)[4], const double (*v)[4], SolidElementResult& r) {
+        element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {
           return tet4_internal_force<MaterialModel::NeoHookean>(block.tet[e], x, v, block.constants[e], r);
         });
       else
-        element_loop<4>(block, [&](Index e, const double (*x)[4], const double (*v)[4], SolidElementResult& r) {
+        element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {
           return tet4_internal_force<MaterialModel::LinearElastic>(block.tet[e], x, v, block.constants[e], r);
         });
     }
@@ -565,8 +569,10 @@ double Model::estimate_max_frequency(bool warm) {
       compute_internal_forces();
       for (Index i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c) {
-          if (sign > 0) f_plus[3 * i + c] = f_int_[c][i];
-          else w[3 * i + c] = (f_plus[3 * i + c] - f_int_[c][i]) / (2 * eps);
+          if (sign > 0)
+            f_plus[3 * i + c] = f_int_[c][i];
+          else
+            w[3 * i + c] = (f_plus[3 * i + c] - f_int_[c][i]) / (2 * eps);
         }
     }
     quotient = 0.0;  // u^T K u with u^T M u = 1
@@ -655,8 +661,8 @@ void Model::step(double dt) {
   E.hourglass = hourglass_stored_ + work_hourglass_ + half * hourglass_n;
   E.damping = work_damping_ + half * damping_n;
   E.external_work = work_external_ + half * external;
-  E.peak = std::max({E.peak, std::abs(E.kinetic), std::abs(E.internal), std::abs(E.hourglass),
-                     std::abs(E.damping), std::abs(E.external_work)});
+  E.peak = std::max({E.peak, std::abs(E.kinetic), std::abs(E.internal), std::abs(E.hourglass), std::abs(E.damping),
+                     std::abs(E.external_work)});
   work_external_ += external;
   work_damping_ += damping_n;
   work_hourglass_ += hourglass_n;
@@ -667,8 +673,7 @@ void Model::step(double dt) {
   for (int c = 0; c < 3; ++c) std::fill(f_coupling_[c].begin(), f_coupling_[c].end(), 0.0);
   // Re-estimate the global factor as the mesh deforms (ModelOptions), then the
   // forces at the actual state (the estimate's evaluations overwrote them).
-  if (options_.global_step_estimate && step_count_ % options_.global_step_interval == 0)
-    update_global_estimate(true);
+  if (options_.global_step_estimate && step_count_ % options_.global_step_interval == 0) update_global_estimate(true);
   compute_internal_forces();
 }
 

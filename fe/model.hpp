@@ -27,8 +27,8 @@ namespace cosim::fe {
 using Vec3 = Eigen::Vector3d;
 
 enum class TetFormulation {
-  ConstantStrain,   // plain linear tet: locks in bending/incompressibility at nu -> 0.5
-  NodalPressure,    // Bonet & Burton average nodal pressure (Neo-Hookean only)
+  ConstantStrain,  // plain linear tet: locks in bending/incompressibility at nu -> 0.5
+  NodalPressure,   // Bonet & Burton average nodal pressure (Neo-Hookean only)
 };
 const char* to_string(TetFormulation formulation);
 TetFormulation parse_tet_formulation(const std::string& name);  // "constant-strain" | "nodal-pressure"
@@ -50,8 +50,8 @@ TetFormulation parse_tet_formulation(const std::string& name);  // "constant-str
 // stored stabilisation energy plus the viscous form's work: the < 10% of internal
 // energy criterion applies to it in both cases.
 struct HourglassControl {
-  double stiffness = 1.0;  // stiffness form coefficient (-), >= 0
-  double viscous = 0.0;    // viscous form coefficient (-), >= 0
+  double stiffness = 1.0;                             // stiffness form coefficient (-), >= 0
+  double viscous = 0.0;                               // viscous form coefficient (-), >= 0
   HourglassForm form = HourglassForm::AssumedStrain;  // last: {stiffness, viscous} still initialises
 };
 
@@ -93,9 +93,9 @@ struct ModelOptions {
   // (Belytschko, Liu & Moran 2000, eq. 6.2.29, the stiffness-damped step), so that
   // the beta reduction is applied to the binding frequency whichever estimate binds.
   bool global_step_estimate = true;
-  int global_step_interval = 1000;   // steps between re-estimates, >= 1
-  int global_step_iterations = 20;   // warm-started power iterations per re-estimate, >= 1
-  int threads = 1;                        // OpenMP threads for element loops
+  int global_step_interval = 1000;  // steps between re-estimates, >= 1
+  int global_step_iterations = 20;  // warm-started power iterations per re-estimate, >= 1
+  int threads = 1;                  // OpenMP threads for element loops
 };
 
 // Energy bookkeeping at time t_n, like an explicit code's global statistics.
@@ -110,9 +110,7 @@ struct EnergyReport {
   double initial_total = 0.0;  // kinetic + internal at t = 0 (J)
   double peak = 0.0;           // largest |energy| of any kind seen so far (J)
 
-  double balance_error() const {
-    return kinetic + internal + hourglass + damping - external_work - initial_total;
-  }
+  double balance_error() const { return kinetic + internal + hourglass + damping - external_work - initial_total; }
   // |balance error| over the largest energy seen (-).
   double relative_balance_error() const { return peak > 0.0 ? std::abs(balance_error()) / peak : 0.0; }
 };

@@ -51,8 +51,7 @@ Hex8Reference make_hex8_reference(const double X[8][3]) {
     for (int b = 0; b < 8; ++b)
       for (int i = 0; i < 3; ++i) h[i] += kHourglassBase[m][b] * X[b][i];
     for (int a = 0; a < 8; ++a)
-      ref.gamma[m][a] = kHourglassBase[m][a] - (h[0] * ref.grad[a][0] + h[1] * ref.grad[a][1] +
-                                                h[2] * ref.grad[a][2]);
+      ref.gamma[m][a] = kHourglassBase[m][a] - (h[0] * ref.grad[a][0] + h[1] * ref.grad[a][1] + h[2] * ref.grad[a][2]);
   }
   for (int a = 0; a < 8; ++a) {
     for (int j = 0; j < 3; ++j) ref.grad4[a][j] = ref.grad[a][j];
@@ -81,8 +80,8 @@ const char* to_string(HourglassForm form) {
 HourglassForm parse_hourglass_form(const char* name) {
   if (std::strcmp(name, "assumed-strain") == 0) return HourglassForm::AssumedStrain;
   if (std::strcmp(name, "flanagan-belytschko") == 0) return HourglassForm::FlanaganBelytschko;
-  throw InvalidParameter("hourglass.form", std::string("unknown form '") + name +
-                                               "' (expected assumed-strain or flanagan-belytschko)");
+  throw InvalidParameter("hourglass.form",
+                         std::string("unknown form '") + name + "' (expected assumed-strain or flanagan-belytschko)");
 }
 
 Tet4Reference make_tet4_reference(const double X[4][3]) {

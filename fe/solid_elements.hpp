@@ -51,20 +51,20 @@ inline constexpr double kHourglassBase[4][8] = {{1, -1, 1, -1, 1, -1, 1, -1},
 //   FlanaganBelytschko  isotropic spring per mode and direction,
 //                       k = stiffness E V0 sum_a |b_a|^2 / 72 (Flanagan & Belytschko 1981).
 enum class HourglassForm { AssumedStrain, FlanaganBelytschko };
-const char* to_string(HourglassForm form);  // "assumed-strain" | "flanagan-belytschko"
+const char* to_string(HourglassForm form);             // "assumed-strain" | "flanagan-belytschko"
 HourglassForm parse_hourglass_form(const char* name);  // throws InvalidParameter
 
 // Per-element data computed once from the reference configuration.
 struct Hex8Reference {
   // Hot data first: the kernel reads only these (8 cache lines per element).
-  double volume;          // V0 (m^3)
-  double sum_grad_sq;     // sum_a b_a . b_a (1/m^2), scales the hourglass coefficients
+  double volume;       // V0 (m^3)
+  double sum_grad_sq;  // sum_a b_a . b_a (1/m^2), scales the hourglass coefficients
   // grad4[a] = (b_a, 0) and gamma_t[a][m] = gamma^m_a, padded for 4-wide loops.
   alignas(32) double grad4[8][4];
   alignas(32) double gamma_t[8][4];
   // The same data in natural layouts, for assembly, tests and output (not the kernel).
-  double grad[8][3];      // b_a (1/m)
-  double gamma[4][8];     // FB hourglass vectors (-)
+  double grad[8][3];   // b_a (1/m)
+  double gamma[4][8];  // FB hourglass vectors (-)
   // Assumed-strain form: the element's local axes (axes[i] = unit axis i, the columns
   // of the rotation of the polar decomposition of J0 = dX/dxi at the centre) and the
   // half-lengths a_i = |J0 e_i|.
@@ -74,7 +74,7 @@ struct Hex8Reference {
 struct Tet4Reference {
   double grad[4][3];    // grad0 N_a (1/m)
   double grad_t[3][4];  // the same, component-major: the kernel's layout
-  double volume;      // V0 (m^3)
+  double volume;        // V0 (m^3)
 };
 
 // b_a and V0 by exact 2x2x2 Gauss integration of dN/dX det J; throws nothing, returns
@@ -84,13 +84,13 @@ Tet4Reference make_tet4_reference(const double X[4][3]);
 
 // Material and control constants of one element (already mass-scaled).
 struct SolidElementConstants {
-  double shear_modulus;     // mu (Pa)
-  double lame_lambda;       // lambda (Pa)
-  double bulk_modulus;      // kappa (Pa)
-  double wave_speed;        // dilatational c at the element's (scaled) density (m/s)
-  double density;           // rho (kg/m^3), after mass scaling
-  double beta;              // Rayleigh stiffness-proportional coefficient (s)
-  BulkViscosity bulk;       // C0, C1
+  double shear_modulus;        // mu (Pa)
+  double lame_lambda;          // lambda (Pa)
+  double bulk_modulus;         // kappa (Pa)
+  double wave_speed;           // dilatational c at the element's (scaled) density (m/s)
+  double density;              // rho (kg/m^3), after mass scaling
+  double beta;                 // Rayleigh stiffness-proportional coefficient (s)
+  BulkViscosity bulk;          // C0, C1
   double hourglass_stiffness;  // FB: k (N/m), per mode and direction; 0 for AssumedStrain
   double hourglass_damping;    // d (N s/m), per mode and direction (FB viscous form)
   HourglassForm hourglass_form;
@@ -158,15 +158,15 @@ inline double assumed_strain_hourglass_gradient(const double Q[3][4], const doub
 // a, which is how structure-of-arrays node data gathers, and lets the small matrix
 // products below run on contiguous rows.
 struct SolidElementResult {
-  double force[3][8];        // internal force f_int[c][a] (N); M a = f_ext - f_int
-  double elastic_energy = 0;    // V0 W(F) (J)
-  double hourglass_energy = 0;  // 1/2 k sum |q|^2 (J)
-  double viscous_power = 0;     // bulk viscosity + Rayleigh beta dissipation (W), >= 0
-  double hourglass_power = 0;   // viscous hourglass dissipation (W), >= 0
-  double stable_step = 0;       // critical step of Table 1 at the current geometry (s)
-  double jacobian = 0;          // J = det F
-  double von_mises_squared = 0; // squared equivalent Cauchy stress (Pa^2)
-  double pressure = 0;          // -tr(sigma)/3 (Pa)
+  double force[3][8];            // internal force f_int[c][a] (N); M a = f_ext - f_int
+  double elastic_energy = 0;     // V0 W(F) (J)
+  double hourglass_energy = 0;   // 1/2 k sum |q|^2 (J)
+  double viscous_power = 0;      // bulk viscosity + Rayleigh beta dissipation (W), >= 0
+  double hourglass_power = 0;    // viscous hourglass dissipation (W), >= 0
+  double stable_step = 0;        // critical step of Table 1 at the current geometry (s)
+  double jacobian = 0;           // J = det F
+  double von_mises_squared = 0;  // squared equivalent Cauchy stress (Pa^2)
+  double pressure = 0;           // -tr(sigma)/3 (Pa)
 };
 
 namespace detail {
@@ -221,9 +221,9 @@ inline double damped_solid_step(double Le, double trD, const SolidElementConstan
 // Common part of both element types: from F and Fdot, the first Piola stress P
 // (elastic + viscous) and the stress measures. Returns P.
 template <MaterialModel Model>
-[[gnu::always_inline]] inline Mat3 first_piola(const Mat3& F, const Mat3& Fdot, double J, double Le_of_volume_area_ratio,
-                        const SolidElementConstants& k, SolidElementResult& out, double volume0,
-                        const PointStress& elastic) {
+[[gnu::always_inline]] inline Mat3 first_piola(const Mat3& F, const Mat3& Fdot, double J,
+                                               double Le_of_volume_area_ratio, const SolidElementConstants& k,
+                                               SolidElementResult& out, double volume0, const PointStress& elastic) {
   Mat3 P;
   if constexpr (Model == MaterialModel::LinearElastic) {
     // Small strain: P = sigma, D = sym(Fdot).
@@ -330,7 +330,8 @@ inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restr
         r[m] = k.hourglass_stiffness * q[i][m] + d_total * qd[i][m];
       }
       for (int a = 0; a < 8; ++a)
-        f[i][a] += ref.gamma_t[a][0] * r[0] + ref.gamma_t[a][1] * r[1] + ref.gamma_t[a][2] * r[2] + ref.gamma_t[a][3] * r[3];
+        f[i][a] +=
+            ref.gamma_t[a][0] * r[0] + ref.gamma_t[a][1] * r[1] + ref.gamma_t[a][2] * r[2] + ref.gamma_t[a][3] * r[3];
     }
     out.hourglass_energy = 0.5 * k.hourglass_stiffness * stored;
     out.hourglass_power = k.hourglass_damping * qdot2;
@@ -372,7 +373,8 @@ inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restr
       }
       const Eigen::Vector3d h = Finv.transpose() * dUdp, hd = Finv.transpose() * dDdp;
       for (int a = 0; a < 8; ++a) {
-        const double w = ref.gamma_t[a][r] - (ref.grad4[a][0] * p[r][0] + ref.grad4[a][1] * p[r][1] + ref.grad4[a][2] * p[r][2]);
+        const double w =
+            ref.gamma_t[a][r] - (ref.grad4[a][0] * p[r][0] + ref.grad4[a][1] * p[r][1] + ref.grad4[a][2] * p[r][2]);
         for (int i = 0; i < 3; ++i) f[i][a] += h[i] * w + hd[i] * ref.gamma_t[a][r];
       }
     }
@@ -391,8 +393,7 @@ inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restr
 
 namespace detail {
 // F = sum_a x_a (x) grad0 N_a and Fdot likewise, for the constant-strain tet.
-inline void tet4_gradients(const Tet4Reference& ref, const double x[3][4], const double v[3][4], Mat3& F,
-                           Mat3& Fdot) {
+inline void tet4_gradients(const Tet4Reference& ref, const double x[3][4], const double v[3][4], Mat3& F, Mat3& Fdot) {
   F.setZero();
   Fdot.setZero();
   for (int a = 0; a < 4; ++a)
@@ -406,8 +407,7 @@ inline void tet4_gradients(const Tet4Reference& ref, const double x[3][4], const
 inline void tet4_nodal_forces(const Tet4Reference& ref, const Mat3& P, SolidElementResult& out) {
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i)
-      out.force[i][a] = ref.volume * (P(i, 0) * ref.grad[a][0] + P(i, 1) * ref.grad[a][1] +
-                                      P(i, 2) * ref.grad[a][2]);
+      out.force[i][a] = ref.volume * (P(i, 0) * ref.grad[a][0] + P(i, 1) * ref.grad[a][1] + P(i, 2) * ref.grad[a][2]);
 }
 }  // namespace detail
 
@@ -446,9 +446,9 @@ inline double tet4_jacobian(const Tet4Reference& ref, const double x[3][4]) {
 // nodal pressures p_n = kappa (J_n - 1), J_n = V_n / V0_n over the nodal patches.
 // The volumetric energy is stored per node by the caller, so elastic_energy holds
 // the deviatoric part only. The force is the exact gradient of that total energy.
-inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[3][4],
-                                      const double v[3][4], double element_pressure,
-                                      const SolidElementConstants& k, SolidElementResult& out) {
+inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[3][4], const double v[3][4],
+                                      double element_pressure, const SolidElementConstants& k,
+                                      SolidElementResult& out) {
   Mat3 F, Fdot;
   detail::tet4_gradients(ref, x, v, F, Fdot);
   const double J = F.determinant();

@@ -36,8 +36,7 @@ double plate_wave_speed(double youngs_modulus, double density, double poisson) {
 }
 
 double dilatational_wave_speed(double youngs_modulus, double density, double poisson) {
-  return std::sqrt(youngs_modulus * (1.0 - poisson) /
-                   ((1.0 + poisson) * (1.0 - 2.0 * poisson) * density));
+  return std::sqrt(youngs_modulus * (1.0 - poisson) / ((1.0 + poisson) * (1.0 - 2.0 * poisson) * density));
 }
 
 double wave_speed(StableStepElement element, double youngs_modulus, double density, double poisson) {
@@ -79,19 +78,16 @@ double shell_tri_characteristic_length(const double p[3][3]) {
 
 double hex_characteristic_length(const double p[8][3]) { return hex8_volume(p) / hex8_max_face_area(p); }
 
-double tet_characteristic_length(const double p[4][3]) {
-  return 3.0 * tet4_volume(p) / tet4_max_face_area(p);
-}
+double tet_characteristic_length(const double p[4][3]) { return 3.0 * tet4_volume(p) / tet4_max_face_area(p); }
 
-double bulk_viscosity_speed(double characteristic_length, double wave_speed,
-                            double volumetric_strain_rate, const BulkViscosity& bulk) {
+double bulk_viscosity_speed(double characteristic_length, double wave_speed, double volumetric_strain_rate,
+                            const BulkViscosity& bulk) {
   if (volumetric_strain_rate >= 0.0) return 0.0;
   return bulk.linear * wave_speed + bulk.quadratic * characteristic_length * std::abs(volumetric_strain_rate);
 }
 
-ElementStableStep reference_element_stable_step(StableStepElement element, double a, double b,
-                                                double c, double youngs_modulus, double density,
-                                                double poisson) {
+ElementStableStep reference_element_stable_step(StableStepElement element, double a, double b, double c,
+                                                double youngs_modulus, double density, double poisson) {
   ElementStableStep out{};
   out.wave_speed = wave_speed(element, youngs_modulus, density, poisson);
   switch (element) {
@@ -111,8 +107,7 @@ ElementStableStep reference_element_stable_step(StableStepElement element, doubl
       break;
     }
     case StableStepElement::SolidHex: {
-      const double p[8][3] = {{0, 0, 0}, {a, 0, 0}, {a, b, 0}, {0, b, 0},
-                              {0, 0, c}, {a, 0, c}, {a, b, c}, {0, b, c}};
+      const double p[8][3] = {{0, 0, 0}, {a, 0, 0}, {a, b, 0}, {0, b, 0}, {0, 0, c}, {a, 0, c}, {a, b, c}, {0, b, c}};
       out.characteristic_length = hex_characteristic_length(p);
       break;
     }

@@ -13,14 +13,14 @@ const char* to_string(StableStepElement element);
 StableStepElement parse_stable_step_element(const char* name);
 
 // Wave speeds of Table 1.
-double bar_wave_speed(double youngs_modulus, double density);                       // c_b = sqrt(E/rho)
-double plate_wave_speed(double youngs_modulus, double density, double poisson);     // c_b / sqrt(1 - nu^2)
+double bar_wave_speed(double youngs_modulus, double density);                    // c_b = sqrt(E/rho)
+double plate_wave_speed(double youngs_modulus, double density, double poisson);  // c_b / sqrt(1 - nu^2)
 double dilatational_wave_speed(double youngs_modulus, double density, double poisson);
 // sqrt(E (1 - nu) / ((1 + nu)(1 - 2 nu) rho))
 double wave_speed(StableStepElement element, double youngs_modulus, double density, double poisson);
 
 // Characteristic lengths Le of Table 1 from node coordinates p[n][3].
-double beam_characteristic_length(const double p[2][3]);       // element length
+double beam_characteristic_length(const double p[2][3]);        // element length
 double shell_quad_characteristic_length(const double p[4][3]);  // A / max side
 double shell_tri_characteristic_length(const double p[3][3]);   // A / (max side / 2) = 2 A / max side
 double hex_characteristic_length(const double p[8][3]);         // V / largest face area
@@ -33,8 +33,8 @@ struct BulkViscosity {
 };
 
 // Q of Table 1: C1 c + C0 Le |tr(D)| in compression (tr D < 0), else 0 (1/s * m = m/s).
-double bulk_viscosity_speed(double characteristic_length, double wave_speed,
-                            double volumetric_strain_rate, const BulkViscosity& bulk);
+double bulk_viscosity_speed(double characteristic_length, double wave_speed, double volumetric_strain_rate,
+                            const BulkViscosity& bulk);
 
 // dt_c = Le / (Q + sqrt(Q^2 + c^2)); with Q = 0 this is Le / c.
 inline double solid_critical_time_step(double characteristic_length, double wave_speed, double q) {
@@ -50,8 +50,7 @@ struct ElementStableStep {
 // Reference geometries of the `cosim timestep` command: beam of length a;
 // shell-quad a x b rectangle; shell-tri right triangle with legs a, b;
 // solid-hex a x b x c box; solid-tet the corner tet with legs a, b, c.
-ElementStableStep reference_element_stable_step(StableStepElement element, double a, double b,
-                                                double c, double youngs_modulus, double density,
-                                                double poisson);
+ElementStableStep reference_element_stable_step(StableStepElement element, double a, double b, double c,
+                                                double youngs_modulus, double density, double poisson);
 
 }  // namespace cosim::fe

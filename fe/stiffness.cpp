@@ -16,8 +16,8 @@ using Triplets = std::vector<Eigen::Triplet<double>>;
 //   K_ab,ij = V0 (lambda b_a,i b_b,j + mu b_a,j b_b,i + mu (b_a . b_b) delta_ij).
 // The nodal-pressure tet's deviatoric part is the same with lambda = -2 mu / 3
 // (C_dev = 2 mu (I_sym - 1/3 I (x) I)).
-void add_isotropic(Triplets& out, const Index* nodes, int npe, const double (*b)[3], double volume,
-                   double lambda, double mu) {
+void add_isotropic(Triplets& out, const Index* nodes, int npe, const double (*b)[3], double volume, double lambda,
+                   double mu) {
   for (int a = 0; a < npe; ++a)
     for (int c = 0; c < npe; ++c) {
       const double dot = b[a][0] * b[c][0] + b[a][1] * b[c][1] + b[a][2] * b[c][2];

@@ -11,12 +11,9 @@ namespace cosim::rigid {
 
 const char* to_string(ProfileKind kind) {
   switch (kind) {
-    case ProfileKind::Step:
-      return "step";
-    case ProfileKind::Trapezoidal:
-      return "trapezoidal";
-    case ProfileKind::SCurve:
-      return "s_curve";
+    case ProfileKind::Step: return "step";
+    case ProfileKind::Trapezoidal: return "trapezoidal";
+    case ProfileKind::SCurve: return "s_curve";
   }
   return "unknown";
 }
@@ -24,32 +21,28 @@ const char* to_string(ProfileKind kind) {
 MotionProfile::MotionProfile() = default;
 
 MotionProfile::MotionProfile(MotionProfileSpec spec) : spec_(std::move(spec)) {
-  const auto level_name = [](std::size_t i, const char* field) {
-    return "levels[" + std::to_string(i) + "]." + field;
-  };
+  const auto level_name = [](std::size_t i, const char* field) { return "levels[" + std::to_string(i) + "]." + field; };
   if (!std::isfinite(spec_.initial_value)) {
     throw InvalidParameter("initial_value", "must be finite");
   }
   const bool ramps = spec_.kind != ProfileKind::Step;
   if (ramps && !(std::isfinite(spec_.a_max) && spec_.a_max > 0.0)) {
-    throw InvalidParameter("a_max", std::string("must be finite and > 0 for a ") +
-                                        to_string(spec_.kind) + " profile, got " +
-                                        std::to_string(spec_.a_max));
+    throw InvalidParameter("a_max", std::string("must be finite and > 0 for a ") + to_string(spec_.kind) +
+                                        " profile, got " + std::to_string(spec_.a_max));
   }
   if (spec_.kind == ProfileKind::SCurve && !(std::isfinite(spec_.j_max) && spec_.j_max > 0.0)) {
-    throw InvalidParameter("j_max", "must be finite and > 0 for an s_curve profile, got " +
-                                        std::to_string(spec_.j_max));
+    throw InvalidParameter("j_max",
+                           "must be finite and > 0 for an s_curve profile, got " + std::to_string(spec_.j_max));
   }
   for (std::size_t i = 0; i < spec_.levels.size(); ++i) {
     const ProfileLevel& level = spec_.levels[i];
     if (!std::isfinite(level.t_start) || level.t_start < 0.0) {
-      throw InvalidParameter(level_name(i, "t_start"), "must be finite and >= 0, got " +
-                                                           std::to_string(level.t_start));
+      throw InvalidParameter(level_name(i, "t_start"), "must be finite and >= 0, got " + std::to_string(level.t_start));
     }
     if (i > 0 && !(level.t_start > spec_.levels[i - 1].t_start)) {
       throw InvalidParameter(level_name(i, "t_start"),
-                             "times must increase strictly: " + std::to_string(level.t_start) +
-                                 " s after " + std::to_string(spec_.levels[i - 1].t_start) + " s");
+                             "times must increase strictly: " + std::to_string(level.t_start) + " s after " +
+                                 std::to_string(spec_.levels[i - 1].t_start) + " s");
     }
     if (!std::isfinite(level.value)) {
       throw InvalidParameter(level_name(i, "value"), "must be finite");
@@ -89,12 +82,11 @@ MotionProfile::MotionProfile(MotionProfileSpec spec) : spec_(std::move(spec)) {
       r.duration = 2.0 * r.t_jerk + r.t_accel;
     }
     if (i + 1 < spec_.levels.size() && r.t0 + r.duration > spec_.levels[i + 1].t_start) {
-      throw InvalidParameter(
-          level_name(i + 1, "t_start"),
-          "the " + std::string(to_string(spec_.kind)) + " ramp from " + std::to_string(r.v0) +
-              " to " + std::to_string(r.v1) + " starting at " + std::to_string(r.t0) +
-              " s lasts " + std::to_string(r.duration) +
-              " s and must end before the next level starts (raise a_max/j_max or delay it)");
+      throw InvalidParameter(level_name(i + 1, "t_start"),
+                             "the " + std::string(to_string(spec_.kind)) + " ramp from " + std::to_string(r.v0) +
+                                 " to " + std::to_string(r.v1) + " starting at " + std::to_string(r.t0) + " s lasts " +
+                                 std::to_string(r.duration) +
+                                 " s and must end before the next level starts (raise a_max/j_max or delay it)");
     }
     // Integral from 0 to t0: the previous ramp covered (v0 + v1) T / 2 (both ramp shapes
     // are point-symmetric about their midpoint), then the level held.
@@ -122,8 +114,7 @@ MotionProfile MotionProfile::steps(std::vector<ProfileLevel> levels, double init
   return MotionProfile(std::move(spec));
 }
 
-MotionProfile MotionProfile::trapezoidal(std::vector<ProfileLevel> levels, double a_max,
-                                         double initial_value) {
+MotionProfile MotionProfile::trapezoidal(std::vector<ProfileLevel> levels, double a_max, double initial_value) {
   MotionProfileSpec spec;
   spec.kind = ProfileKind::Trapezoidal;
   spec.levels = std::move(levels);
@@ -132,8 +123,8 @@ MotionProfile MotionProfile::trapezoidal(std::vector<ProfileLevel> levels, doubl
   return MotionProfile(std::move(spec));
 }
 
-MotionProfile MotionProfile::s_curve(std::vector<ProfileLevel> levels, double a_max,
-                                     double j_max, double initial_value) {
+MotionProfile MotionProfile::s_curve(std::vector<ProfileLevel> levels, double a_max, double j_max,
+                                     double initial_value) {
   MotionProfileSpec spec;
   spec.kind = ProfileKind::SCurve;
   spec.levels = std::move(levels);
@@ -146,8 +137,8 @@ MotionProfile MotionProfile::s_curve(std::vector<ProfileLevel> levels, double a_
 MotionProfile::Sample MotionProfile::sample(double t) const {
   Sample s;
   // Last ramp with t0 <= t.
-  const auto it = std::upper_bound(ramps_.begin(), ramps_.end(), t,
-                                   [](double time, const Ramp& r) { return time < r.t0; });
+  const auto it =
+      std::upper_bound(ramps_.begin(), ramps_.end(), t, [](double time, const Ramp& r) { return time < r.t0; });
   if (it == ramps_.begin()) {
     s.value = spec_.initial_value;
     s.integral = spec_.initial_value * t;

@@ -30,9 +30,7 @@ namespace cosim::rigid {
 
 // 1 rpm = 2 pi / 60 rad/s.
 constexpr double rpm_to_rad_per_s(double rpm) { return rpm * (2.0 * 3.14159265358979323846 / 60.0); }
-constexpr double rad_per_s_to_rpm(double rad_per_s) {
-  return rad_per_s * (60.0 / (2.0 * 3.14159265358979323846));
-}
+constexpr double rad_per_s_to_rpm(double rad_per_s) { return rad_per_s * (60.0 / (2.0 * 3.14159265358979323846)); }
 
 enum class ProfileKind { Step, Trapezoidal, SCurve };
 const char* to_string(ProfileKind kind);
@@ -68,8 +66,7 @@ class MotionProfile {
 
   static MotionProfile constant(double value);
   static MotionProfile steps(std::vector<ProfileLevel> levels, double initial_value = 0.0);
-  static MotionProfile trapezoidal(std::vector<ProfileLevel> levels, double a_max,
-                                   double initial_value = 0.0);
+  static MotionProfile trapezoidal(std::vector<ProfileLevel> levels, double a_max, double initial_value = 0.0);
   static MotionProfile s_curve(std::vector<ProfileLevel> levels, double a_max, double j_max,
                                double initial_value = 0.0);
 

@@ -36,8 +36,7 @@ bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
 // Bound on the root iterations: enough for plain bisection down to the smallest
 // subnormal spacing (digits - min_exponent = 1074, Eberly's maxIterations); Newton
 // steps make the usual count 5 to 30.
-constexpr int kMaxRootIterations =
-    std::numeric_limits<double>::digits - std::numeric_limits<double>::min_exponent + 8;
+constexpr int kMaxRootIterations = std::numeric_limits<double>::digits - std::numeric_limits<double>::min_exponent + 8;
 
 template <int M>
 double ellipsoid_root(const double (&n)[M], const double (&d)[M], double z_last, double g) {
@@ -184,9 +183,8 @@ void closest_point_ellipsoid(const double e[3], const double y[3], double x[3]) 
 
 // ---- Ericson 2005, sec. 5.1.5: closest point on triangle abc to p. `face` is true
 // when it lies in the triangle's interior region.
-Eigen::Vector3d closest_point_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                                       bool& face) {
+Eigen::Vector3d closest_point_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c, bool& face) {
   face = false;
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
@@ -213,63 +211,58 @@ Eigen::Vector3d closest_point_triangle(const Eigen::Vector3d& p, const Eigen::Ve
 }  // namespace
 
 const char* shape_name(const Shape& shape) {
-  return std::visit(Overloaded{[](const Box&) { return "box"; },
-                               [](const Cylinder&) { return "cylinder"; },
-                               [](const Plane&) { return "plane"; },
-                               [](const Ellipsoid&) { return "ellipsoid"; },
+  return std::visit(Overloaded{[](const Box&) { return "box"; }, [](const Cylinder&) { return "cylinder"; },
+                               [](const Plane&) { return "plane"; }, [](const Ellipsoid&) { return "ellipsoid"; },
                                [](const TriangleMesh&) { return "mesh"; }},
                     shape);
 }
 
 void validate(const Shape& shape) {
-  std::visit(
-      Overloaded{
-          [](const Box& s) {
-            if (!(positive_finite(s.half_extents.x()) && positive_finite(s.half_extents.y()) &&
-                  positive_finite(s.half_extents.z()))) {
-              throw InvalidParameter("box.half_extents", "must be finite and > 0");
-            }
-          },
-          [](const Cylinder& s) {
-            if (!positive_finite(s.radius)) {
-              throw InvalidParameter("cylinder.radius", "must be finite and > 0");
-            }
-            if (!positive_finite(s.half_height)) {
-              throw InvalidParameter("cylinder.half_height", "must be finite and > 0");
-            }
-          },
-          [](const Plane&) {},
-          [](const Ellipsoid& s) {
-            if (!(positive_finite(s.semi_axes.x()) && positive_finite(s.semi_axes.y()) &&
-                  positive_finite(s.semi_axes.z()))) {
-              throw InvalidParameter("ellipsoid.semi_axes", "must be finite and > 0");
-            }
-          },
-          [](const TriangleMesh& s) {
-            if (s.vertices.empty()) throw InvalidParameter("mesh.vertices", "empty");
-            if (s.triangles.empty()) throw InvalidParameter("mesh.triangles", "empty");
-            for (std::size_t i = 0; i < s.vertices.size(); ++i) {
-              if (!s.vertices[i].allFinite()) {
-                throw InvalidParameter("mesh.vertices[" + std::to_string(i) + "]",
-                                       "must be finite");
-              }
-            }
-            const int n = static_cast<int>(s.vertices.size());
-            for (std::size_t i = 0; i < s.triangles.size(); ++i) {
-              const auto& t = s.triangles[i];
-              const std::string name = "mesh.triangles[" + std::to_string(i) + "]";
-              for (int v : t) {
-                if (v < 0 || v >= n) {
-                  throw InvalidParameter(name, "vertex index " + std::to_string(v) +
-                                                   " outside [0, " + std::to_string(n) + ")");
-                }
-              }
-              const Eigen::Vector3d cr = (s.vertices[t[1]] - s.vertices[t[0]])
-                                             .cross(s.vertices[t[2]] - s.vertices[t[0]]);
-              if (!(cr.squaredNorm() > 0.0)) throw InvalidParameter(name, "zero area");
-            }
-          }},
-      shape);
+  std::visit(Overloaded{[](const Box& s) {
+                          if (!(positive_finite(s.half_extents.x()) && positive_finite(s.half_extents.y()) &&
+                                positive_finite(s.half_extents.z()))) {
+                            throw InvalidParameter("box.half_extents", "must be finite and > 0");
+                          }
+                        },
+                        [](const Cylinder& s) {
+                          if (!positive_finite(s.radius)) {
+                            throw InvalidParameter("cylinder.radius", "must be finite and > 0");
+                          }
+                          if (!positive_finite(s.half_height)) {
+                            throw InvalidParameter("cylinder.half_height", "must be finite and > 0");
+                          }
+                        },
+                        [](const Plane&) {},
+                        [](const Ellipsoid& s) {
+                          if (!(positive_finite(s.semi_axes.x()) && positive_finite(s.semi_axes.y()) &&
+                                positive_finite(s.semi_axes.z()))) {
+                            throw InvalidParameter("ellipsoid.semi_axes", "must be finite and > 0");
+                          }
+                        },
+                        [](const TriangleMesh& s) {
+                          if (s.vertices.empty()) throw InvalidParameter("mesh.vertices", "empty");
+                          if (s.triangles.empty()) throw InvalidParameter("mesh.triangles", "empty");
+                          for (std::size_t i = 0; i < s.vertices.size(); ++i) {
+                            if (!s.vertices[i].allFinite()) {
+                              throw InvalidParameter("mesh.vertices[" + std::to_string(i) + "]", "must be finite");
+                            }
+                          }
+                          const int n = static_cast<int>(s.vertices.size());
+                          for (std::size_t i = 0; i < s.triangles.size(); ++i) {
+                            const auto& t = s.triangles[i];
+                            const std::string name = "mesh.triangles[" + std::to_string(i) + "]";
+                            for (int v : t) {
+                              if (v < 0 || v >= n) {
+                                throw InvalidParameter(name, "vertex index " + std::to_string(v) + " outside [0, " +
+                                                                 std::to_string(n) + ")");
+                              }
+                            }
+                            const Eigen::Vector3d cr =
+                                (s.vertices[t[1]] - s.vertices[t[0]]).cross(s.vertices[t[2]] - s.vertices[t[0]]);
+                            if (!(cr.squaredNorm() > 0.0)) throw InvalidParameter(name, "zero area");
+                          }
+                        }},
+             shape);
 }
 
 // ---- AABB -------------------------------------------------------------------------
@@ -304,8 +297,7 @@ MassProperties mass_properties(const Box& s, double density) {
   MassProperties mp;
   mp.mass = density * volume(s);
   mp.inertia.diagonal() << mp.mass * (h.y() * h.y() + h.z() * h.z()) / 3.0,
-      mp.mass * (h.x() * h.x() + h.z() * h.z()) / 3.0,
-      mp.mass * (h.x() * h.x() + h.y() * h.y()) / 3.0;
+      mp.mass * (h.x() * h.x() + h.z() * h.z()) / 3.0, mp.mass * (h.x() * h.x() + h.y() * h.y()) / 3.0;
   return mp;
 }
 
@@ -339,8 +331,8 @@ namespace {
 // of the outward-oriented triangles (divergence theorem). Coordinates are taken
 // relative to `origin` to limit cancellation.
 void polyhedral_integrals(const TriangleMesh& s, const Eigen::Vector3d& origin, double out[10]) {
-  const auto subexpressions = [](double w0, double w1, double w2, double& f1, double& f2,
-                                 double& f3, double& g0, double& g1, double& g2) {
+  const auto subexpressions = [](double w0, double w1, double w2, double& f1, double& f2, double& f3, double& g0,
+                                 double& g1, double& g2) {
     const double temp0 = w0 + w1;
     f1 = temp0 + w2;
     const double temp1 = w0 * w0;
@@ -362,8 +354,7 @@ void polyhedral_integrals(const TriangleMesh& s, const Eigen::Vector3d& origin, 
     const double a1 = x1 - x0, b1 = y1 - y0, c1 = z1 - z0;
     const double a2 = x2 - x0, b2 = y2 - y0, c2 = z2 - z0;
     const double d0 = b1 * c2 - b2 * c1, d1 = a2 * c1 - a1 * c2, d2 = a1 * b2 - a2 * b1;
-    double f1x, f2x, f3x, g0x, g1x, g2x, f1y, f2y, f3y, g0y, g1y, g2y, f1z, f2z, f3z, g0z, g1z,
-        g2z;
+    double f1x, f2x, f3x, g0x, g1x, g2x, f1y, f2y, f3y, g0y, g1y, g2y, f1z, f2z, f3z, g0z, g1z, g2z;
     subexpressions(x0, x1, x2, f1x, f2x, f3x, g0x, g1x, g2x);
     subexpressions(y0, y1, y2, f1y, f2y, f3y, g0y, g1y, g2y);
     subexpressions(z0, z1, z2, f1z, f2z, f3z, g0z, g1z, g2z);
@@ -378,8 +369,8 @@ void polyhedral_integrals(const TriangleMesh& s, const Eigen::Vector3d& origin, 
     integral[8] += d1 * (z0 * g0y + z1 * g1y + z2 * g2y);
     integral[9] += d2 * (x0 * g0z + x1 * g1z + x2 * g2z);
   }
-  constexpr double mult[10] = {1.0 / 6,   1.0 / 24,  1.0 / 24,  1.0 / 24,  1.0 / 60,
-                               1.0 / 60,  1.0 / 60,  1.0 / 120, 1.0 / 120, 1.0 / 120};
+  constexpr double mult[10] = {1.0 / 6,  1.0 / 24, 1.0 / 24,  1.0 / 24,  1.0 / 60,
+                               1.0 / 60, 1.0 / 60, 1.0 / 120, 1.0 / 120, 1.0 / 120};
   for (int i = 0; i < 10; ++i) out[i] = integral[i] * mult[i];
 }
 
@@ -432,21 +423,16 @@ MassProperties mass_properties_for_mass(const Shape& s, double mass) {
   if (!positive_finite(mass)) throw InvalidParameter("mass", "must be finite and > 0");
   const double v = volume(s);
   if (!std::isfinite(v)) {
-    throw InvalidParameter("shape", std::string("a ") + shape_name(s) +
-                                        " has infinite volume: it can only be static");
+    throw InvalidParameter("shape", std::string("a ") + shape_name(s) + " has infinite volume: it can only be static");
   }
   return mass_properties(s, mass / v);
 }
 
 // ---- Volume -----------------------------------------------------------------------
-double volume(const Box& s) {
-  return 8.0 * s.half_extents.x() * s.half_extents.y() * s.half_extents.z();
-}
+double volume(const Box& s) { return 8.0 * s.half_extents.x() * s.half_extents.y() * s.half_extents.z(); }
 double volume(const Cylinder& s) { return 2.0 * kPi * s.radius * s.radius * s.half_height; }
 double volume(const Plane&) { return std::numeric_limits<double>::infinity(); }
-double volume(const Ellipsoid& s) {
-  return 4.0 / 3.0 * kPi * s.semi_axes.x() * s.semi_axes.y() * s.semi_axes.z();
-}
+double volume(const Ellipsoid& s) { return 4.0 / 3.0 * kPi * s.semi_axes.x() * s.semi_axes.y() * s.semi_axes.z(); }
 double volume(const TriangleMesh& s) {
   require_closed(s);
   double in[10];
@@ -498,8 +484,7 @@ SignedDistance signed_distance(const TriangleMesh& s, const Eigen::Vector3d& p) 
   for (std::size_t i = 0; i < s.triangles.size(); ++i) {
     const auto& t = s.triangles[i];
     bool face = false;
-    const Eigen::Vector3d q =
-        closest_point_triangle(p, s.vertices[t[0]], s.vertices[t[1]], s.vertices[t[2]], face);
+    const Eigen::Vector3d q = closest_point_triangle(p, s.vertices[t[0]], s.vertices[t[1]], s.vertices[t[2]], face);
     const double d2 = (p - q).squaredNorm();
     if (d2 < best) {
       best = d2;

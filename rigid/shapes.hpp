@@ -39,7 +39,7 @@ struct MassProperties {
 };
 
 struct SignedDistance {
-  double distance = 0.0;                             // < 0 inside, > 0 outside
+  double distance = 0.0;                              // < 0 inside, > 0 outside
   Eigen::Vector3d normal = Eigen::Vector3d::UnitY();  // outward unit normal at `closest`
   Eigen::Vector3d closest = Eigen::Vector3d::Zero();  // closest point on the surface
 };
@@ -169,8 +169,7 @@ inline SignedDistance signed_distance(const Cylinder& s, const Eigen::Vector3d& 
   if (qr > 0.0 || qy > 0.0) {
     // Outside: clamp rho to [0, r] and y to [-h, h].
     const double scale = qr > 0.0 ? s.radius / rho : 1.0;
-    r.closest = Eigen::Vector3d(p.x() * scale, std::clamp(p.y(), -s.half_height, s.half_height),
-                                p.z() * scale);
+    r.closest = Eigen::Vector3d(p.x() * scale, std::clamp(p.y(), -s.half_height, s.half_height), p.z() * scale);
     const Eigen::Vector3d d = p - r.closest;
     r.distance = d.norm();
     r.normal = d / r.distance;

@@ -50,7 +50,7 @@ TriangleMesh read_obj(std::istream& in, const std::string& name) {
   struct PendingFace {
     std::vector<long long> indices;  // as written (1-based or negative)
     int line;
-    std::size_t vertices_before;     // for negative (relative) indices
+    std::size_t vertices_before;  // for negative (relative) indices
   };
   std::vector<PendingFace> faces;
   std::string line;
@@ -86,8 +86,9 @@ TriangleMesh read_obj(std::istream& in, const std::string& name) {
     for (long long i : f.indices) {
       const long long k = i < 0 ? static_cast<long long>(f.vertices_before) + i : i - 1;
       if (k < 0 || k >= n)
-        throw SurfaceMeshError(name, f.line, "face index " + std::to_string(i) + " refers to no vertex (" +
-                                                 std::to_string(n) + " vertices)");
+        throw SurfaceMeshError(
+            name, f.line,
+            "face index " + std::to_string(i) + " refers to no vertex (" + std::to_string(n) + " vertices)");
       v.push_back(static_cast<int>(k));
     }
     for (std::size_t j = 1; j + 1 < v.size(); ++j) mesh.triangles.push_back({v[0], v[j], v[j + 1]});
@@ -122,9 +123,11 @@ TriangleMesh read_stl_data(const std::string& data, const std::string& name) {
     return validated(std::move(mesh), name);
   }
   if (data.rfind("solid", 0) != 0) {
-    const std::string expected = data.size() >= 84 ? std::to_string(84 + 50 * static_cast<std::size_t>(count)) : "at least 84";
-    throw SurfaceMeshError(name, 0, "neither ASCII STL (no leading \"solid\") nor binary STL (" +
-                                        std::to_string(data.size()) + " bytes, expected " + expected + ")");
+    const std::string expected =
+        data.size() >= 84 ? std::to_string(84 + 50 * static_cast<std::size_t>(count)) : "at least 84";
+    throw SurfaceMeshError(name, 0,
+                           "neither ASCII STL (no leading \"solid\") nor binary STL (" + std::to_string(data.size()) +
+                               " bytes, expected " + expected + ")");
   }
   // ASCII: a small state machine over the records, with line numbers.
   std::istringstream in(data);

@@ -19,11 +19,20 @@
 
 namespace cosim::rigid {
 
+// "FILE:LINE: reason" (":LINE" only when line > 0), built with append(): GCC 12 warns
+// falsely (-Wrestrict) on ":" + std::to_string(...).
+inline std::string located(const std::string& file, int line, const std::string& reason) {
+  std::string s = file;
+  if (line > 0) s.append(":").append(std::to_string(line));
+  return s.append(": ").append(reason);
+}
+
 class SurfaceMeshError : public Error {
  public:
   SurfaceMeshError(std::string file, int line, const std::string& reason)
-      : Error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + reason),
-        file_(std::move(file)), line_(line) {}
+      : Error(located(file, line, reason)),
+        file_(std::move(file)),
+        line_(line) {}
   const std::string& file() const { return file_; }
   int line() const { return line_; }  // 0 when not tied to a line
 

@@ -23,8 +23,7 @@ btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()
 Eigen::Vector3d from_bt(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 btTransform to_bt(const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
-  const btMatrix3x3 basis(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1),
-                          r(2, 2));
+  const btMatrix3x3 basis(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2));
   return btTransform(basis, to_bt(t));
 }
 
@@ -40,12 +39,11 @@ void check_pose(const Pose& pose, const std::string& name) {
   if (!pose.rotation.allFinite() || !pose.translation.allFinite()) {
     throw InvalidParameter(name, "must be finite");
   }
-  const double orth = (pose.rotation.transpose() * pose.rotation - Eigen::Matrix3d::Identity())
-                          .cwiseAbs()
-                          .maxCoeff();
+  const double orth = (pose.rotation.transpose() * pose.rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orth > 1e-9 || pose.rotation.determinant() < 0.0) {
-    throw InvalidParameter(name + ".rotation", "must be a proper rotation matrix (R^T R = I, "
-                                               "det R = +1)");
+    throw InvalidParameter(name + ".rotation",
+                           "must be a proper rotation matrix (R^T R = I, "
+                           "det R = +1)");
   }
 }
 
@@ -66,12 +64,9 @@ Eigen::Matrix3d exp_so3(const Eigen::Vector3d& w, double h) {
 
 const char* to_string(BodyKind kind) {
   switch (kind) {
-    case BodyKind::Static:
-      return "static";
-    case BodyKind::Kinematic:
-      return "kinematic";
-    case BodyKind::Dynamic:
-      return "dynamic";
+    case BodyKind::Static: return "static";
+    case BodyKind::Kinematic: return "kinematic";
+    case BodyKind::Dynamic: return "dynamic";
   }
   return "unknown";
 }
@@ -87,12 +82,9 @@ Pose KinematicMotion::pose_at(const Pose& initial, double t) const {
   return p;
 }
 
-Eigen::Vector3d KinematicMotion::angular_velocity_at(double t) const {
-  return rotation.value(t) * axis;
-}
+Eigen::Vector3d KinematicMotion::angular_velocity_at(double t) const { return rotation.value(t) * axis; }
 
-Eigen::Vector3d KinematicMotion::point_velocity_at(const Eigen::Vector3d& world_point,
-                                                   double t) const {
+Eigen::Vector3d KinematicMotion::point_velocity_at(const Eigen::Vector3d& world_point, double t) const {
   const double s = translation.integral(t);
   const Eigen::Vector3d centre = pivot + direction * s;
   return direction * translation.value(t) + angular_velocity_at(t).cross(world_point - centre);
@@ -128,9 +120,7 @@ struct World::Impl {
     Eigen::Vector3d reaction_torque = Eigen::Vector3d::Zero();
     std::unique_ptr<btRigidBody> rb;
 
-    Eigen::Matrix3d inertia_world() const {
-      return r_wp * inertia_principal.asDiagonal() * r_wp.transpose();
-    }
+    Eigen::Matrix3d inertia_world() const { return r_wp * inertia_principal.asDiagonal() * r_wp.transpose(); }
     Eigen::Vector3d inv_inertia_world_times(const Eigen::Matrix3d& r, const Eigen::Vector3d& v) const {
       return r * (r.transpose() * v).cwiseQuotient(inertia_principal);
     }
@@ -158,8 +148,7 @@ struct World::Impl {
     dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
     solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-    world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                      solver.get(), config.get());
+    world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(), config.get());
     world->setGravity(to_bt(options.gravity));
     empty_shape = std::make_unique<btEmptyShape>();
   }
@@ -181,10 +170,8 @@ struct World::Impl {
   const Body& body(BodyId id) const { return const_cast<Impl*>(this)->body(id); }
 
   // Bullet's body: empty shape, never collides (group 0, mask 0), never sleeps.
-  void add_to_bullet(Body& b, double mass, const Eigen::Vector3d& inertia_diag,
-                     const btTransform& transform) {
-    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, empty_shape.get(),
-                                                  to_bt(inertia_diag));
+  void add_to_bullet(Body& b, double mass, const Eigen::Vector3d& inertia_diag, const btTransform& transform) {
+    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, empty_shape.get(), to_bt(inertia_diag));
     info.m_startWorldTransform = transform;
     info.m_linearDamping = 0.0;
     info.m_angularDamping = 0.0;
@@ -274,16 +261,14 @@ BodyId World::add_kinematic_body(Shape shape, const Pose& initial_pose, Kinemati
   b.shape = std::move(shape);
   b.initial_pose = initial_pose;
   b.motion = std::move(motion);
-  impl_->add_to_bullet(b, 0.0, Eigen::Vector3d::Zero(),
-                       to_bt(initial_pose.rotation, initial_pose.translation));
+  impl_->add_to_bullet(b, 0.0, Eigen::Vector3d::Zero(), to_bt(initial_pose.rotation, initial_pose.translation));
   impl_->set_kinematic_state(b, impl_->time);
   impl_->bodies.push_back(std::move(owned));
   return BodyId{static_cast<int>(impl_->bodies.size()) - 1};
 }
 
 BodyId World::add_dynamic_body(Shape shape, double mass, const Pose& pose,
-                               const std::optional<Eigen::Matrix3d>& inertia,
-                               const BodyVelocity& velocity) {
+                               const std::optional<Eigen::Matrix3d>& inertia, const BodyVelocity& velocity) {
   validate(shape);
   check_pose(pose, "pose");
   if (!(std::isfinite(mass) && mass > 0.0)) {
@@ -338,8 +323,8 @@ BodyId World::add_dynamic_body(Shape shape, double mass, const Pose& pose,
 void World::set_locked_dofs(BodyId id, const std::array<bool, 3>& translation, const std::array<bool, 3>& rotation) {
   Impl::Body& b = impl_->body(id);
   if (b.kind != BodyKind::Dynamic) {
-    throw InvalidParameter("body", "set_locked_dofs needs a dynamic body, got a " + std::string(to_string(b.kind)) +
-                                       " one");
+    throw InvalidParameter("body",
+                           "set_locked_dofs needs a dynamic body, got a " + std::string(to_string(b.kind)) + " one");
   }
   for (int c = 0; c < 3; ++c) {
     b.free_translation[c] = translation[static_cast<std::size_t>(c)] ? 0.0 : 1.0;
@@ -353,8 +338,8 @@ void World::set_locked_dofs(BodyId id, const std::array<bool, 3>& translation, c
 void World::set_velocity(BodyId id, const BodyVelocity& velocity) {
   Impl::Body& b = impl_->body(id);
   if (b.kind != BodyKind::Dynamic) {
-    throw InvalidParameter("body", "set_velocity needs a dynamic body, got a " +
-                                       std::string(to_string(b.kind)) + " one");
+    throw InvalidParameter("body",
+                           "set_velocity needs a dynamic body, got a " + std::string(to_string(b.kind)) + " one");
   }
   if (!velocity.linear.allFinite() || !velocity.angular.allFinite()) {
     throw InvalidParameter("velocity", "must be finite");
@@ -371,8 +356,8 @@ void World::step(double dt) {
     throw InvalidParameter("dt", "must be finite and > 0, got " + std::to_string(dt));
   }
   if (dt < SIMD_EPSILON) {  // Bullet's btFuzzyZero(dt): it would take no step at all
-    throw InvalidParameter("dt", "must be >= " + std::to_string(SIMD_EPSILON) +
-                                     " (Bullet takes no step below), got " + std::to_string(dt));
+    throw InvalidParameter("dt", "must be >= " + std::to_string(SIMD_EPSILON) + " (Bullet takes no step below), got " +
+                                     std::to_string(dt));
   }
   Impl& im = *impl_;
   // Time after the step, compensated summation (Neumaier) so that t_n stays within
@@ -406,16 +391,14 @@ void World::step(double dt) {
   const int substeps = im.world->stepSimulation(dt, 0);
   if (substeps != 1) {
     throw InvalidParameter("dt", "Bullet took " + std::to_string(substeps) +
-                                     " internal steps for dt = " + std::to_string(dt) +
-                                     " (dt too small?)");
+                                     " internal steps for dt = " + std::to_string(dt) + " (dt too small?)");
   }
 
   for (auto& owned : im.bodies) {
     Impl::Body& b = *owned;
     if (b.kind == BodyKind::Dynamic) {
       const Eigen::Vector3d f = b.force_acc;
-      const Eigen::Vector3d tau =
-          (b.torque_acc - (b.com - b.pose.translation).cross(f)).cwiseProduct(b.free_rotation);
+      const Eigen::Vector3d tau = (b.torque_acc - (b.com - b.pose.translation).cross(f)).cwiseProduct(b.free_rotation);
       const Eigen::Vector3d v_old = b.v_com, w_old = b.omega;
       im.sync_dynamic_from_bullet(b);
       if (momentum_scheme) {
@@ -457,9 +440,7 @@ BodyKind World::kind(BodyId id) const { return impl_->body(id).kind; }
 const Shape& World::shape(BodyId id) const { return impl_->body(id).shape; }
 const Pose& World::pose(BodyId id) const { return impl_->body(id).pose; }
 
-Eigen::Vector3d World::linear_velocity(BodyId id) const {
-  return point_velocity(id, impl_->body(id).pose.translation);
-}
+Eigen::Vector3d World::linear_velocity(BodyId id) const { return point_velocity(id, impl_->body(id).pose.translation); }
 
 Eigen::Vector3d World::angular_velocity(BodyId id) const {
   const Impl::Body& b = impl_->body(id);
@@ -469,12 +450,9 @@ Eigen::Vector3d World::angular_velocity(BodyId id) const {
 Eigen::Vector3d World::point_velocity(BodyId id, const Eigen::Vector3d& world_point) const {
   const Impl::Body& b = impl_->body(id);
   switch (b.kind) {
-    case BodyKind::Static:
-      return Eigen::Vector3d::Zero();
-    case BodyKind::Kinematic:
-      return b.motion.point_velocity_at(world_point, time());
-    case BodyKind::Dynamic:
-      return b.v_com + b.omega.cross(world_point - b.com);
+    case BodyKind::Static: return Eigen::Vector3d::Zero();
+    case BodyKind::Kinematic: return b.motion.point_velocity_at(world_point, time());
+    case BodyKind::Dynamic: return b.v_com + b.omega.cross(world_point - b.com);
   }
   return Eigen::Vector3d::Zero();
 }
@@ -487,9 +465,7 @@ Eigen::Vector3d World::centre_of_mass(BodyId id) const {
   return b.kind == BodyKind::Dynamic ? b.com : b.pose.translation;
 }
 
-Eigen::Vector3d World::centre_of_mass_velocity(BodyId id) const {
-  return point_velocity(id, centre_of_mass(id));
-}
+Eigen::Vector3d World::centre_of_mass_velocity(BodyId id) const { return point_velocity(id, centre_of_mass(id)); }
 
 Eigen::Vector3d World::linear_momentum(BodyId id) const {
   const Impl::Body& b = impl_->body(id);
@@ -504,45 +480,33 @@ Eigen::Vector3d World::angular_momentum(BodyId id) const {
 Pose World::pose_at(BodyId id, double t) const {
   const Impl::Body& b = impl_->body(id);
   switch (b.kind) {
-    case BodyKind::Static:
-      return b.pose;
-    case BodyKind::Kinematic:
-      return b.motion.pose_at(b.initial_pose, t);
-    case BodyKind::Dynamic:
-      break;
+    case BodyKind::Static: return b.pose;
+    case BodyKind::Kinematic: return b.motion.pose_at(b.initial_pose, t);
+    case BodyKind::Dynamic: break;
   }
   throw InvalidParameter("body", "pose_at(t) needs a static or kinematic body");
 }
 
-Eigen::Vector3d World::point_velocity_at(BodyId id, const Eigen::Vector3d& world_point,
-                                         double t) const {
+Eigen::Vector3d World::point_velocity_at(BodyId id, const Eigen::Vector3d& world_point, double t) const {
   const Impl::Body& b = impl_->body(id);
   switch (b.kind) {
-    case BodyKind::Static:
-      return Eigen::Vector3d::Zero();
-    case BodyKind::Kinematic:
-      return b.motion.point_velocity_at(world_point, t);
-    case BodyKind::Dynamic:
-      break;
+    case BodyKind::Static: return Eigen::Vector3d::Zero();
+    case BodyKind::Kinematic: return b.motion.point_velocity_at(world_point, t);
+    case BodyKind::Dynamic: break;
   }
   throw InvalidParameter("body", "point_velocity_at(t) needs a static or kinematic body");
 }
 
-void World::add_force_at_point(BodyId id, const Eigen::Vector3d& force,
-                               const Eigen::Vector3d& world_point) {
+void World::add_force_at_point(BodyId id, const Eigen::Vector3d& force, const Eigen::Vector3d& world_point) {
   Impl::Body& b = impl_->body(id);
   b.force_acc += force;
   b.torque_acc += (world_point - b.pose.translation).cross(force);
 }
 
-void World::add_torque(BodyId id, const Eigen::Vector3d& torque) {
-  impl_->body(id).torque_acc += torque;
-}
+void World::add_torque(BodyId id, const Eigen::Vector3d& torque) { impl_->body(id).torque_acc += torque; }
 
 const Eigen::Vector3d& World::reaction_force(BodyId id) const { return impl_->body(id).reaction_force; }
-const Eigen::Vector3d& World::reaction_torque(BodyId id) const {
-  return impl_->body(id).reaction_torque;
-}
+const Eigen::Vector3d& World::reaction_torque(BodyId id) const { return impl_->body(id).reaction_torque; }
 
 double World::kinetic_energy(BodyId id) const {
   const Impl::Body& b = impl_->body(id);

@@ -40,8 +40,8 @@
 // its arrays after the first step).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <cstdint>
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 
@@ -65,9 +65,7 @@ struct Pose {
   Pose operator*(const Pose& other) const {
     return {rotation * other.rotation, rotation * other.translation + translation};
   }
-  Pose inverse() const {
-    return {rotation.transpose(), -(rotation.transpose() * translation)};
-  }
+  Pose inverse() const { return {rotation.transpose(), -(rotation.transpose() * translation)}; }
   static Pose from_translation(const Eigen::Vector3d& t) { return {Eigen::Matrix3d::Identity(), t}; }
   // Rotation by `angle` (rad) about unit `axis`, then translation.
   static Pose from_axis_angle(const Eigen::Vector3d& axis, double angle,
@@ -89,11 +87,11 @@ struct BodyVelocity {
 // and a world point x of the body moves with
 //   v = direction s'(t) + theta'(t) axis x (x - pivot - direction s(t)).
 struct KinematicMotion {
-  MotionProfile translation;                                 // speed along direction (m/s)
-  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();      // normalised on add
-  MotionProfile rotation;                                    // rate about axis (rad/s)
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitY();           // normalised on add
-  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();           // a point of the axis at t = 0
+  MotionProfile translation;                             // speed along direction (m/s)
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // normalised on add
+  MotionProfile rotation;                                // rate about axis (rad/s)
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitY();       // normalised on add
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();       // a point of the axis at t = 0
 
   Pose pose_at(const Pose& initial, double t) const;
   // Angular velocity at t (world).

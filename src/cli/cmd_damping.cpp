@@ -21,10 +21,10 @@
 #include "fe/error.hpp"
 #include "src/cli/commands.hpp"
 #include "src/cli/study_flags.hpp"
-#include "src/studies/damping.hpp"
 #include "src/common/json.hpp"
 #include "src/io/output_files.hpp"
 #include "src/scene/parser.hpp"
+#include "src/studies/damping.hpp"
 
 namespace cosim::app {
 namespace {
@@ -90,10 +90,11 @@ void run_critical(const CriticalCommand& c) {
   if (c.json) {
     std::printf("%s\n", out.dump().c_str());
   } else {
-    std::printf("alpha_cr = %.4g 1/s (bracket [%.4g, %.4g], %zu runs); omega1 = %.4g rad/s (%.3f Hz), "
-                "alpha_cr / (2 omega1) = %.3f\n",
-                r.alpha_cr, r.bracket_low, r.bracket_high, r.runs.size(), r.omega1, r.omega1 / (2.0 * pi),
-                r.alpha_cr / (2.0 * r.omega1));
+    std::printf(
+        "alpha_cr = %.4g 1/s (bracket [%.4g, %.4g], %zu runs); omega1 = %.4g rad/s (%.3f Hz), "
+        "alpha_cr / (2 omega1) = %.3f\n",
+        r.alpha_cr, r.bracket_low, r.bracket_high, r.runs.size(), r.omega1, r.omega1 / (2.0 * pi),
+        r.alpha_cr / (2.0 * r.omega1));
   }
 }
 
@@ -236,16 +237,17 @@ void run_fit(FitCommand& c) {
     std::printf("%s\n", out.dump().c_str());
   } else {
     std::printf("alpha = %.4g 1/s", r.alpha);
-    if (r.ci_high > 0.0) std::printf(" (%.0f%% interval [%.4g, %.4g])", 100 * c.options.confidence, r.ci_low, r.ci_high);
-    std::printf(", beta = %.3g s, E = %.6g Pa, t0 = %+.4f s: rms %.3f mm over %zu samples; zeta1 = %.3f (%s)\n",
-                r.beta, r.E, r.t0_s, r.fit.rms_m * 1e3, r.samples, r.zeta1, r.zeta1 < 1.0 ? "underdamped" : "overdamped");
+    if (r.ci_high > 0.0)
+      std::printf(" (%.0f%% interval [%.4g, %.4g])", 100 * c.options.confidence, r.ci_low, r.ci_high);
+    std::printf(", beta = %.3g s, E = %.6g Pa, t0 = %+.4f s: rms %.3f mm over %zu samples; zeta1 = %.3f (%s)\n", r.beta,
+                r.E, r.t0_s, r.fit.rms_m * 1e3, r.samples, r.zeta1, r.zeta1 < 1.0 ? "underdamped" : "overdamped");
     auto line = [](const char* what, const ComparedRecord& cr) {
       const RingDown& s = cr.simulated_ring_down;
       const RingDown& m = cr.measured_ring_down;
-      std::printf("%s: rms %.3f mm; frequency %.3f / %.3f Hz, static %.2f / %.2f mm, zeta %.4f / %.4f "
-                  "(simulated / measured)\n",
-                  what, cr.rms_m * 1e3, s.frequency_hz, m.frequency_hz, s.static_m * 1e3, m.static_m * 1e3, s.zeta,
-                  m.zeta);
+      std::printf(
+          "%s: rms %.3f mm; frequency %.3f / %.3f Hz, static %.2f / %.2f mm, zeta %.4f / %.4f "
+          "(simulated / measured)\n",
+          what, cr.rms_m * 1e3, s.frequency_hz, m.frequency_hz, s.static_m * 1e3, m.static_m * 1e3, s.zeta, m.zeta);
     };
     line("fit record", r.fit);
     if (r.validation) line("validation", *r.validation);
@@ -260,15 +262,17 @@ void register_damping_command(CLI::App& app) {
 
   auto cr = std::make_shared<CriticalCommand>();
   CLI::App* critical = damping->add_subcommand(
-      "critical", "alpha_cr: the mass-proportional Rayleigh coefficient between oscillatory and non-oscillatory "
-                  "free response of the scene's probe (bracketing and bisection on explicit runs)");
+      "critical",
+      "alpha_cr: the mass-proportional Rayleigh coefficient between oscillatory and non-oscillatory "
+      "free response of the scene's probe (bracketing and bisection on explicit runs)");
   critical->add_option("--scene", cr->scene, "scene file (YAML): a free vibration (initial velocity, no gravity)")
       ->required();
   critical->add_option("--set", cr->overrides, "override a scene key: dotted.key=value (repeatable)")
       ->allow_extra_args(false);
   critical->add_option("--body", cr->options.body, "FE body (default: the only one)");
   critical->add_option("--probe", cr->options.probe, "displacement probe (default: the body's finger_tip probe)");
-  critical->add_option("--threshold", cr->options.threshold, "overshoot beyond which a run is oscillatory (- of the peak)")
+  critical
+      ->add_option("--threshold", cr->options.threshold, "overshoot beyond which a run is oscillatory (- of the peak)")
       ->capture_default_str();
   critical->add_option("--periods", cr->options.periods, "run length in periods of mode 1")->capture_default_str();
   critical->add_option("--tolerance", cr->options.relative_tolerance, "final bracket width relative to alpha_cr")
@@ -288,7 +292,8 @@ void register_damping_command(CLI::App& app) {
   fit->add_option("--validate-on", fc->validate_on, "a second record to predict with the fitted model (CSV)");
   fit->add_option("--validate-set", fc->validate_overrides, "scene override for the validation run: dotted.key=value")
       ->allow_extra_args(false);
-  fit->add_option("--max-evals", fc->options.max_evaluations, "explicit runs for the fit itself")->capture_default_str();
+  fit->add_option("--max-evals", fc->options.max_evaluations, "explicit runs for the fit itself")
+      ->capture_default_str();
   fit->add_option("--sample-every", fc->options.sample_every_s, "simulated probe sampling (s)")->capture_default_str();
   fit->add_option("--t0-max", fc->options.bounds.t0_max_s, "bound on |t0| (s)")->capture_default_str();
   fit->add_option("--confidence", fc->options.confidence, "of the interval on alpha")->capture_default_str();
@@ -297,9 +302,9 @@ void register_damping_command(CLI::App& app) {
   fit->add_option("--out", fc->out, "write fit.csv, validation.csv, fit.json and fit.png here");
   fit->add_flag("--json", fc->json, "print only JSON on stdout");
   fit->callback([fc]() {
-    with_flag_names([&] { run_fit(*fc); }, {{"parameters", "--fit"},
-                                            {"sample_every_s", "--sample-every"},
-                                            {"max_evaluations", "--max-evals"}});
+    with_flag_names(
+        [&] { run_fit(*fc); },
+        {{"parameters", "--fit"}, {"sample_every_s", "--sample-every"}, {"max_evaluations", "--max-evals"}});
   });
 }
 

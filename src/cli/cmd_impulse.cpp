@@ -46,10 +46,12 @@ void register_impulse_command(CLI::App& app) {
   run->run.stem = "impulse";
   run->run.out_setting = "--out";
   CLI::App* cmd = app.add_subcommand(
-      "impulse", "Finger impulse test (the impulse scene as a preset): clamped finger, tip magnet, half-sine pulse "
-                 "on the tip centre node; runs like `cosim run` (HDF5 time history, XDMF fields, plots, summary)");
-  cmd->footer("The scene is scenes/finger_impulse_4p5in.yaml with these values; `cosim run` of that file with\n"
-              "--set gives the same run. Outputs: OUT/impulse.h5, OUT/impulse.xdmf + OUT/impulse_fields.h5.");
+      "impulse",
+      "Finger impulse test (the impulse scene as a preset): clamped finger, tip magnet, half-sine pulse "
+      "on the tip centre node; runs like `cosim run` (HDF5 time history, XDMF fields, plots, summary)");
+  cmd->footer(
+      "The scene is scenes/finger_impulse_4p5in.yaml with these values; `cosim run` of that file with\n"
+      "--set gives the same run. Outputs: OUT/impulse.h5, OUT/impulse.xdmf + OUT/impulse_fields.h5.");
   cmd->add_option("--length-in", o->length_in, "finger length (inches; paper: 3, 4.5, 6, 8)")->capture_default_str();
   cmd->add_option("--model", o->model, "finger model: SM-A, SM-B, SM-C or DM")->capture_default_str();
   cmd->add_option("--E", o->E, "Young's modulus (Pa)")->capture_default_str();

@@ -50,8 +50,8 @@ std::vector<double> parse_list(const std::string& text, const std::string& flag,
   for (const std::string& item : split(text, ',')) {
     const std::optional<double> v = parse_number(item);
     if (!v)
-      throw InvalidParameter(flag, "'" + trim(item) + "' in '" + text + "' is not a number (expected " + expected +
-                                       ")");
+      throw InvalidParameter(flag,
+                             "'" + trim(item) + "' in '" + text + "' is not a number (expected " + expected + ")");
     out.push_back(*v);
   }
   if (out.size() != count)
@@ -60,11 +60,11 @@ std::vector<double> parse_list(const std::string& text, const std::string& flag,
   for (std::size_t k = 0; k < count; ++k) {
     const bool integer = k >= count - integers;
     if (integer && (out[k] < 1.0 || out[k] != std::floor(out[k]) || out[k] > 1e6))
-      throw InvalidParameter(flag, "element divisions must be whole numbers >= 1, got " + num(out[k]) + " in '" +
-                                       text + "' (expected " + expected + ")");
+      throw InvalidParameter(flag, "element divisions must be whole numbers >= 1, got " + num(out[k]) + " in '" + text +
+                                       "' (expected " + expected + ")");
     if (!integer && !(out[k] > 0.0))
-      throw InvalidParameter(flag, "lengths must be > 0 m, got " + num(out[k]) + " in '" + text + "' (expected " +
-                                       expected + ")");
+      throw InvalidParameter(
+          flag, "lengths must be > 0 m, got " + num(out[k]) + " in '" + text + "' (expected " + expected + ")");
   }
   return out;
 }
@@ -89,8 +89,9 @@ ModalStudyOptions study_options(const Options& o) {
     conflicting.insert(conflicting.end(), o.body_flags.begin(), o.body_flags.end());
     for (const CLI::Option* opt : conflicting)
       if (opt->count())
-        throw InvalidParameter(opt->get_name(), "not with --scene: the scene gives the body's mesh, material and "
-                                                "constraints (change them with --set fe_bodies.N.KEY=VALUE)");
+        throw InvalidParameter(opt->get_name(),
+                               "not with --scene: the scene gives the body's mesh, material and "
+                               "constraints (change them with --set fe_bodies.N.KEY=VALUE)");
     return s;
   }
   for (const CLI::Option* opt : {o.set_opt, o.body_opt})
@@ -181,8 +182,10 @@ void run(const Options& o) {
   if (!options.export_inp.empty() && !o.json)
     std::printf("wrote     %s (CalculiX *FREQUENCY deck) and %s\n", options.export_inp.c_str(),
                 r.exported_mesh.c_str());
-  if (o.json) print_json(r, options.export_inp);
-  else print_table(r);
+  if (o.json)
+    print_json(r, options.export_inp);
+  else
+    print_table(r);
 }
 
 }  // namespace
@@ -228,11 +231,13 @@ void register_modal_command(CLI::App& app) {
   o->body_flags.push_back(
       cmd->add_option("--hourglass", o->study.hourglass, "Hex hourglass stiffness coefficient (default 1.0, >= 0)"));
   o->scene_opt = cmd->add_option("--scene", o->study.scene, "Scene file (YAML): analyse one of its FE bodies");
-  o->set_opt = cmd->add_option("--set", o->study.overrides, "With --scene: override a scene key, dotted.key=value (repeatable)")
-                   ->allow_extra_args(false);
+  o->set_opt =
+      cmd->add_option("--set", o->study.overrides, "With --scene: override a scene key, dotted.key=value (repeatable)")
+          ->allow_extra_args(false);
   o->body_opt = cmd->add_option("--body", o->study.body, "With --scene: the FE body's name (default: the only one)");
   cmd->add_option("--export-inp", o->study.export_inp, "Also write a CalculiX *FREQUENCY deck of the body (.inp)");
-  cmd->add_option("--inp-hex-type", o->study.inp_hex_type, "Hex element type in the deck: C3D8R (default), C3D8I, C3D8");
+  cmd->add_option("--inp-hex-type", o->study.inp_hex_type,
+                  "Hex element type in the deck: C3D8R (default), C3D8I, C3D8");
   cmd->add_option("--inp-mass", o->study.inp_mass, "Mass in the deck: lumped (default, ours) or consistent (ccx's)");
   cmd->add_option("--axis", o->study.axis, "Long axis for the mode kinds: x, y or z (default: from the node cloud)");
   cmd->add_flag("--json", o->json, "Print only JSON on stdout");

@@ -31,10 +31,11 @@ struct RunOptions {
 
 void print_summary(const SceneSpec& spec, const SceneRunResult& r, const std::string& scene) {
   const RunStatistics& s = r.statistics;
-  std::printf("%s: %ld steps (dt %.3g s) to t = %.4g s in %.2f s wall; energy error %.2g, hourglass/internal %.3f, "
-              "max penetration %.3g mm\n",
-              scene.c_str(), static_cast<long>(s.steps), s.initial_dt_s, r.sim_time_s, r.wall_s, s.energy_error(),
-              s.hourglass_ratio(), s.max_penetration_m * 1e3);
+  std::printf(
+      "%s: %ld steps (dt %.3g s) to t = %.4g s in %.2f s wall; energy error %.2g, hourglass/internal %.3f, "
+      "max penetration %.3g mm\n",
+      scene.c_str(), static_cast<long>(s.steps), s.initial_dt_s, r.sim_time_s, r.wall_s, s.energy_error(),
+      s.hourglass_ratio(), s.max_penetration_m * 1e3);
   for (std::size_t c = 0; c < spec.contacts.size(); ++c)
     std::printf("  contact %s%s%s-%s: impulse %.4g N s, peak normal force %.4g N\n", spec.contacts[c].name.c_str(),
                 spec.contacts[c].name.empty() ? "" : " ", spec.contacts[c].pair[0].c_str(),
@@ -64,13 +65,13 @@ void run_command(const RunOptions& o) {
 
 void register_run_command(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
-  CLI::App* cmd = app.add_subcommand("run", "Run a scene file: co-simulation of FE and rigid bodies with contact; "
-                                            "time history (HDF5), field snapshots and a summary");
+  CLI::App* cmd = app.add_subcommand("run",
+                                     "Run a scene file: co-simulation of FE and rigid bodies with contact; "
+                                     "time history (HDF5), field snapshots and a summary");
   cmd->add_option("scene", o->scene, "scene file (YAML)")->required();
   cmd->add_option("--set", o->overrides, "override a scene key: dotted.key=value (repeatable)")
       ->allow_extra_args(false);
-  cmd->add_option("--out", o->out,
-                  "output directory, or FILE.h5: the time history's path (fields and plots beside it)")
+  cmd->add_option("--out", o->out, "output directory, or FILE.h5: the time history's path (fields and plots beside it)")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the summary as JSON on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");

@@ -35,8 +35,8 @@ struct Options {
   std::string element, lengths, study, out;
   double E = 0.0, rho = 0.0, nu = 0.0;
   bool json = false;
-  CLI::Option *element_opt = nullptr, *lengths_opt = nullptr, *E_opt = nullptr, *rho_opt = nullptr,
-              *nu_opt = nullptr, *study_opt = nullptr, *out_opt = nullptr;
+  CLI::Option *element_opt = nullptr, *lengths_opt = nullptr, *E_opt = nullptr, *rho_opt = nullptr, *nu_opt = nullptr,
+              *study_opt = nullptr, *out_opt = nullptr;
 };
 
 // "a[,b[,c]]" as numbers (their range is the study's check).
@@ -46,16 +46,15 @@ std::vector<double> parse_lengths(const std::string& text) {
   for (const std::string& item : split(text, ',')) {
     const std::optional<double> v = parse_number(item);
     if (!v)
-      throw InvalidParameter("--lengths", "'" + trim(item) + "' in '" + text +
-                                              "' is not a number (expected a[,b[,c]] in m)");
+      throw InvalidParameter("--lengths",
+                             "'" + trim(item) + "' in '" + text + "' is not a number (expected a[,b[,c]] in m)");
     out.push_back(*v);
   }
   return out;
 }
 
 void run_element(const Options& o) {
-  if (o.out_opt->count())
-    throw InvalidParameter("--out", "only used with --study (a single element writes no files)");
+  if (o.out_opt->count()) throw InvalidParameter("--out", "only used with --study (a single element writes no files)");
   ElementStepOptions options;
   options.element = fe::parse_stable_step_element(o.element.c_str());
   if (!o.lengths_opt->count())
@@ -90,8 +89,8 @@ void run_element(const Options& o) {
   std::string dims;
   for (std::size_t k = 0; k < r.lengths.size(); ++k) dims += (k ? " x " : "") + num(r.lengths[k], 6);
   std::printf("element       %s (%s: %s m)\n", fe::to_string(r.element), reference_geometry(r.element), dims.c_str());
-  std::printf("material      E = %s Pa, rho = %s kg/m^3, nu = %s\n", num(o.E, 6).c_str(),
-              num(o.rho, 6).c_str(), num(o.nu, 6).c_str());
+  std::printf("material      E = %s Pa, rho = %s kg/m^3, nu = %s\n", num(o.E, 6).c_str(), num(o.rho, 6).c_str(),
+              num(o.nu, 6).c_str());
   std::printf("Le            %s m\n", num(s.characteristic_length, 6).c_str());
   std::printf("c             %s m/s\n", num(s.wave_speed, 6).c_str());
   std::printf("dt_c          %s s (%s us, at rest: Q = 0)\n", num(s.critical_step, 6).c_str(),
@@ -108,9 +107,10 @@ Json files_json(const std::vector<fs::path>& files) {
 void print_table2(const TimestepStudyResult& r, bool json) {
   Json::Array array;
   if (!json)
-    std::printf("Table 2 (L1 = 10 mm, E = 69 GPa, rho = 2700 kg/m^3, nu = 0.33); paper in brackets\n"
-                "%-11s %-10s %6s %13s %15s %17s\n",
-                "model", "element", "L2/L1", "Le/L1", "dt_c (us)", "steps for 1 ms");
+    std::printf(
+        "Table 2 (L1 = 10 mm, E = 69 GPa, rho = 2700 kg/m^3, nu = 0.33); paper in brackets\n"
+        "%-11s %-10s %6s %13s %15s %17s\n",
+        "model", "element", "L2/L1", "Le/L1", "dt_c (us)", "steps for 1 ms");
   for (const Table2Row& row : r.table2) {
     Json j = Json::object();
     j.set("model", row.model);
@@ -158,25 +158,26 @@ void print_table3(const TimestepStudyResult& r, bool json) {
 
 void run_study(const Options& o) {
   for (const CLI::Option* opt : {o.lengths_opt, o.E_opt, o.rho_opt, o.nu_opt})
-    if (opt->count())
-      throw InvalidParameter(opt->get_name(), "not used with --study (the studies fix their inputs)");
+    if (opt->count()) throw InvalidParameter(opt->get_name(), "not used with --study (the studies fix their inputs)");
   TimestepStudyOptions options;
   options.study = with_flag_names([&] { return parse_timestep_study(o.study); });
   if (!o.out_opt->count()) throw InvalidParameter("--out", "required with --study (output directory)");
   options.out_dir = prepare_out_dir(o.out, "--out");
   const TimestepStudyResult r = run_timestep_study(options);
-  if (r.study == TimestepStudy::Table2) print_table2(r, o.json);
-  else print_table3(r, o.json);
+  if (r.study == TimestepStudy::Table2)
+    print_table2(r, o.json);
+  else
+    print_table3(r, o.json);
 }
 
 }  // namespace
 
 void register_timestep_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "timestep",
-      "Critical time step of explicit central differences (paper Table 1): one element, or the "
-      "paper's Table 2 / Table 3 studies.");
+  CLI::App* cmd =
+      app.add_subcommand("timestep",
+                         "Critical time step of explicit central differences (paper Table 1): one element, or the "
+                         "paper's Table 2 / Table 3 studies.");
   cmd->footer(
       "Units: SI. Lengths in m, --E in Pa, --rho in kg/m^3, --nu dimensionless; output Le in m,\n"
       "c in m/s, dt_c in s (Q = 0, element at rest), steps_per_ms = 1e-3 s / dt_c.\n"
@@ -190,8 +191,8 @@ void register_timestep_command(CLI::App& app) {
       "Examples:\n"
       "  cosim timestep --element shell-tri --lengths 0.01 --E 69e9 --rho 2700 --nu 0.33 --json\n"
       "  cosim timestep --study table3 --out out/timestep");
-  o->element_opt = cmd->add_option("--element", o->element,
-                                   "Element type: beam, shell-quad, shell-tri, solid-hex, solid-tet");
+  o->element_opt =
+      cmd->add_option("--element", o->element, "Element type: beam, shell-quad, shell-tri, solid-hex, solid-tet");
   o->lengths_opt = cmd->add_option("--lengths", o->lengths, "Edge lengths a[,b[,c]] in m (b, c default to a)");
   o->E_opt = cmd->add_option("--E", o->E, "Young's modulus in Pa (> 0)");
   o->rho_opt = cmd->add_option("--rho", o->rho, "Density in kg/m^3 (> 0)");
@@ -204,12 +205,13 @@ void register_timestep_command(CLI::App& app) {
   cmd->callback([o] {
     const bool element = o->element_opt->count() > 0, study = o->study_opt->count() > 0;
     if (element && study)
-      throw InvalidParameter("--study",
-                             "cannot be combined with --element (they are mutually exclusive: give one)");
+      throw InvalidParameter("--study", "cannot be combined with --element (they are mutually exclusive: give one)");
     if (!element && !study)
       throw InvalidParameter("--element", "give --element (one element) or --study (table2|table3)");
-    if (element) run_element(*o);
-    else run_study(*o);
+    if (element)
+      run_element(*o);
+    else
+      run_study(*o);
   });
 }
 

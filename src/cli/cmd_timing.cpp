@@ -69,7 +69,8 @@ void report(const Options& o, const std::string& stem, const std::string& csv, c
   std::printf("%s%s", md.c_str(), note.c_str());
   if (!plot_note.empty()) std::printf("plot skipped: %s\n", plot_note.c_str());
   const std::string png = plot_note.empty() ? ", " + stem + ".png" : "";
-  if (o.out_opt->count()) std::printf("wrote %s/%s.csv, %s.md%s\n", o.out.c_str(), stem.c_str(), stem.c_str(), png.c_str());
+  if (o.out_opt->count())
+    std::printf("wrote %s/%s.csv, %s.md%s\n", o.out.c_str(), stem.c_str(), stem.c_str(), png.c_str());
 }
 
 Json model_json(const ModelTiming& t) {
@@ -130,8 +131,8 @@ TimingSweep parse_sweep(const std::string& text) {
   for (const std::string& item : split(std::string_view(text).substr(eq + 1), ',')) {
     const std::optional<double> v = parse_number(item);
     if (!v)
-      throw InvalidParameter("--sweep", "'" + item + "' in '" + text + "' is not a number (" + kTimingSweepSyntax +
-                                            ")");
+      throw InvalidParameter("--sweep",
+                             "'" + item + "' in '" + text + "' is not a number (" + kTimingSweepSyntax + ")");
     s.values.push_back(*v);
   }
   return s;
@@ -143,7 +144,9 @@ void run_sweep(const Options& o) {
   Json::Array list;
   for (const SweepRow& row : r.rows) {
     Json j = Json::object();
-    j.set("value", row.value).set("elements", static_cast<long>(row.elements)).set("wave_speed_m_s", row.lengths.wave_speed);
+    j.set("value", row.value)
+        .set("elements", static_cast<long>(row.elements))
+        .set("wave_speed_m_s", row.lengths.wave_speed);
     set_step_fields(j, row.lengths, row.dt, row.stability_factor);
     j.set("dt_ratio", row.dt_ratio).set("predicted_ratio", row.predicted_ratio).set("dt_c_over_Le", row.dt_c_over_le);
     list.push_back(std::move(j));
@@ -156,8 +159,10 @@ void run_sweep(const Options& o) {
 void run(const Options& o) {
   if (o.sweep_opt->count() && o.models_opt->count())
     throw InvalidParameter("--sweep", "give either --models (model comparison) or --sweep, not both");
-  if (o.sweep_opt->count()) run_sweep(o);
-  else run_models(o);
+  if (o.sweep_opt->count())
+    run_sweep(o);
+  else
+    run_models(o);
 }
 
 }  // namespace
@@ -165,8 +170,9 @@ void run(const Options& o) {
 void register_timing_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "timing", "Cost of the finger models (paper Table 5) through the real solver: dt, steps, measured wall time; "
-                "or sweeps of E, rho, nu and element size confirming dt proportional to Le / c_d");
+      "timing",
+      "Cost of the finger models (paper Table 5) through the real solver: dt, steps, measured wall time; "
+      "or sweeps of E, rho, nu and element size confirming dt proportional to Le / c_d");
   cmd->footer(
       "Examples:\n"
       "  cosim timing --scene scenes/finger_impulse_4p5in.yaml --models DM,SM-A,SM-B,SM-C --out out/timing\n"
@@ -175,10 +181,12 @@ void register_timing_command(CLI::App& app) {
       "Sweep keys: E (Pa), rho (kg/m^3), nu (-) of the body's material; scale (every length of a\n"
       "generated mesh times the factor, divisions held); refine (divisions times a whole number).");
   cmd->add_option("--scene", o->study.scene, "Scene file (YAML)")->required();
-  cmd->add_option("--set", o->study.overrides, "Override a scene key: dotted.key=value (repeatable)")->allow_extra_args(false);
+  cmd->add_option("--set", o->study.overrides, "Override a scene key: dotted.key=value (repeatable)")
+      ->allow_extra_args(false);
   cmd->add_option("--body", o->study.body, "The FE body to time (default: the only one)");
   o->models_opt = cmd->add_option("--models", o->models, "Finger models, comma-separated (default DM,SM-A,SM-B,SM-C)");
-  cmd->add_option("--sim-time", o->study.sim_time, "Simulated time the steps and wall are extrapolated to (s, default 0.2)");
+  cmd->add_option("--sim-time", o->study.sim_time,
+                  "Simulated time the steps and wall are extrapolated to (s, default 0.2)");
   cmd->add_option("--measure-steps", o->study.measure_steps, "Steps per timed repeat (default 200)");
   cmd->add_option("--repeats", o->study.repeats, "Timed repeats; the median is reported (default 5)");
   o->sweep_opt = cmd->add_option("--sweep", o->sweep, "KEY=v1,v2,...: E, rho, nu, scale or refine");

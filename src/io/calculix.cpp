@@ -81,8 +81,9 @@ std::string write_calculix_frequency_deck(const fe::Model& model, const std::str
   // mass they would be lost. total_mass = (physical + added) + point masses.
   const double element_mass = model.physical_mass() * (1.0 + model.added_mass_fraction());
   if (options.mass == CalculixMass::Consistent && model.total_mass() > element_mass * (1.0 + 1e-9))
-    throw InvalidParameter("mass", "the body carries point masses, which a consistent-mass deck cannot hold; "
-                                   "use lumped mass");
+    throw InvalidParameter("mass",
+                           "the body carries point masses, which a consistent-mass deck cannot hold; "
+                           "use lumped mass");
 
   const fs::path deck(deck_path);
   const fs::path mesh_file = deck.parent_path() / (deck.stem().string() + "_mesh.inp");
@@ -128,7 +129,8 @@ std::string write_calculix_frequency_deck(const fe::Model& model, const std::str
   }
   {
     int group = 0;
-    for (const auto& [mass, nodes] : nodes_by_mass) out << "*MASS, ELSET=NODEMASS" << group++ << "\n" << real(mass) << "\n";
+    for (const auto& [mass, nodes] : nodes_by_mass)
+      out << "*MASS, ELSET=NODEMASS" << group++ << "\n" << real(mass) << "\n";
   }
 
   // Constraints: fixed components (mask bits x, y, z) and prescribed nodes (all three).

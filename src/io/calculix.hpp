@@ -28,8 +28,8 @@ enum class CalculixMass { Lumped, Consistent };
 CalculixMass parse_calculix_mass(const std::string& name);  // "lumped", "consistent"
 
 struct CalculixDeckOptions {
-  int modes = 10;                    // eigenvalues ccx computes (>= 1)
-  std::string hex_type = "C3D8R";    // hexes as C3D8R, C3D8I or C3D8; tets are C3D4
+  int modes = 10;                  // eigenvalues ccx computes (>= 1)
+  std::string hex_type = "C3D8R";  // hexes as C3D8R, C3D8I or C3D8; tets are C3D4
   CalculixMass mass = CalculixMass::Lumped;
 };
 

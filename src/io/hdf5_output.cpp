@@ -1,5 +1,5 @@
-#include "src/io/hdf5_support.hpp"
 #include "src/io/hdf5_output.hpp"
+#include "src/io/hdf5_support.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -41,7 +41,6 @@ class OutputError : public Error {
   explicit OutputError(const std::string& message) : Error({}, message) {}
 };
 
-
 using AttributeValue = std::variant<std::string, double, std::int64_t, std::vector<std::string>, std::vector<double>>;
 using Attributes = std::vector<std::pair<std::string, AttributeValue>>;
 
@@ -70,7 +69,8 @@ class TimeHistoryWriter : public TimeHistorySink {
   // Adds the dataset /<group>/<name> (group "" = the root) with one column per entry;
   // only before the first append. Names are non-empty without '/'; group may be nested
   // ("contact/finger_A"). Throws OutputError on duplicates or bad names.
-  SeriesId add_series(const std::string& name, const std::vector<Column>& columns, const std::string& group = "probes") override;
+  SeriesId add_series(const std::string& name, const std::vector<Column>& columns,
+                      const std::string& group = "probes") override;
   std::size_t num_series() const;
   std::size_t num_columns(SeriesId id) const;
   std::size_t total_columns() const;  // over all series

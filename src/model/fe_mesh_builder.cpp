@@ -48,8 +48,9 @@ fe::Mesh build_fe_mesh(const FeBodySpec& b, const std::string& k) {
       throw SceneRuntimeError(k + ".element", e.what());
     }
   } else if (element == ElementChoice::Hex8 && has_tet) {
-    throw SceneRuntimeError(k + ".element", "hex8 asked for, but the mesh has tet elements (a tet mesh cannot be "
-                                            "turned into hexes; use auto or tet4)");
+    throw SceneRuntimeError(k + ".element",
+                            "hex8 asked for, but the mesh has tet elements (a tet mesh cannot be "
+                            "turned into hexes; use auto or tet4)");
   }
   return mesh;
 }

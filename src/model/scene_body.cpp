@@ -7,8 +7,7 @@
 
 namespace cosim::app {
 
-int select_fe_body(const SceneSpec& spec, const std::string& name, const std::string& scene,
-                   const std::string& flag) {
+int select_fe_body(const SceneSpec& spec, const std::string& name, const std::string& scene, const std::string& flag) {
   std::vector<std::string> names;
   std::string listed;
   for (const FeBodySpec& b : spec.fe_bodies) {

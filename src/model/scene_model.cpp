@@ -131,9 +131,9 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     }
     std::vector<std::pair<std::vector<fe::Index>, double>> masses;
     for (std::size_t s = 0; s < b.point_masses.size(); ++s)
-      masses.emplace_back(select_nodes(mesh, local, b.point_masses[s].node_set,
-                                       k + ".point_masses." + std::to_string(s) + ".node_set"),
-                          b.point_masses[s].mass_kg);
+      masses.emplace_back(
+          select_nodes(mesh, local, b.point_masses[s].node_set, k + ".point_masses." + std::to_string(s) + ".node_set"),
+          b.point_masses[s].mass_kg);
 
     for (std::size_t s = 0; s < b.loads.size(); ++s)
       loads_.push_back({static_cast<int>(f),
@@ -228,7 +228,9 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
       const RigidBodySpec& slave = spec_.rigid_bodies[static_cast<std::size_t>(first ? r0 : r1)];
       d.a = coupling::BodyRef::rigid(first ? r0 : r1);
       d.b = coupling::BodyRef::rigid(first ? r1 : r0);
-      d.rigid_rigid = {cs.sample_spacing_m, cs.rigid_stiffness_N_m3, cs.thickness_m,
+      d.rigid_rigid = {cs.sample_spacing_m,
+                       cs.rigid_stiffness_N_m3,
+                       cs.thickness_m,
                        {slave.sampled_half_axis, slave.sampled_half_positive}};
     } else if (const int fb = fe_index(other); fb >= 0) {
       d.b = coupling::BodyRef::fe(fb);
@@ -298,8 +300,8 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
         }
         if (probe.pair < 0)
           throw SceneRuntimeError(k + ".pair", "no contacts entry for [" + ps.pair[0] + ", " + ps.pair[1] + "]");
-        probe.columns = {{"normal", "N"},  {"tangential", "N"}, {"sticking", "-"},
-                         {"slipping", "-"}, {"max_penetration", "m"}};
+        probe.columns = {
+            {"normal", "N"}, {"tangential", "N"}, {"sticking", "-"}, {"slipping", "-"}, {"max_penetration", "m"}};
         break;
       case ProbeKind::MaxStress:
         probe.fe_body = fe_index(ps.body);

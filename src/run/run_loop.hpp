@@ -11,7 +11,7 @@
 namespace cosim::app {
 
 struct RunOutcome {
-  bool completed = false;                // reached end_time
+  bool completed = false;                     // reached end_time
   StopReason stop_reason = StopReason::None;  // why it ended early (completed: None)
 };
 

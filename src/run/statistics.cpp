@@ -5,8 +5,7 @@
 
 namespace cosim::app {
 
-RunStatisticsObserver::RunStatisticsObserver(const SceneModel& model)
-    : SampledObserver(model.spec().output.every_s) {
+RunStatisticsObserver::RunStatisticsObserver(const SceneModel& model) : SampledObserver(model.spec().output.every_s) {
   const SceneSpec& spec = model.spec();
   const std::size_t bodies = static_cast<std::size_t>(model.num_fe_bodies());
   stats_.contact_impulse_Ns.assign(spec.contacts.size(), 0.0);
@@ -30,7 +29,8 @@ RunStatisticsObserver::RunStatisticsObserver(const SceneModel& model)
 void RunStatisticsObserver::sample(const SceneModel& model, StopToken& /*stop*/) {
   ++stats_.samples;
   for (std::size_t b = 0; b < stats_.peak_von_mises_Pa.size(); ++b)
-    stats_.peak_von_mises_Pa[b] = std::max(stats_.peak_von_mises_Pa[b], model.fe_model(static_cast<int>(b)).max_von_mises());
+    stats_.peak_von_mises_Pa[b] =
+        std::max(stats_.peak_von_mises_Pa[b], model.fe_model(static_cast<int>(b)).max_von_mises());
 }
 
 void RunStatisticsObserver::on_step(const SceneModel& model, StopToken& stop) {

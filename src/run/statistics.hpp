@@ -12,23 +12,23 @@ namespace cosim::app {
 
 struct RunStatistics {
   std::int64_t steps = 0;
-  std::int64_t samples = 0;                  // sample times of output.every_s seen
-  double initial_dt_s = 0.0;                 // the first step's global dt
-  double min_dt_s = 0.0, max_dt_s = 0.0;     // over the run
-  double max_abs_balance_error_J = 0.0;      // max |CoSimEnergy::balance_error()|
-  double peak_energy_J = 0.0;                // CoSimEnergy::peak at the end
+  std::int64_t samples = 0;                              // sample times of output.every_s seen
+  double initial_dt_s = 0.0;                             // the first step's global dt
+  double min_dt_s = 0.0, max_dt_s = 0.0;                 // over the run
+  double max_abs_balance_error_J = 0.0;                  // max |CoSimEnergy::balance_error()|
+  double peak_energy_J = 0.0;                            // CoSimEnergy::peak at the end
   double peak_internal_J = 0.0, peak_hourglass_J = 0.0;  // FE sums
-  double max_penetration_m = 0.0;            // over all pairs and steps
-  std::vector<double> contact_impulse_Ns;    // per contact (spec order): integral of the normal force
-  std::vector<double> peak_normal_force_N;   // per contact
-  std::vector<char> in_contact_at_end;       // per contact: carrying load after the last step
-  std::vector<double> peak_von_mises_Pa;     // per FE body, over the samples
+  double max_penetration_m = 0.0;                        // over all pairs and steps
+  std::vector<double> contact_impulse_Ns;                // per contact (spec order): integral of the normal force
+  std::vector<double> peak_normal_force_N;               // per contact
+  std::vector<char> in_contact_at_end;                   // per contact: carrying load after the last step
+  std::vector<double> peak_von_mises_Pa;                 // per FE body, over the samples
   std::vector<double> body_peak_internal_J, body_peak_hourglass_J;  // per FE body
   // analysis.lift (has_lift): rise of the body centre above its height at rest_time_s.
   bool has_lift = false;
-  double lift_rest_m = 0.0;                    // the resting height (m)
-  double lift_max_m = 0.0;                     // max rise after rest_time_s (m)
-  double lift_duration_s = 0.0;                // longest continuous time above threshold
+  double lift_rest_m = 0.0;                       // the resting height (m)
+  double lift_max_m = 0.0;                        // max rise after rest_time_s (m)
+  double lift_duration_s = 0.0;                   // longest continuous time above threshold
   double lift_start_s = -1.0, lift_end_s = -1.0;  // that interval (-1: none)
   // analysis.release_contacts: the last time any of them carried load (-1: never).
   double release_time_s = -1.0;
@@ -55,7 +55,7 @@ class RunStatisticsObserver : public SampledObserver {
   int lift_fe_ = -1, lift_rigid_ = -1;  // analysis.lift body
   bool lift_rested_ = false;
   double lift_above_since_ = -1.0;
-  std::vector<int> release_pairs_;      // contact indices of analysis.release_contacts
+  std::vector<int> release_pairs_;  // contact indices of analysis.release_contacts
 };
 
 }  // namespace cosim::app

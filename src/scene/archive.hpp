@@ -32,7 +32,7 @@ namespace cosim::app::scene_detail {
 struct Meta {
   std::string unit, doc;
   bool is_required = false, has_default = true;
-  std::string default_doc;  // shown instead of a default ("model's recipe")
+  std::string default_doc;         // shown instead of a default ("model's recipe")
   std::optional<SchemaType> type;  // Name / Path instead of String
   bool has_min = false, min_open = false, has_max = false, max_open = false;
   double min = 0.0, max = 0.0;
@@ -40,9 +40,9 @@ struct Meta {
   double scale = 1.0;  // Levels: read value * scale (rpm -> rad/s)
   std::vector<std::string> file_extensions, one_of_keys;
   bool one_of_required = false;
-  bool in_json = true;      // false: JSON leaves the key out
-  std::string applies_to;   // set: the key is not allowed here ("applies to " + applies_to)
-  std::string after_key;    // JSON: written after this key (the order the writer has always had)
+  bool in_json = true;                         // false: JSON leaves the key out
+  std::string applies_to;                      // set: the key is not allowed here ("applies to " + applies_to)
+  std::string after_key;                       // JSON: written after this key (the order the writer has always had)
   std::function<std::optional<Json>()> shown;  // JSON: what runs instead of the field (effective_*())
 
   Meta(std::string unit_, std::string doc_) : unit(std::move(unit_)), doc(std::move(doc_)) {}
@@ -56,7 +56,9 @@ struct Meta {
   Meta& nonzero() { return is_nonzero = true, *this; }
   Meta& unit_vector() { return is_unit_vector = true, *this; }
   Meta& name() { return type = SchemaType::Name, *this; }
-  Meta& path(std::vector<std::string> exts) { return type = SchemaType::Path, file_extensions = std::move(exts), *this; }
+  Meta& path(std::vector<std::string> exts) {
+    return type = SchemaType::Path, file_extensions = std::move(exts), *this;
+  }
   Meta& existing_file() { return is_existing_file = true, *this; }
   Meta& scaled(double s) { return scale = s, *this; }
   Meta& one_of(std::vector<std::string> keys, bool required) {
@@ -98,7 +100,10 @@ inline std::string default_text(bool v) { return v ? "true" : "false"; }
 inline std::string default_text(const std::string& v) { return v.empty() ? "\"\"" : v; }
 template <class T>
 std::string default_text(const std::array<T, 3>& v) {
-  return "[" + default_text(v[0]) + ", " + default_text(v[1]) + ", " + default_text(v[2]) + "]";
+  // append() only: GCC 12 warns falsely (-Wrestrict) on "[" + std::string.
+  std::string s = "[";
+  s.append(default_text(v[0])).append(", ").append(default_text(v[1])).append(", ").append(default_text(v[2]));
+  return s.append("]");
 }
 inline std::string default_text(const std::vector<std::string>& v) { return v.empty() ? "[]" : ""; }
 inline std::string default_text(const std::vector<NodeSelector>& v) { return v.empty() ? "[]" : ""; }
@@ -144,7 +149,9 @@ class SchemaArchive {
   SchemaArchive(std::vector<SchemaEntry>& out, std::string prefix) : out_(out), prefix_(std::move(prefix)) {}
 
   template <class K>
-  SchemaArchive& selects(K&, K) { return *this; }
+  SchemaArchive& selects(K&, K) {
+    return *this;
+  }
   template <class F>
   void check(F&&) {}
 

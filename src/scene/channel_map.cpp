@@ -105,7 +105,8 @@ ChannelMap load_channel_map(const std::string& path) {
     m.time_where = path + " (default time_column)";
   }
   const YAML::Node markers = r.required(root, "", "markers");
-  if (!markers.IsMap() || markers.size() == 0) r.fail(markers, "markers", "must be a mapping of marker names to [x, y, z] columns");
+  if (!markers.IsMap() || markers.size() == 0)
+    r.fail(markers, "markers", "must be a mapping of marker names to [x, y, z] columns");
   for (const auto& kv : markers) {
     const std::string name = kv.first.as<std::string>();
     const std::string key = "markers." + name;
@@ -118,7 +119,8 @@ ChannelMap load_channel_map(const std::string& path) {
   r.only_keys(channel, "channel", {"marker", "probe", "components"});
   const YAML::Node marker = r.required(channel, "channel", "marker");
   m.channel_marker = r.string(marker, "channel.marker");
-  if (!m.find_marker(m.channel_marker)) r.fail(marker, "channel.marker", "no marker \"" + m.channel_marker + "\" under markers");
+  if (!m.find_marker(m.channel_marker))
+    r.fail(marker, "channel.marker", "no marker \"" + m.channel_marker + "\" under markers");
   const YAML::Node probe = r.required(channel, "channel", "probe");
   m.channel_probe = r.string(probe, "channel.probe");
   m.channel_probe_where = r.where(probe);
@@ -151,7 +153,8 @@ ChannelMap load_channel_map(const std::string& path) {
     if (!nominal.IsMap()) r.fail(nominal, "frame.nominal", "must map marker names to [x, y, z] (m)");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string name = r.string(list[i], "frame.markers." + std::to_string(i));
-      if (!m.find_marker(name)) r.fail(list[i], "frame.markers." + std::to_string(i), "no marker \"" + name + "\" under markers");
+      if (!m.find_marker(name))
+        r.fail(list[i], "frame.markers." + std::to_string(i), "no marker \"" + name + "\" under markers");
       const YAML::Node p = nominal[name];
       if (!p) r.fail(nominal, "frame.nominal." + name, "missing (every frame marker needs its nominal position)");
       m.frame_markers.push_back(name);

@@ -48,7 +48,7 @@ struct ChannelMap {
   std::string time_where;
   std::vector<MarkerColumns> markers;
   std::string channel_marker, channel_probe;
-  std::string channel_probe_where;  // file:line:col of channel.probe
+  std::string channel_probe_where;                   // file:line:col of channel.probe
   std::array<bool, 3> components{true, true, true};  // compared x, y, z (scene frame)
   enum class Frame { Rigid, Identity } frame = Frame::Rigid;
   std::vector<std::string> frame_markers;

@@ -27,8 +27,8 @@ bool evaluate_condition(const std::string& text_in) {
       return o == "==" ? equal : !equal;
     }
     if (!a || !b)
-      throw ExpressionError("condition '" + text_in + "': " + o + " compares numbers, got '" + lhs + "' and '" + rhs + "'",
-                            at);
+      throw ExpressionError(
+          "condition '" + text_in + "': " + o + " compares numbers, got '" + lhs + "' and '" + rhs + "'", at);
     if (o == "<=") return *a <= *b;
     if (o == ">=") return *a >= *b;
     if (o == "<") return *a < *b;

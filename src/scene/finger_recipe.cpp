@@ -30,8 +30,7 @@ FingerRecipe effective_finger(const FingerGeneratorSpec& g) {
   r.semi_axis_y_m = g.semi_axis_y_m;
   r.semi_axis_z_m = g.semi_axis_z_m;
   r.divisions_section = g.divisions_section.value_or(sm_b ? 9 : 5);
-  r.divisions_length =
-      g.divisions_length.value_or(std::max(4, static_cast<int>(std::lround(g.length_m / axial))));
+  r.divisions_length = g.divisions_length.value_or(std::max(4, static_cast<int>(std::lround(g.length_m / axial))));
   // DM: tapered fixed end, 40% thicker at the root, blending over the first 20%;
   // four ribs 1.5 mm high on the back, each 2.5 axial elements wide.
   r.root_taper_length_m = g.root_taper_length_m.value_or(dm ? 0.2 * g.length_m : 0.0);

@@ -37,9 +37,9 @@ FingerModel parse_finger_model(const std::string& name);
 // What a scene file says about a generated finger; empty = the model's recipe.
 struct FingerGeneratorSpec {
   FingerModel model = FingerModel::SmA;
-  double length_m = 0.1143;       // m (4.5 in), > 0
-  double semi_axis_y_m = 0.0076;  // m, > 0 (bending direction)
-  double semi_axis_z_m = 0.012;   // m, > 0
+  double length_m = 0.1143;                   // m (4.5 in), > 0
+  double semi_axis_y_m = 0.0076;              // m, > 0 (bending direction)
+  double semi_axis_z_m = 0.012;               // m, > 0
   std::optional<int> divisions_section;       // >= 1; recipe: 5 (SM-B: 9)
   std::optional<int> divisions_length;        // >= 1; recipe: round(length / 3.89 mm) (SM-B: / 1.97 mm), >= 4
   std::optional<double> root_taper_length_m;  // m, >= 0; recipe: 0 (DM: 0.2 length)

@@ -52,9 +52,12 @@ class ExpressionParser {
   double sum() {
     double v = product();
     while (true) {
-      if (accept('+')) v += product();
-      else if (accept('-')) v -= product();
-      else return v;
+      if (accept('+'))
+        v += product();
+      else if (accept('-'))
+        v -= product();
+      else
+        return v;
     }
   }
   double product() {

@@ -47,10 +47,10 @@ class ExpressionError : public std::runtime_error {
 
 struct SceneParameter {
   std::string name;
-  std::string text;             // the value as written (or as set), before substitution
-  std::string value;            // resolved text
+  std::string text;              // the value as written (or as set), before substitution
+  std::string value;             // resolved text
   std::optional<double> number;  // the value when it is a number
-  bool overridden = false;      // set by --set
+  bool overridden = false;       // set by --set
 };
 
 class SceneParameters {

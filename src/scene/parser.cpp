@@ -38,7 +38,8 @@ SceneSpec parse_scene(const std::string& text, const std::string& name, const st
       if (p.overridden)
         for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {
           const std::string k = trim(it->substr(0, it->find('=')));
-          if (k == p.name || k == "parameters." + p.name) throw SceneError(name, 0, 0, "parameters." + p.name, e.what(), *it);
+          if (k == p.name || k == "parameters." + p.name)
+            throw SceneError(name, 0, 0, "parameters." + p.name, e.what(), *it);
         }
       const Location at = parameter_at[p.name];
       throw SceneError(name, at.line, at.column, "parameters." + p.name, e.what());

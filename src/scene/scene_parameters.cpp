@@ -36,8 +36,7 @@ SceneParameters take_parameters(YAML::Node& root, const std::string& file, std::
       const YAML::Node value = it->second;
       if (!value.IsScalar()) {
         const Location vat = location_of(value.Mark());
-        throw SceneError(file, vat.line, vat.column, path,
-                         "a parameter is a number or a text, got " + describe(value));
+        throw SceneError(file, vat.line, vat.column, path, "a parameter is a number or a text, got " + describe(value));
       }
       params.declare(name, value.Scalar());
       where[name] = location_of(value.Mark());
@@ -74,13 +73,12 @@ std::vector<std::string> set_parameters(SceneParameters& params, const std::vect
         if (guess.empty()) {
           guess = did_you_mean(head, top_keys);
         }
-        throw SceneError(file, 0, 0, key,
-                         "unknown key or parameter '" + key + "'" +
-                             (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; scene keys: " +
-                             join(top_keys) +
-                             (params.all().empty() ? "; the scene declares no parameters"
-                                                   : "; parameters: " + join(params.names())),
-                         arg);
+        throw SceneError(
+            file, 0, 0, key,
+            "unknown key or parameter '" + key + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+                "; scene keys: " + join(top_keys) +
+                (params.all().empty() ? "; the scene declares no parameters" : "; parameters: " + join(params.names())),
+            arg);
       }
       const std::string guess = did_you_mean(key, params.names());
       throw SceneError(file, 0, 0, "parameters." + key,

@@ -59,7 +59,6 @@ Schema::Schema() : entries(build_schema()) {
   }
 }
 
-
 const Schema& schema() {
   static const Schema s;
   return s;
@@ -77,7 +76,8 @@ std::string join_pattern(const std::string& parent, const std::string& key) {
 
 std::string range_text(const SchemaEntry& e) {
   if (e.has_min && e.has_max)
-    return std::string(e.min_open ? "(" : "[") + format_number(e.min) + ", " + format_number(e.max) + (e.max_open ? ")" : "]");
+    return std::string(e.min_open ? "(" : "[") + format_number(e.min) + ", " + format_number(e.max) +
+           (e.max_open ? ")" : "]");
   if (e.has_min) return std::string(e.min_open ? "> " : ">= ") + format_number(e.min);
   if (e.has_max) return std::string(e.max_open ? "< " : "<= ") + format_number(e.max);
   return "";

@@ -65,9 +65,9 @@ struct PlacementSpec {
   };
   Vec3d translation_m{0.0, 0.0, 0.0};  // m
   Rotation rotation = Rotation::None;
-  Vec3d axis{0.0, 0.0, 1.0};       // rotation.axis (-), nonzero; normalised by the parser
-  double angle_deg = 0.0;          // rotation.angle_deg (deg)
-  Vec3d euler_deg{0.0, 0.0, 0.0};  // euler_deg [x, y, z] (deg)
+  Vec3d axis{0.0, 0.0, 1.0};        // rotation.axis (-), nonzero; normalised by the parser
+  double angle_deg = 0.0;           // rotation.angle_deg (deg)
+  Vec3d euler_deg{0.0, 0.0, 0.0};   // euler_deg [x, y, z] (deg)
   std::vector<AxisAngle> sequence;  // rotations: [{axis, angle_deg}, ...]
 };
 
@@ -120,8 +120,8 @@ struct EllipsoidGeneratorSpec {
 
 struct MeshSourceSpec {
   enum class Kind { Box, Finger, Ellipsoid, File };
-  static constexpr NameTable<Kind, 4> kKindNames{{
-      {Kind::Box, "box"}, {Kind::Finger, "finger"}, {Kind::Ellipsoid, "ellipsoid"}, {Kind::File, "file"}}};
+  static constexpr NameTable<Kind, 4> kKindNames{
+      {{Kind::Box, "box"}, {Kind::Finger, "finger"}, {Kind::Ellipsoid, "ellipsoid"}, {Kind::File, "file"}}};
   Kind kind = Kind::Box;  // exactly one of mesh.box / .finger / .ellipsoid / .file
   BoxGeneratorSpec box;
   FingerGeneratorSpec finger;
@@ -133,24 +133,25 @@ struct MeshSourceSpec {
 // SM-C fingers, which are tets; a file's own elements): effective_element(). Tet4 on
 // a hex source = hex-to-tet split.
 enum class ElementChoice { Auto, Hex8, Tet4 };
-inline constexpr NameTable<ElementChoice, 3> kElementChoiceNames{{
-    {ElementChoice::Auto, "auto"}, {ElementChoice::Hex8, "hex8"}, {ElementChoice::Tet4, "tet4"}}};
+inline constexpr NameTable<ElementChoice, 3> kElementChoiceNames{
+    {{ElementChoice::Auto, "auto"}, {ElementChoice::Hex8, "hex8"}, {ElementChoice::Tet4, "tet4"}}};
 
 // Tet formulation: Auto = nodal-pressure for Neo-Hookean, constant-strain for linear
 // elastic: effective_tet_formulation().
 enum class TetFormulationChoice { Auto, ConstantStrain, NodalPressure };
-inline constexpr NameTable<TetFormulationChoice, 3> kTetFormulationChoiceNames{{
-    {TetFormulationChoice::Auto, "auto"},
-    {TetFormulationChoice::ConstantStrain, "constant-strain"},
-    {TetFormulationChoice::NodalPressure, "nodal-pressure"}}};
+inline constexpr NameTable<TetFormulationChoice, 3> kTetFormulationChoiceNames{
+    {{TetFormulationChoice::Auto, "auto"},
+     {TetFormulationChoice::ConstantStrain, "constant-strain"},
+     {TetFormulationChoice::NodalPressure, "nodal-pressure"}}};
 
 // The hex hourglass forms by their scene names (fe::to_string gives the same names).
-inline constexpr NameTable<fe::HourglassForm, 2> kHourglassFormNames{{
-    {fe::HourglassForm::AssumedStrain, "assumed-strain"}, {fe::HourglassForm::FlanaganBelytschko, "flanagan-belytschko"}}};
+inline constexpr NameTable<fe::HourglassForm, 2> kHourglassFormNames{
+    {{fe::HourglassForm::AssumedStrain, "assumed-strain"},
+     {fe::HourglassForm::FlanaganBelytschko, "flanagan-belytschko"}}};
 
 // The material laws by their scene names (fe::to_string gives the same names).
-inline constexpr NameTable<fe::MaterialModel, 2> kMaterialModelNames{{
-    {fe::MaterialModel::NeoHookean, "neo-hookean"}, {fe::MaterialModel::LinearElastic, "linear-elastic"}}};
+inline constexpr NameTable<fe::MaterialModel, 2> kMaterialModelNames{
+    {{fe::MaterialModel::NeoHookean, "neo-hookean"}, {fe::MaterialModel::LinearElastic, "linear-elastic"}}};
 
 // World / local axes by name: 0 = x, 1 = y, 2 = z.
 inline constexpr NameTable<int, 3> kAxisNames{{{0, "x"}, {1, "y"}, {2, "z"}}};
@@ -186,14 +187,14 @@ struct PointMassSpec {
 // J pi / (2 T) (half_sine); a ramp impulse is not allowed (it never ends).
 struct LoadSpec {
   enum class Shape { Auto, Constant, HalfSine, Ramp };
-  static constexpr NameTable<Shape, 4> kShapeNames{{
-      {Shape::Auto, "auto"}, {Shape::Constant, "constant"}, {Shape::HalfSine, "half_sine"}, {Shape::Ramp, "ramp"}}};
+  static constexpr NameTable<Shape, 4> kShapeNames{
+      {{Shape::Auto, "auto"}, {Shape::Constant, "constant"}, {Shape::HalfSine, "half_sine"}, {Shape::Ramp, "ramp"}}};
   NodeSelector node_set;
-  bool impulse = false;          // vector is impulse_N_s (N s) rather than force_N (N)
+  bool impulse = false;  // vector is impulse_N_s (N s) rather than force_N (N)
   Vec3d vector{0.0, 0.0, 0.0};
-  Shape shape = Shape::Auto;      // auto: effective_shape()
-  double start_s = 0.0;           // s, >= 0
-  double duration_s = 0.0;        // s, >= 0; > 0 for impulses and half_sine
+  Shape shape = Shape::Auto;  // auto: effective_shape()
+  double start_s = 0.0;       // s, >= 0
+  double duration_s = 0.0;    // s, >= 0; > 0 for impulses and half_sine
 
   // The history that runs: `shape`, or for Auto constant (a force) / half_sine (an impulse).
   Shape effective_shape() const;
@@ -234,14 +235,13 @@ struct RigidShapeSpec {
 };
 
 enum class RigidBodyType { Static, Kinematic, Dynamic };
-inline constexpr NameTable<RigidBodyType, 3> kRigidBodyTypeNames{{
-    {RigidBodyType::Static, "static"}, {RigidBodyType::Kinematic, "kinematic"}, {RigidBodyType::Dynamic, "dynamic"}}};
+inline constexpr NameTable<RigidBodyType, 3> kRigidBodyTypeNames{
+    {{RigidBodyType::Static, "static"}, {RigidBodyType::Kinematic, "kinematic"}, {RigidBodyType::Dynamic, "dynamic"}}};
 
 // Motion profile kinds by their scene names (rigid::to_string gives the same names).
-inline constexpr NameTable<rigid::ProfileKind, 3> kProfileKindNames{{
-    {rigid::ProfileKind::Step, "step"},
-    {rigid::ProfileKind::Trapezoidal, "trapezoidal"},
-    {rigid::ProfileKind::SCurve, "s_curve"}}};
+inline constexpr NameTable<rigid::ProfileKind, 3> kProfileKindNames{{{rigid::ProfileKind::Step, "step"},
+                                                                     {rigid::ProfileKind::Trapezoidal, "trapezoidal"},
+                                                                     {rigid::ProfileKind::SCurve, "s_curve"}}};
 
 // locked_dofs names: translations ux uy uz (0..2), rotations rx ry rz (3..5).
 inline constexpr NameTable<int, 6> kDofNames{{{0, "ux"}, {1, "uy"}, {2, "uz"}, {3, "rx"}, {4, "ry"}, {5, "rz"}}};
@@ -293,13 +293,13 @@ struct ContactSpec {
   double mu_dynamic = 0.3;          // (-), >= 0, <= mu_static
   double decay = 0.0;               // s/m, >= 0: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|)
   FrictionConvention friction_convention = FrictionConvention::StickSlip;
-  double penalty_scale = 0.1;       // (-), > 0
-  double damping_ratio = 0.0;       // (-), >= 0
-  double thickness_m = 0.0;         // m, >= 0
+  double penalty_scale = 0.1;  // (-), > 0
+  double damping_ratio = 0.0;  // (-), >= 0
+  double thickness_m = 0.0;    // m, >= 0
   // Rigid-rigid pairs only (coupling::RigidRigidParameters): spacing of the sampled
   // body's surface points and the Winkler foundation modulus K_f (k_i = K_f A_i).
-  double sample_spacing_m = 0.004;       // m, > 0
-  double rigid_stiffness_N_m3 = 1e8;     // N/m^3, > 0
+  double sample_spacing_m = 0.004;    // m, > 0
+  double rigid_stiffness_N_m3 = 1e8;  // N/m^3, > 0
 };
 
 // ---- probes ------------------------------------------------------------------------
@@ -340,8 +340,8 @@ struct ProbeSpec {
 // resting height, once it has settled); lift_max and the longest continuous interval
 // above threshold_m. Release: the last time any of release_contacts carried load.
 struct LiftAnalysisSpec {
-  std::string body;           // FE or rigid body
-  int axis = 1;               // 0 = x, 1 = y, 2 = z
+  std::string body;            // FE or rigid body
+  int axis = 1;                // 0 = x, 1 = y, 2 = z
   double threshold_m = 0.005;  // m, > 0
   double rest_time_s = 0.0;    // s, >= 0
 };

@@ -221,7 +221,8 @@ class Validator {
           const double t = *as_number(level[0]);
           if (!(t > previous))
             ctx_.fail_at(lp + ".0", where_of(level[0], lw),
-                         "level times must increase strictly: " + format_number(t) + " s after " + format_number(previous) + " s");
+                         "level times must increase strictly: " + format_number(t) + " s after " +
+                             format_number(previous) + " s");
           previous = t;
         }
         return;

@@ -70,8 +70,9 @@ void visit(A& a, PlacementSpec& p, const std::string& what) {
                  .no_default());
   a.selects(p.rotation, R::Sequence)
       .list("rotations", p.sequence,
-            Meta("", "a sequence of rotations about fixed world axes through the local origin, the first applied first "
-                     "(R = R_n ... R_1); alternative to rotation and euler_deg")
+            Meta("",
+                 "a sequence of rotations about fixed world axes through the local origin, the first applied first "
+                 "(R = R_n ... R_1); alternative to rotation and euler_deg")
                 .no_default());
 }
 inline std::vector<std::string> rotation_keys() { return {"rotation", "euler_deg", "rotations"}; }
@@ -88,32 +89,50 @@ template <class A>
 void visit(A& a, FingerGeneratorSpec& g) {
   const std::string recipe = "model's recipe";
   // JSON: the values that run (the recipe's where the scene leaves them out).
-  auto runs = [&g](auto member) { return [&g, member] { return std::optional<Json>(Json(effective_finger(g).*member)); }; };
-  a.enumeration("model", g.model, kFingerModelNames,
-                Meta("", "finger model: SM-A (hex ~4 mm), SM-B (hex ~2 mm), SM-C (tets of SM-A), DM (tapered root, ribs)"));
+  auto runs = [&g](auto member) {
+    return [&g, member] { return std::optional<Json>(Json(effective_finger(g).*member)); };
+  };
+  a.enumeration(
+      "model", g.model, kFingerModelNames,
+      Meta("", "finger model: SM-A (hex ~4 mm), SM-B (hex ~2 mm), SM-C (tets of SM-A), DM (tapered root, ribs)"));
   a.field("length_m", g.length_m, Meta("m", "finger length (4.5 in)").gt(0));
   a.field("semi_axis_y_m", g.semi_axis_y_m, Meta("m", "section semi-axis in y (bending)").gt(0));
   a.field("semi_axis_z_m", g.semi_axis_z_m, Meta("m", "section semi-axis in z").gt(0));
   a.optional("divisions_section", g.divisions_section,
-             Meta("-", "elements across each section direction").recipe(recipe).ge(1).le(1000).json_shows(
-                 runs(&FingerRecipe::divisions_section)));
+             Meta("-", "elements across each section direction")
+                 .recipe(recipe)
+                 .ge(1)
+                 .le(1000)
+                 .json_shows(runs(&FingerRecipe::divisions_section)));
   a.optional("divisions_length", g.divisions_length,
-             Meta("-", "elements along the finger").recipe(recipe).ge(1).le(100000).json_shows(
-                 runs(&FingerRecipe::divisions_length)));
+             Meta("-", "elements along the finger")
+                 .recipe(recipe)
+                 .ge(1)
+                 .le(100000)
+                 .json_shows(runs(&FingerRecipe::divisions_length)));
   a.optional("root_taper_length_m", g.root_taper_length_m,
-             Meta("m", "length of the root taper; 0 = none").recipe(recipe).ge(0).json_shows(
-                 runs(&FingerRecipe::root_taper_length_m)));
+             Meta("m", "length of the root taper; 0 = none")
+                 .recipe(recipe)
+                 .ge(0)
+                 .json_shows(runs(&FingerRecipe::root_taper_length_m)));
   a.optional("root_taper_scale", g.root_taper_scale,
-             Meta("-", "section scale at the root (> 1: thicker)").recipe(recipe).gt(0).json_shows(
-                 runs(&FingerRecipe::root_taper_scale)));
+             Meta("-", "section scale at the root (> 1: thicker)")
+                 .recipe(recipe)
+                 .gt(0)
+                 .json_shows(runs(&FingerRecipe::root_taper_scale)));
   a.optional("rib_count", g.rib_count,
-             Meta("-", "transverse ribs on the +y side").recipe(recipe).ge(0).le(1000).json_shows(
-                 runs(&FingerRecipe::rib_count)));
+             Meta("-", "transverse ribs on the +y side")
+                 .recipe(recipe)
+                 .ge(0)
+                 .le(1000)
+                 .json_shows(runs(&FingerRecipe::rib_count)));
   a.optional("rib_height_m", g.rib_height_m,
              Meta("m", "rib height").recipe(recipe).ge(0).json_shows(runs(&FingerRecipe::rib_height_m)));
   a.optional("rib_width_m", g.rib_width_m,
-             Meta("m", "rib axial width (>= 2 axial elements)").recipe(recipe).ge(0).json_shows(
-                 runs(&FingerRecipe::rib_width_m)));
+             Meta("m", "rib axial width (>= 2 axial elements)")
+                 .recipe(recipe)
+                 .ge(0)
+                 .json_shows(runs(&FingerRecipe::rib_width_m)));
 }
 
 template <class A>
@@ -121,8 +140,9 @@ void visit(A& a, EllipsoidGeneratorSpec& s) {
   a.field("semi_axes_m", s.semi_axes_m, Meta("m", "semi-axes along x, y, z").required().gt(0));
   a.field("divisions", s.divisions, Meta("-", "divisions of the cube grid").ge(1).le(1000));
   a.half("half", s.half_axis, s.half_positive,
-         Meta("", "keep one half for a half-symmetric model (+z: the half z >= 0; divisions must be even); node set cut "
-                  "holds the nodes on the cut plane"));
+         Meta("",
+              "keep one half for a half-symmetric model (+z: the half z >= 0; divisions must be even); node set cut "
+              "holds the nodes on the cut plane"));
   a.check([&](const Check& c) {
     if (s.half_axis >= 0 && s.divisions % 2 != 0)
       c.fail("divisions", "a half ellipsoid needs an even number of divisions (the cut is a grid plane), got " +
@@ -137,8 +157,9 @@ void visit(A& a, MeshSourceSpec& m) {
       .map("box", m.box, Meta("", "box generator; node sets xmin, xmax, ymin, ymax, zmin, zmax").no_default());
   a.selects(m.kind, K::Finger)
       .map("finger", m.finger,
-           Meta("", "finger generator (paper Table 5), along +x from the root at x = 0; node sets root, tip, "
-                    "tip_center")
+           Meta("",
+                "finger generator (paper Table 5), along +x from the root at x = 0; node sets root, tip, "
+                "tip_center")
                .no_default());
   a.selects(m.kind, K::Ellipsoid)
       .map("ellipsoid", m.ellipsoid,
@@ -162,8 +183,9 @@ void visit(A& a, fe::MaterialParameters& s) {
 template <class A>
 void visit(A& a, fe::HourglassControl& s) {
   a.enumeration("form", s.form, kHourglassFormNames,
-                Meta("", "hex hourglass stabilisation: assumed-strain (Belytschko & Bindeman 1993; exact in pure "
-                         "bending of rectangular elements) or flanagan-belytschko (isotropic springs)"));
+                Meta("",
+                     "hex hourglass stabilisation: assumed-strain (Belytschko & Bindeman 1993; exact in pure "
+                     "bending of rectangular elements) or flanagan-belytschko (isotropic springs)"));
   a.field("stiffness", s.stiffness, Meta("-", "scale of the stabilisation stiffness (1 = the form's own)").ge(0));
   a.field("viscous", s.viscous, Meta("-", "viscous-form coefficient").ge(0));
 }
@@ -207,11 +229,13 @@ void visit(A& a, LoadSpec& l) {
   a.selects(l.impulse, false)
       .field("force_N", l.vector, Meta("N", "total force (world frame), scaled by the shape's history").no_default());
   a.selects(l.impulse, true)
-      .field("impulse_N_s", l.vector,
-             Meta("N s", "total impulse (world frame) delivered over duration_s with the shape's history").no_default());
+      .field(
+          "impulse_N_s", l.vector,
+          Meta("N s", "total impulse (world frame) delivered over duration_s with the shape's history").no_default());
   a.enumeration("shape", l.shape, LoadSpec::kShapeNames,
-                Meta("", "time history over [start_s, start_s + duration_s]: constant, half_sine (sin(pi tau / T)), ramp "
-                         "(linear rise, then held); auto = constant for a force, half_sine for an impulse")
+                Meta("",
+                     "time history over [start_s, start_s + duration_s]: constant, half_sine (sin(pi tau / T)), ramp "
+                     "(linear rise, then held); auto = constant for a force, half_sine for an impulse")
                     .json_shows([&l] { return std::optional<Json>(Json(to_string(l.effective_shape()))); }));
   a.field("start_s", l.start_s, Meta("s", "time the load starts").ge(0));
   a.field("duration_s", l.duration_s,
@@ -232,18 +256,21 @@ void visit(A& a, FeBodySpec& b) {
         Meta("", "the mesh, built in the body's local frame: one generator or a file")
             .required()
             .one_of(names_of(MeshSourceSpec::kKindNames), true));
-  a.enumeration("element", b.element, kElementChoiceNames,
-                Meta("", "element type: auto (the source's own; SM-C fingers are tets), hex8, tet4 (hexes split into 6 tets)")
-                    .json_shows([&b] { return std::optional<Json>(Json(to_string(effective_element(b)))); }));
+  a.enumeration(
+      "element", b.element, kElementChoiceNames,
+      Meta("", "element type: auto (the source's own; SM-C fingers are tets), hex8, tet4 (hexes split into 6 tets)")
+          .json_shows([&b] { return std::optional<Json>(Json(to_string(effective_element(b)))); }));
   a.check([&](const Check& c) {
     const bool sm_c = b.mesh.kind == MeshSourceSpec::Kind::Finger && b.mesh.finger.model == FingerModel::SmC;
     if (sm_c && b.element == ElementChoice::Hex8)
       c.fail("element", "an SM-C finger is a tet model; use SM-A for hexes or element: tet4");
   });
-  a.enumeration("tet_formulation", b.tet_formulation, kTetFormulationChoiceNames,
-                Meta("", "tet kernel: auto (nodal-pressure for neo-hookean, else constant-strain), constant-strain, "
-                         "nodal-pressure (neo-hookean only)")
-                    .json_shows([&b] { return std::optional<Json>(Json(fe::to_string(effective_tet_formulation(b)))); }));
+  a.enumeration(
+      "tet_formulation", b.tet_formulation, kTetFormulationChoiceNames,
+      Meta("",
+           "tet kernel: auto (nodal-pressure for neo-hookean, else constant-strain), constant-strain, "
+           "nodal-pressure (neo-hookean only)")
+          .json_shows([&b] { return std::optional<Json>(Json(fe::to_string(effective_tet_formulation(b)))); }));
   a.map("material", b.material, Meta("", "material (paper Table 8 rubber by default)"));
   a.check([&](const Check& c) {
     if (b.tet_formulation == TetFormulationChoice::NodalPressure && b.material.model != fe::MaterialModel::NeoHookean)
@@ -255,12 +282,12 @@ void visit(A& a, FeBodySpec& b) {
              Meta("", "placement of the local frame in the world: x = R x_local + t").one_of(rotation_keys(), false),
              [&](auto& p) { visit(p, b.placement, "the body"); });
   a.map("constraints", b.constraints, Meta("", "displacement constraints"));
-  a.optional_map("attach_to", b.attach_to,
-                 Meta("", "nodes that follow a rigid body exactly (finger root on a drum)"));
+  a.optional_map("attach_to", b.attach_to, Meta("", "nodes that follow a rigid body exactly (finger root on a drum)"));
   a.list("point_masses", b.point_masses, Meta("", "concentrated masses (a tip magnet)"));
   a.list("loads", b.loads,
-         Meta("", "applied nodal loads: each a force history or an impulse (one of force_N, impulse_N_s), split "
-                  "equally over the selected nodes")
+         Meta("",
+              "applied nodal loads: each a force history or an impulse (one of force_N, impulse_N_s), split "
+              "equally over the selected nodes")
              .one_of({"force_N", "impulse_N_s"}, true));
   a.field("initial_velocity_m_s", b.initial_velocity_m_s, Meta("m/s", "initial velocity of all nodes"));
 }
@@ -296,8 +323,9 @@ void visit(A& a, RigidShapeSpec& s) {
 template <class A>
 void visit(A& a, rigid::MotionProfileSpec& p, bool rotation) {
   a.enumeration("kind", p.kind, kProfileKindNames,
-                Meta("", "how the rate switches between levels: instantly, with a constant-acceleration ramp, or a "
-                         "jerk-limited ramp"));
+                Meta("",
+                     "how the rate switches between levels: instantly, with a constant-acceleration ramp, or a "
+                     "jerk-limited ramp"));
   if (rotation) {
     a.field("levels_rpm", p.levels,
             Meta("s, rpm", "[t_start, rate] levels: the rate in effect from t_start (0 before the first)")
@@ -305,8 +333,9 @@ void visit(A& a, rigid::MotionProfileSpec& p, bool rotation) {
                 .json_if(false));
     a.field("levels_rad_s", p.levels, Meta("s, rad/s", "as levels_rpm, rates in rad/s"));
   } else {
-    a.field("levels", p.levels,
-            Meta("s, m/s", "[t_start, speed] levels: the speed in effect from t_start (0 before the first)").required());
+    a.field(
+        "levels", p.levels,
+        Meta("s, m/s", "[t_start, speed] levels: the speed in effect from t_start (0 before the first)").required());
   }
   a.field("a_max", p.a_max,
           Meta(rotation ? "rad/s^2" : "m/s^2", "acceleration limit, > 0 for trapezoidal and s_curve").ge(0));
@@ -367,27 +396,31 @@ void visit(A& a, RigidBodySpec& b) {
   a.field("mass_kg", b.mass_kg,
           Meta("kg", "mass, dynamic bodies only (required there)").gt(0).no_default().only_for(dynamic, dynamic_only));
   // JSON: the pose after the dynamic bodies' keys and sampled_half.
-  a.map_with("pose", Meta("", "pose at t = 0: x = R x_body + t").one_of(rotation_keys(), false).json_after("sampled_half"),
+  a.map_with("pose",
+             Meta("", "pose at t = 0: x = R x_body + t").one_of(rotation_keys(), false).json_after("sampled_half"),
              [&](auto& p) { visit(p, b.pose, "the body frame"); });
   a.field("initial_velocity_m_s", b.initial_velocity_m_s,
           Meta("m/s", "dynamic bodies: velocity of the body origin").only_for(dynamic, dynamic_only));
   a.field("initial_angular_velocity_rad_s", b.initial_angular_velocity_rad_s,
           Meta("rad/s", "dynamic bodies: angular velocity").only_for(dynamic, dynamic_only));
   a.dofs("locked_dofs", b.locked_translation, b.locked_rotation,
-         Meta("", "dynamic bodies: world-axis translations (ux uy uz) and rotations (rx ry rz) held at zero velocity; a "
-                  "body cut by the symmetry plane z = const of a half model: [uz, rx, ry]")
+         Meta("",
+              "dynamic bodies: world-axis translations (ux uy uz) and rotations (rx ry rz) held at zero velocity; a "
+              "body cut by the symmetry plane z = const of a half model: [uz, rx, ry]")
              .only_for(dynamic, dynamic_only));
   a.half("sampled_half", b.sampled_half_axis, b.sampled_half_positive,
-         Meta("", "half-symmetric model: only this half of the surface (body frame; -z: z <= 0) is sampled when the body "
-                  "is the sampled side of a rigid-rigid contact")
+         Meta("",
+              "half-symmetric model: only this half of the surface (body frame; -z: z <= 0) is sampled when the body "
+              "is the sampled side of a rigid-rigid contact")
              .json_if(b.sampled_half_axis >= 0));
   a.check([&](const Check& c) {
     if (c.has("motion") && b.type != RigidBodyType::Kinematic)
       c.fail("motion", std::string("only kinematic bodies have a motion (this one is ") + to_string(b.type) + ")");
   });
   a.optional_map("motion", b.motion,
-                 Meta("", "kinematic bodies: commanded motion x(t) = Rot(axis, theta(t)) (x0 - pivot) + pivot + "
-                          "direction s(t)"));
+                 Meta("",
+                      "kinematic bodies: commanded motion x(t) = Rot(axis, theta(t)) (x0 - pivot) + pivot + "
+                      "direction s(t)"));
 }
 
 // ---- contacts, probes: the cross-references ---------------------------------------------------
@@ -417,27 +450,32 @@ struct SceneNames {
 template <class A>
 void visit(A& a, ContactSpec& c, SceneNames& names) {
   a.field("name", c.name,
-          Meta("", "optional unique name; the summary's contact_impulse_Ns is keyed by it").name().no_default().json_if(
-              !c.name.empty()));
+          Meta("", "optional unique name; the summary's contact_impulse_Ns is keyed by it")
+              .name()
+              .no_default()
+              .json_if(!c.name.empty()));
   a.field("pair", c.pair,
           Meta("", "the two bodies (FE or rigid; two rigid bodies: at least one dynamic, the dynamic one is sampled)")
               .required());
   a.field("mu_static", c.mu_static, Meta("-", "static friction coefficient").ge(0));
   a.field("mu_dynamic", c.mu_dynamic, Meta("-", "dynamic friction coefficient, <= mu_static").ge(0));
   a.field("decay", c.decay,
-          Meta("s/m", "friction decay: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|) while slipping (stick_slip); "
-                      "0 gives mu_d (stick_slip) or mu_s (lsdyna)")
+          Meta("s/m",
+               "friction decay: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|) while slipping (stick_slip); "
+               "0 gives mu_d (stick_slip) or mu_s (lsdyna)")
               .ge(0));
   a.enumeration("friction_convention", c.friction_convention, kFrictionConventionNames,
-                Meta("", "stick_slip: mu_s sticking, the decay law slipping; lsdyna: FD + (FS - FD) exp(-DC |v|) "
-                         "always (LS-DYNA *CONTACT)"));
+                Meta("",
+                     "stick_slip: mu_s sticking, the decay law slipping; lsdyna: FD + (FS - FD) exp(-DC |v|) "
+                     "always (LS-DYNA *CONTACT)"));
   a.field("penalty_scale", c.penalty_scale, Meta("-", "penalty stiffness scale factor").gt(0));
   a.field("damping_ratio", c.damping_ratio, Meta("-", "contact damping ratio").ge(0));
   a.field("thickness_m", c.thickness_m, Meta("m", "contact thickness (gap at which contact starts)").ge(0));
   const bool rigid_rigid = names.rigid_pair(c.pair);
   a.field("sample_spacing_m", c.sample_spacing_m,
-          Meta("m", "rigid-rigid pairs: spacing of the points sampled on the slave body's surface").gt(0).json_if(
-              rigid_rigid));
+          Meta("m", "rigid-rigid pairs: spacing of the points sampled on the slave body's surface")
+              .gt(0)
+              .json_if(rigid_rigid));
   a.field("rigid_stiffness_N_m3", c.rigid_stiffness_N_m3,
           Meta("N/m^3",
                "rigid-rigid pairs: Winkler foundation modulus K_f (pressure per penetration; E / h of a surface layer)")
@@ -451,7 +489,8 @@ void visit(A& a, ContactSpec& c, SceneNames& names) {
     for (int i = 0; i < 2; ++i)
       if (!SceneNames::in(c.pair[i], names.all))
         k.fail("pair." + std::to_string(i), "no body named '" + c.pair[i] + "'" + suggestion(c.pair[i], names.all));
-    if (c.pair[0] == c.pair[1]) k.fail("pair", "a body cannot be in contact with itself (self-contact is not supported)");
+    if (c.pair[0] == c.pair[1])
+      k.fail("pair", "a body cannot be in contact with itself (self-contact is not supported)");
     if (rigid_rigid) {
       if (!names.dynamic(c.pair[0]) && !names.dynamic(c.pair[1]))
         k.fail("pair", "rigid-rigid contact needs a dynamic body: '" + c.pair[0] + "' and '" + c.pair[1] +
@@ -493,22 +532,23 @@ inline void check_probe(const Check& c, const ProbeSpec& p, SceneNames& names) {
     const bool fe_only = p.kind != ProbeKind::BodyCenter;
     const std::vector<std::string>& known = fe_only ? names.fe : names.all;
     if (!SceneNames::in(p.body, known))
-      c.fail("body", std::string("no ") + (fe_only ? "FE " : "") + "body named '" + p.body + "'" +
-                         suggestion(p.body, known));
+      c.fail("body",
+             std::string("no ") + (fe_only ? "FE " : "") + "body named '" + p.body + "'" + suggestion(p.body, known));
   }
   if (p.kind == ProbeKind::Point || p.kind == ProbeKind::FingerTip) {
     const bool has_set = c.has("node_set"), has_point = c.has("nearest_to_m");
     if (has_set && has_point) c.fail("nearest_to_m", "give node_set or nearest_to_m, not both");
     // A finger_tip probe with neither: effective_node_set().
-    if (!has_set && !has_point && p.kind == ProbeKind::Point) c.fail("", "a point probe needs node_set or nearest_to_m");
+    if (!has_set && !has_point && p.kind == ProbeKind::Point)
+      c.fail("", "a point probe needs node_set or nearest_to_m");
   }
   if (p.kind == ProbeKind::ContactForce) {
     if (!c.has("pair")) c.fail("pair", "missing required key 'pair' for a contact_force probe");
     const auto key = std::minmax(p.pair[0], p.pair[1]);
     if (!names.pairs.count({key.first, key.second}))
-      c.fail("pair", "no contacts entry for [" + p.pair[0] + ", " + p.pair[1] + "]" +
-                         (names.contacts.empty() ? std::string(" (there are none)")
-                                                 : "; contacts: " + join(names.contacts)));
+      c.fail("pair",
+             "no contacts entry for [" + p.pair[0] + ", " + p.pair[1] + "]" +
+                 (names.contacts.empty() ? std::string(" (there are none)") : "; contacts: " + join(names.contacts)));
   }
 }
 
@@ -516,12 +556,14 @@ template <class A>
 void visit(A& a, ProbeSpec& p, SceneNames& names) {
   a.field("name", p.name, Meta("", "unique probe name (the HDF5 dataset /probes/NAME)").name().required());
   a.enumeration("kind", p.kind, kProbeKindNames,
-                Meta("", "point / finger_tip: displacement of FE nodes; body_center: position of a body; contact_force: "
-                         "normal, tangential force, stick, slip of a pair; max_stress: max von Mises of an FE body; "
-                         "energies: global energies")
+                Meta("",
+                     "point / finger_tip: displacement of FE nodes; body_center: position of a body; contact_force: "
+                     "normal, tangential force, stick, slip of a pair; max_stress: max von Mises of an FE body; "
+                     "energies: global energies")
                     .required());
-  a.field("body", p.body,
-          Meta("", "the body (point, finger_tip, body_center, max_stress)").name().no_default().json_if(!p.body.empty()));
+  a.field(
+      "body", p.body,
+      Meta("", "the body (point, finger_tip, body_center, max_stress)").name().no_default().json_if(!p.body.empty()));
   a.optional("node_set", p.node_set,
              Meta("", "point / finger_tip: the nodes whose mean displacement is recorded (finger_tip: tip_center)")
                  .json_shows([&p]() -> std::optional<Json> {
@@ -530,7 +572,8 @@ void visit(A& a, ProbeSpec& p, SceneNames& names) {
                  }));
   a.optional("nearest_to_m", p.nearest_to_m, Meta("m", "point / finger_tip: the node nearest this local-frame point"));
   a.field("pair", p.pair,
-          Meta("", "contact_force: the pair of a contacts entry (either order)").json_if(p.kind == ProbeKind::ContactForce));
+          Meta("", "contact_force: the pair of a contacts entry (either order)")
+              .json_if(p.kind == ProbeKind::ContactForce));
   a.check([&](const Check& c) { check_probe(c, p, names); });
 }
 
@@ -563,8 +606,9 @@ void visit(A& a, FieldOutputSpec& s) {
 template <class A>
 void visit(A& a, OutputSpec& s) {
   a.field("file", s.file,
-          Meta("", "time-history HDF5 file; empty = OUT/SCENE.h5 (OUT: the --out directory, SCENE: the scene file name), "
-                   "relative = to OUT")
+          Meta("",
+               "time-history HDF5 file; empty = OUT/SCENE.h5 (OUT: the --out directory, SCENE: the scene file name), "
+               "relative = to OUT")
               .path({".h5"}));
   a.field("every_s", s.every_s, Meta("s", "time-history (probe) sampling interval").gt(0));
   a.map("fields", s.fields, Meta("", "field snapshots for ParaView"));
@@ -577,13 +621,13 @@ template <class A>
 void visit(A& a, SceneSpec& s) {
   a.field("description", s.description, Meta("", "free text describing the scene"));
   a.parameters("parameters", s.parameters,
-               Meta("", "named values used anywhere as ${NAME} or ${EXPRESSION} and set with --set NAME=VALUE (see "
-                        "src/scene/parameters.hpp); names [A-Za-z_][A-Za-z0-9_.]*, values numbers or text")
+               Meta("",
+                    "named values used anywhere as ${NAME} or ${EXPRESSION} and set with --set NAME=VALUE (see "
+                    "src/scene/parameters.hpp); names [A-Za-z_][A-Za-z0-9_.]*, values numbers or text")
                    .json_after("fe_bodies"));
   a.map("simulation", s.simulation, Meta("", "time integration settings").required());
   a.list("fe_bodies", s.fe_bodies, Meta("", "deformable bodies (explicit FE)").with_when());
-  a.list("rigid_bodies", s.rigid_bodies,
-         Meta("", "rigid bodies (Bullet): drums, conveyor pallet, ground").with_when());
+  a.list("rigid_bodies", s.rigid_bodies, Meta("", "rigid bodies (Bullet): drums, conveyor pallet, ground").with_when());
   SceneNames names(s);
   a.check([&](const Check& c) {
     // Body names: unique over FE and rigid bodies; attach_to names a rigid body.

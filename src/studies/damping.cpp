@@ -76,23 +76,24 @@ ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const s
       if (ps.name != probe) continue;
       if (!is_displacement_probe(ps))
         throw InvalidStudyInput(probe_where, "probe \"" + probe + "\" is a " + to_string(ps.kind) +
-                                    " probe, not a displacement (point or finger_tip) probe");
+                                                 " probe, not a displacement (point or finger_tip) probe");
       const FeBodySpec* b = spec.find_fe_body(ps.body);
       if (!b) throw InvalidStudyInput(probe_where, "probe \"" + probe + "\" is on \"" + ps.body + "\", not an FE body");
       const int index = static_cast<int>(b - spec.fe_bodies.data());
       if (body_index >= 0 && index != body_index)
-        throw InvalidStudyInput(probe_where, "probe \"" + probe + "\" is on body \"" + ps.body + "\", not on body \"" + body + "\"");
+        throw InvalidStudyInput(probe_where,
+                                "probe \"" + probe + "\" is on body \"" + ps.body + "\", not on body \"" + body + "\"");
       c.body = index;
       c.probe = p;
       return c;
     }
-    throw InvalidStudyInput(probe_where, "the scene has no probe \"" + probe + "\" (its displacement probes: " +
-                                (names.empty() ? "none" : names) + ")");
+    throw InvalidStudyInput(probe_where, "the scene has no probe \"" + probe +
+                                             "\" (its displacement probes: " + (names.empty() ? "none" : names) + ")");
   }
   if (body_index < 0) {
     if (spec.fe_bodies.size() != 1)
-      throw InvalidStudyInput("body", "the scene has " + std::to_string(spec.fe_bodies.size()) +
-                                  " FE bodies (" + fe_body_names(spec) + "); name one");
+      throw InvalidStudyInput("body", "the scene has " + std::to_string(spec.fe_bodies.size()) + " FE bodies (" +
+                                          fe_body_names(spec) + "); name one");
     body_index = 0;
   }
   c.body = body_index;
@@ -170,20 +171,20 @@ CriticalResult critical_alpha(const SceneSpec& spec, const CriticalOptions& o,
     CriticalRun r;
     r.alpha = alpha;
     std::array<double, 3> e{0.0, 0.0, 0.0};
-    const ProbeHistory h = simulate_probe(s, choice.probe, result.run_length_s, every,
-                                          [&](double, const std::array<double, 3>& u) {
-                                            const double n = norm3(u);
-                                            if (n > r.peak_m) {  // a new peak: the overshoot is counted after it
-                                              r.peak_m = n;
-                                              for (int c = 0; c < 3; ++c) e[c] = u[c] / n;
-                                              r.overshoot = 0.0;
-                                              return true;
-                                            }
-                                            const double along = u[0] * e[0] + u[1] * e[1] + u[2] * e[2];
-                                            r.overshoot = std::max(r.overshoot, -along / r.peak_m);
-                                            r.oscillatory = r.overshoot > o.threshold;
-                                            return !r.oscillatory;
-                                          });
+    const ProbeHistory h =
+        simulate_probe(s, choice.probe, result.run_length_s, every, [&](double, const std::array<double, 3>& u) {
+          const double n = norm3(u);
+          if (n > r.peak_m) {  // a new peak: the overshoot is counted after it
+            r.peak_m = n;
+            for (int c = 0; c < 3; ++c) e[c] = u[c] / n;
+            r.overshoot = 0.0;
+            return true;
+          }
+          const double along = u[0] * e[0] + u[1] * e[1] + u[2] * e[2];
+          r.overshoot = std::max(r.overshoot, -along / r.peak_m);
+          r.oscillatory = r.overshoot > o.threshold;
+          return !r.oscillatory;
+        });
     r.end_time_s = h.time_s.back();
     r.steps = h.steps;
     if (r.peak_m <= 0.0)
@@ -237,11 +238,16 @@ std::vector<FitParameter> parse_fit_parameters(const std::string& list) {
     const std::size_t end = std::min(list.find(',', start), list.size());
     const std::string name = list.substr(start, end - start);
     FitParameter p;
-    if (name == "alpha") p = FitParameter::Alpha;
-    else if (name == "beta") p = FitParameter::Beta;
-    else if (name == "E") p = FitParameter::E;
-    else if (name == "t0") p = FitParameter::TimeOffset;
-    else throw InvalidStudyInput("parameters", "\"" + name + "\" is not one of alpha, beta, E, t0");
+    if (name == "alpha")
+      p = FitParameter::Alpha;
+    else if (name == "beta")
+      p = FitParameter::Beta;
+    else if (name == "E")
+      p = FitParameter::E;
+    else if (name == "t0")
+      p = FitParameter::TimeOffset;
+    else
+      throw InvalidStudyInput("parameters", "\"" + name + "\" is not one of alpha, beta, E, t0");
     if (std::find(out.begin(), out.end(), p) != out.end())
       throw InvalidStudyInput("parameters", name + " is listed twice");
     out.push_back(p);
@@ -367,15 +373,17 @@ class Misfit {
 
 }  // namespace
 
-FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredChannel& record,
-                      const FitOptions& o, const SceneSpec* validation_spec, const MeasuredChannel* validation_record,
+FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredChannel& record, const FitOptions& o,
+                      const SceneSpec* validation_spec, const MeasuredChannel* validation_record,
                       const std::function<void(const FitProgress&)>& on_evaluation) {
   if (o.parameters.empty()) throw InvalidStudyInput("parameters", "nothing to fit");
   if (!(o.sample_every_s > 0.0)) throw InvalidStudyInput("sample_every_s", "sample interval must be > 0 s");
   if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw InvalidStudyInput("confidence", "must be in (0, 1)");
   const ProbeChoice choice = choose_probe(spec, o.body, spec.probes.at(probe).name);
   const int body = choice.body;
-  auto fitted = [&](FitParameter p) { return std::find(o.parameters.begin(), o.parameters.end(), p) != o.parameters.end(); };
+  auto fitted = [&](FitParameter p) {
+    return std::find(o.parameters.begin(), o.parameters.end(), p) != o.parameters.end();
+  };
   const bool fit_t0 = fitted(FitParameter::TimeOffset);
   const double t0_max = fit_t0 ? o.bounds.t0_max_s : 0.0;
 
@@ -394,7 +402,8 @@ FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredCh
   }
 
   const Misfit misfit(record, o.before_release_s);
-  if (misfit.samples() < 8) throw std::invalid_argument(record.file + ": fewer than 8 samples to fit after the release");
+  if (misfit.samples() < 8)
+    throw std::invalid_argument(record.file + ": fewer than 8 samples to fit after the release");
   const double end_time = misfit.end_time() + t0_max + o.sample_every_s;
 
   FitResult result;
@@ -432,7 +441,9 @@ FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredCh
   };
   std::vector<double> x0(axes.size());
   for (std::size_t i = 0; i < axes.size(); ++i) {
-    const double value = axes[i].p == FitParameter::Alpha ? start.alpha : axes[i].p == FitParameter::Beta ? start.beta : start.E;
+    const double value = axes[i].p == FitParameter::Alpha  ? start.alpha
+                         : axes[i].p == FitParameter::Beta ? start.beta
+                                                           : start.E;
     x0[i] = std::clamp((std::log(value) - axes[i].log_min) / (axes[i].log_max - axes[i].log_min), 0.0, 1.0);
   }
 
@@ -520,8 +531,7 @@ FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredCh
   result.lag1_autocorrelation = std::clamp(misfit.lag1_autocorrelation(history, offset.first), 0.0, 0.999);
   const double observations =
       static_cast<double>(std::count(record.components.begin(), record.components.end(), true) * result.samples);
-  result.effective_samples =
-      observations * (1.0 - result.lag1_autocorrelation) / (1.0 + result.lag1_autocorrelation);
+  result.effective_samples = observations * (1.0 - result.lag1_autocorrelation) / (1.0 + result.lag1_autocorrelation);
 
   // Profile interval on alpha (the other physical parameters at their optimum, t0
   // re-optimised at each point): alpha with RSS(alpha) <= RSS_min (1 + q / (n_eff - k)),

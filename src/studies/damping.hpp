@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "src/scene/spec.hpp"
 #include "src/studies/measured_record.hpp"
 #include "src/studies/ring_down.hpp"
-#include "src/scene/spec.hpp"
 
 namespace cosim::app {
 
@@ -28,8 +28,8 @@ namespace cosim::app {
 // finger_tip probe (else its first point probe). Throws InvalidStudyInput naming the
 // input ("body", "probe") or the map key (`probe_where`) that is wrong.
 struct ProbeChoice {
-  int body = 0;            // index into spec.fe_bodies
-  std::size_t probe = 0;   // index into spec.probes
+  int body = 0;           // index into spec.fe_bodies
+  std::size_t probe = 0;  // index into spec.probes
 };
 ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const std::string& probe,
                          const std::string& probe_where = "probe");
@@ -67,11 +67,11 @@ double first_bending_omega(const SceneSpec& spec, int body);
 // threshold and run length see overshoots only up to `sdof_detectable_zeta`, which
 // bounds the bias of alpha_cr below 2 omega1 (SDOF).
 struct CriticalOptions {
-  std::string body, probe;       // "" = defaults (choose_probe)
-  double threshold = 1e-8;       // (-), overshoot relative to the peak
-  double periods = 4.0;          // run length in periods of mode 1
+  std::string body, probe;           // "" = defaults (choose_probe)
+  double threshold = 1e-8;           // (-), overshoot relative to the peak
+  double periods = 4.0;              // run length in periods of mode 1
   double relative_tolerance = 0.01;  // final bracket width / alpha_cr
-  double sample_every_s = 0.0;   // 0: 1/200 of the mode-1 period
+  double sample_every_s = 0.0;       // 0: 1/200 of the mode-1 period
   int max_runs = 30;
 };
 struct CriticalRun {
@@ -83,8 +83,8 @@ struct CriticalRun {
   std::int64_t steps = 0;
 };
 struct CriticalResult {
-  double alpha_cr = 0.0;                // (1/s), middle of the final bracket
-  double omega1 = 0.0;                  // (rad/s)
+  double alpha_cr = 0.0;                         // (1/s), middle of the final bracket
+  double omega1 = 0.0;                           // (rad/s)
   double bracket_low = 0.0, bracket_high = 0.0;  // oscillatory at low, not at high
   double run_length_s = 0.0;
   double sdof_detectable_zeta = 0.0;
@@ -138,14 +138,14 @@ struct FitResult {
   double alpha = 0.0, beta = 0.0, E = 0.0, t0_s = 0.0;
   std::vector<FitParameter> fitted;
   double rss_m2 = 0.0;
-  std::size_t samples = 0;          // fitted samples (each 3 components)
-  double effective_samples = 0.0;   // n (1 - r1) / (1 + r1), r1 lag-1 autocorrelation
+  std::size_t samples = 0;         // fitted samples (each 3 components)
+  double effective_samples = 0.0;  // n (1 - r1) / (1 + r1), r1 lag-1 autocorrelation
   double lag1_autocorrelation = 0.0;
   double ci_low = 0.0, ci_high = 0.0;  // alpha interval (1/s), 0 when not computed
   double rss_threshold_m2 = 0.0;
-  double omega1 = 0.0;              // fitted model's first bending mode (rad/s)
-  double zeta1 = 0.0;               // (alpha / omega1 + beta omega1) / 2
-  int evaluations = 0;              // explicit runs in all
+  double omega1 = 0.0;  // fitted model's first bending mode (rad/s)
+  double zeta1 = 0.0;   // (alpha / omega1 + beta omega1) / 2
+  int evaluations = 0;  // explicit runs in all
   ComparedRecord fit;
   std::optional<ComparedRecord> validation;
 };

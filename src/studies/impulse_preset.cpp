@@ -47,33 +47,53 @@ std::string impulse_scene_text(const ImpulsePresetOptions& o) {
   const std::string length_m = exact(o.length_in * 0.0254);
   return "# `cosim impulse`: the finger impulse test (scenes/finger_impulse_4p5in.yaml) with\n"
          "# the command's values.\n"
-         "description: clamped " + format_number(o.length_in) + "-in " + to_string(parse_finger_model(o.model)) +
+         "description: clamped " +
+         format_number(o.length_in) + "-in " + to_string(parse_finger_model(o.model)) +
          " finger with a tip magnet, struck at the tip (-y)\n"
          "simulation:\n"
-         "  end_time_s: " + exact(o.duration) + "\n"
-         "  threads: " + std::to_string(o.threads) + "\n"
+         "  end_time_s: " +
+         exact(o.duration) +
+         "\n"
+         "  threads: " +
+         std::to_string(o.threads) +
+         "\n"
          "  gravity: [0, 0, 0]\n"
          "fe_bodies:\n"
          "  - name: finger\n"
          "    mesh:\n"
-         "      finger: {model: " + std::string(to_string(parse_finger_model(o.model))) + ", length_m: " + length_m + "}\n"
-         "    material: {model: neo-hookean, E: " + exact(o.E) + ", nu: " + exact(o.nu) + ", rho: " + exact(o.rho) + "}\n"
-         "    damping: {alpha: " + exact(o.alpha) + ", beta: " + exact(o.beta) + "}\n"
-         "    hourglass: {stiffness: " + exact(o.hourglass) + "}\n"
+         "      finger: {model: " +
+         std::string(to_string(parse_finger_model(o.model))) + ", length_m: " + length_m +
+         "}\n"
+         "    material: {model: neo-hookean, E: " +
+         exact(o.E) + ", nu: " + exact(o.nu) + ", rho: " + exact(o.rho) +
+         "}\n"
+         "    damping: {alpha: " +
+         exact(o.alpha) + ", beta: " + exact(o.beta) +
+         "}\n"
+         "    hourglass: {stiffness: " +
+         exact(o.hourglass) +
+         "}\n"
          "    constraints:\n"
          "      fixed: [root]\n"
          "    point_masses:\n"
-         "      - {node_set: tip_center, mass_kg: " + exact(o.magnet_mass) + "}\n"
+         "      - {node_set: tip_center, mass_kg: " +
+         exact(o.magnet_mass) +
+         "}\n"
          "    loads:\n"
-         "      - {node_set: tip_center, impulse_N_s: [0, " + exact(-o.impulse) + ", 0], duration_s: " +
-         exact(o.pulse_ms * 1e-3) + "}\n"
+         "      - {node_set: tip_center, impulse_N_s: [0, " +
+         exact(-o.impulse) + ", 0], duration_s: " + exact(o.pulse_ms * 1e-3) +
+         "}\n"
          "probes:\n"
          "  - {name: tip, kind: finger_tip, body: finger}\n"
          "  - {name: stress, kind: max_stress, body: finger}\n"
          "  - {name: energy, kind: energies}\n"
          "output:\n"
-         "  every_s: " + exact(o.sample_every) + "\n"
-         "  fields: {every_s: " + exact(o.fields_every) + ", format: xdmf}\n"
+         "  every_s: " +
+         exact(o.sample_every) +
+         "\n"
+         "  fields: {every_s: " +
+         exact(o.fields_every) +
+         ", format: xdmf}\n"
          "  plots: true\n";
 }
 

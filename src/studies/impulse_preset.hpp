@@ -14,14 +14,14 @@
 namespace cosim::app {
 
 struct ImpulsePresetOptions {
-  double length_in = 4.5;      // finger length (inches; the paper: 3, 4.5, 6, 8)
-  std::string model = "SM-A";  // finger model: SM-A, SM-B, SM-C or DM
+  double length_in = 4.5;                     // finger length (inches; the paper: 3, 4.5, 6, 8)
+  std::string model = "SM-A";                 // finger model: SM-A, SM-B, SM-C or DM
   double E = 6.1e6, nu = 0.49, rho = 1000.0;  // neo-Hookean rubber (Pa, -, kg/m^3)
-  double alpha = 180.0;        // mass-proportional Rayleigh damping (1/s)
-  double beta = 0.0;           // stiffness-proportional Rayleigh damping (s)
-  double impulse = 0.005;      // tip impulse along -y (N s)
-  double pulse_ms = 1.0;       // half-sine pulse duration (ms)
-  double duration = 0.3;       // simulated time (s)
+  double alpha = 180.0;                       // mass-proportional Rayleigh damping (1/s)
+  double beta = 0.0;                          // stiffness-proportional Rayleigh damping (s)
+  double impulse = 0.005;                     // tip impulse along -y (N s)
+  double pulse_ms = 1.0;                      // half-sine pulse duration (ms)
+  double duration = 0.3;                      // simulated time (s)
   // 4 mm radius x 1.65 mm NdFeB magnet (rho ~ 7500 kg/m^3): 0.622 g, as in the scene.
   double magnet_mass = 6.22e-4;  // kg
   double hourglass = 1.0;        // hex hourglass stiffness coefficient (-)

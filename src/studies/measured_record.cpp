@@ -66,7 +66,8 @@ CsvTable read_csv_table(const std::string& path) {
       if (text.empty()) throw DataError(path, number, static_cast<int>(c + 1), what + ": empty field");
       if (end == text.c_str() || *end != '\0' || errno == ERANGE)
         throw DataError(path, number, static_cast<int>(c + 1), what + ": not a number: \"" + text + "\"");
-      if (!std::isfinite(v)) throw DataError(path, number, static_cast<int>(c + 1), what + ": " + text + " (not finite)");
+      if (!std::isfinite(v))
+        throw DataError(path, number, static_cast<int>(c + 1), what + ": " + text + " (not finite)");
       t.values[c].push_back(v);
     }
   }
@@ -107,8 +108,8 @@ MeasuredChannel read_measured_channel(const std::string& csv_path, const Channel
   for (std::size_t k = 1; k < time.size(); ++k)
     if (!(time[k] > time[k - 1]))
       throw DataError(csv_path, static_cast<int>(k + 2), static_cast<int>(table.column(map.time_column, "") + 1),
-                      map.time_column + " = " + std::to_string(time[k]) + " does not increase (previous row: " +
-                          std::to_string(time[k - 1]) + ")");
+                      map.time_column + " = " + std::to_string(time[k]) +
+                          " does not increase (previous row: " + std::to_string(time[k - 1]) + ")");
   auto marker_series = [&](const MarkerColumns& mc) {
     std::array<const std::vector<double>*, 3> cols;
     for (int c = 0; c < 3; ++c) cols[c] = &table.values[table.column(mc.columns[c], mc.where)];
@@ -139,7 +140,8 @@ MeasuredChannel read_measured_channel(const std::string& csv_path, const Channel
     } catch (const std::invalid_argument& e) {
       throw DataError(map.file, 0, 0, std::string("frame: ") + e.what());
     }
-    if (const auto& g = map.capture_gravity) out.gravity_in_scene = out.rotation * Eigen::Vector3d((*g)[0], (*g)[1], (*g)[2]);
+    if (const auto& g = map.capture_gravity)
+      out.gravity_in_scene = out.rotation * Eigen::Vector3d((*g)[0], (*g)[1], (*g)[2]);
   }
 
   // Rest position, release, displacement in the scene frame.
@@ -155,22 +157,25 @@ MeasuredChannel read_measured_channel(const std::string& csv_path, const Channel
     std::size_t k = 0;
     while (k < rows && (position(cols, k) - rest).norm() <= map.release_threshold_m) ++k;
     if (k == rows)
-      throw DataError(csv_path, 0, 0, "release not found: marker " + map.channel_marker + " never moves more than " +
-                                          std::to_string(map.release_threshold_m) + " m from its rest position");
+      throw DataError(csv_path, 0, 0,
+                      "release not found: marker " + map.channel_marker + " never moves more than " +
+                          std::to_string(map.release_threshold_m) + " m from its rest position");
     // The last frame still within the threshold: the release happened after it.
     out.release_time_s = time[k > 0 ? k - 1 : 0];
   }
   if (out.release_time_s < baseline_end)
-    throw DataError(map.file, 0, 0, "release at " + std::to_string(out.release_time_s) +
-                                        " s falls inside the rest baseline (release.baseline_s = " +
-                                        std::to_string(map.baseline_s) + " s): shorten baseline_s");
+    throw DataError(map.file, 0, 0,
+                    "release at " + std::to_string(out.release_time_s) +
+                        " s falls inside the rest baseline (release.baseline_s = " + std::to_string(map.baseline_s) +
+                        " s): shorten baseline_s");
   out.components = map.components;
   out.time_s.resize(rows);
   out.displacement_m.resize(rows);
   for (std::size_t k = 0; k < rows; ++k) {
     out.time_s[k] = time[k] - out.release_time_s;
     const Eigen::Vector3d d = out.rotation * (position(cols, k) - rest);
-    for (int c = 0; c < 3; ++c) out.displacement_m[k][static_cast<std::size_t>(c)] = map.components[static_cast<std::size_t>(c)] ? d[c] : 0.0;
+    for (int c = 0; c < 3; ++c)
+      out.displacement_m[k][static_cast<std::size_t>(c)] = map.components[static_cast<std::size_t>(c)] ? d[c] : 0.0;
   }
   return out;
 }

@@ -49,14 +49,14 @@ CsvTable read_csv_table(const std::string& path);
 // One measured channel in the scene frame, time 0 at the release.
 struct MeasuredChannel {
   std::string file;
-  std::vector<double> time_s;                           // file time - release_time_s
-  std::vector<std::array<double, 3>> displacement_m;    // R (p(t) - p_rest), scene frame; 0
-                                                        // in the components not compared
-  std::array<bool, 3> components{true, true, true};     // the map's channel.components
-  double release_time_s = 0.0;                          // in the file's time
+  std::vector<double> time_s;                              // file time - release_time_s
+  std::vector<std::array<double, 3>> displacement_m;       // R (p(t) - p_rest), scene frame; 0
+                                                           // in the components not compared
+  std::array<bool, 3> components{true, true, true};        // the map's channel.components
+  double release_time_s = 0.0;                             // in the file's time
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // measurement -> scene frame
-  double frame_fit_rms_m = 0.0;                         // Kabsch residual (RMS over markers)
-  std::optional<Eigen::Vector3d> gravity_in_scene;      // unit, when capture_gravity is given
+  double frame_fit_rms_m = 0.0;                            // Kabsch residual (RMS over markers)
+  std::optional<Eigen::Vector3d> gravity_in_scene;         // unit, when capture_gravity is given
 };
 
 MeasuredChannel read_measured_channel(const std::string& csv_path, const ChannelMap& map);

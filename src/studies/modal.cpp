@@ -17,8 +17,7 @@ namespace cosim::app {
 using fe::Index;
 using fe::InvalidParameter;
 
-const char* const kCoordinateConditionSyntax =
-    "expected terms like x<=0.0, x>=0.114, y==0, z<-0.01 joined by && or ,";
+const char* const kCoordinateConditionSyntax = "expected terms like x<=0.0, x>=0.114, y==0, z<-0.01 joined by && or ,";
 
 namespace {
 
@@ -54,14 +53,14 @@ fe::Mesh build_mesh(const ModalStudyOptions& o, std::string& source) {
   };
   if (o.box) {
     const fe::BoxMeshSpec& b = *o.box;
-    source = "box " + num(b.lx, 6) + " x " + num(b.ly, 6) + " x " + num(b.lz, 6) + " m from the origin, " +
-             num(b.nx) + " x " + num(b.ny) + " x " + num(b.nz) + " hex8";
+    source = "box " + num(b.lx, 6) + " x " + num(b.ly, 6) + " x " + num(b.lz, 6) + " m from the origin, " + num(b.nx) +
+             " x " + num(b.ny) + " x " + num(b.nz) + " hex8";
     return generated("box", [&] { return fe::make_box_mesh(b); });
   }
   const fe::FingerMeshSpec& f = *o.finger;
-  source = "finger L = " + num(f.length, 6) + " m along x from x = 0, semi-axes " + num(f.semi_axis_y, 6) +
-           " (y), " + num(f.semi_axis_z, 6) + " (z) m, " + num(f.divisions_section) + " x " +
-           num(f.divisions_section) + " x " + num(f.divisions_length) + " hex8";
+  source = "finger L = " + num(f.length, 6) + " m along x from x = 0, semi-axes " + num(f.semi_axis_y, 6) + " (y), " +
+           num(f.semi_axis_z, 6) + " (z) m, " + num(f.divisions_section) + " x " + num(f.divisions_section) + " x " +
+           num(f.divisions_length) + " hex8";
   return generated("finger", [&] { return fe::make_finger_mesh(f); });
 }
 
@@ -86,7 +85,8 @@ fe::MaterialParameters material_from(const ModalStudyOptions& o) {
 }
 
 ModalBody body_from_mesh(const ModalStudyOptions& o) {
-  if (o.fix.empty()) throw InvalidStudyInput("fix", std::string("required: the clamped nodes, ") + kCoordinateConditionSyntax);
+  if (o.fix.empty())
+    throw InvalidStudyInput("fix", std::string("required: the clamped nodes, ") + kCoordinateConditionSyntax);
   const std::vector<CoordinateCondition> conditions = parse_coordinate_conditions(o.fix);  // syntax first: cheap
   const fe::MaterialParameters material = material_from(o);
   fe::TetFormulation formulation;
@@ -103,10 +103,10 @@ ModalBody body_from_mesh(const ModalStudyOptions& o) {
   fe::Mesh mesh = build_mesh(o, body.source);
   bool has_tet = false;
   for (const fe::ElementBlock& b : mesh.blocks) has_tet |= b.type == fe::ElementType::Tet4;
-  if (has_tet && formulation == fe::TetFormulation::NodalPressure &&
-      material.model == fe::MaterialModel::LinearElastic)
-    throw InvalidStudyInput("element_formulation",
-                            "nodal-pressure tets need the neo-hookean material (use constant-strain for linear-elastic)");
+  if (has_tet && formulation == fe::TetFormulation::NodalPressure && material.model == fe::MaterialModel::LinearElastic)
+    throw InvalidStudyInput(
+        "element_formulation",
+        "nodal-pressure tets need the neo-hookean material (use constant-strain for linear-elastic)");
   const std::vector<Index> fixed = select_nodes(mesh, conditions);
   if (fixed.empty()) {
     const auto b = mesh.bounding_box();
@@ -144,8 +144,8 @@ ModalBody body_from_scene(const ModalStudyOptions& o) {
   body.source = "scene " + o.scene + ", body " + b.name + " (" + to_string(b.mesh.kind) + " mesh)";
   for (const NodeSelector& s : b.constraints.fixed) body.fix += (body.fix.empty() ? "" : ", ") + s.text;
   if (!b.constraints.symmetry_planes.empty())
-    body.fix += (body.fix.empty() ? "" : ", ") + std::to_string(b.constraints.symmetry_planes.size()) +
-                " symmetry plane(s)";
+    body.fix +=
+        (body.fix.empty() ? "" : ", ") + std::to_string(b.constraints.symmetry_planes.size()) + " symmetry plane(s)";
   if (b.attach_to) body.fix += (body.fix.empty() ? "" : ", ") + ("attached to " + b.attach_to->body);
   return body;
 }
@@ -169,12 +169,15 @@ std::vector<CoordinateCondition> parse_coordinate_conditions(const std::string& 
       throw InvalidStudyInput(input, "empty term in '" + text + "' (" + kCoordinateConditionSyntax + ")");
     CoordinateCondition c;
     const char a = term.front();
-    if (a == 'x' || a == 'X') c.axis = 0;
-    else if (a == 'y' || a == 'Y') c.axis = 1;
-    else if (a == 'z' || a == 'Z') c.axis = 2;
+    if (a == 'x' || a == 'X')
+      c.axis = 0;
+    else if (a == 'y' || a == 'Y')
+      c.axis = 1;
+    else if (a == 'z' || a == 'Z')
+      c.axis = 2;
     else
-      throw InvalidStudyInput(input, quoted + " does not start with a coordinate x, y or z (" +
-                                         kCoordinateConditionSyntax + ")");
+      throw InvalidStudyInput(
+          input, quoted + " does not start with a coordinate x, y or z (" + kCoordinateConditionSyntax + ")");
     std::string r = trim(std::string_view(term).substr(1));
     for (const std::string_view op : {"<=", ">=", "==", "<", ">", "="})
       if (std::string_view(r).substr(0, op.size()) == op) {
@@ -183,12 +186,12 @@ std::vector<CoordinateCondition> parse_coordinate_conditions(const std::string& 
         break;
       }
     if (c.op.empty())
-      throw InvalidStudyInput(input, quoted + " has no comparison <=, >=, ==, < or > (" +
-                                         kCoordinateConditionSyntax + ")");
+      throw InvalidStudyInput(input,
+                              quoted + " has no comparison <=, >=, ==, < or > (" + kCoordinateConditionSyntax + ")");
     const std::optional<double> value = parse_number(r);
     if (!value)
-      throw InvalidStudyInput(input, quoted + ": '" + trim(r) + "' is not a number (" +
-                                         kCoordinateConditionSyntax + ")");
+      throw InvalidStudyInput(input,
+                              quoted + ": '" + trim(r) + "' is not a number (" + kCoordinateConditionSyntax + ")");
     c.value = *value;
     out.push_back(c);
   }
@@ -208,11 +211,16 @@ std::vector<Index> select_nodes(const fe::Mesh& mesh, const std::vector<Coordina
     bool ok = true;
     for (const CoordinateCondition& c : conditions) {
       const double v = p[c.axis];
-      if (c.op == "<=") ok = v <= c.value + tol;
-      else if (c.op == ">=") ok = v >= c.value - tol;
-      else if (c.op == "==") ok = std::abs(v - c.value) <= tol;
-      else if (c.op == "<") ok = v < c.value - tol;
-      else ok = v > c.value + tol;
+      if (c.op == "<=")
+        ok = v <= c.value + tol;
+      else if (c.op == ">=")
+        ok = v >= c.value - tol;
+      else if (c.op == "==")
+        ok = std::abs(v - c.value) <= tol;
+      else if (c.op == "<")
+        ok = v < c.value - tol;
+      else
+        ok = v > c.value + tol;
       if (!ok) break;
     }
     if (ok) out.push_back(i);
@@ -224,10 +232,14 @@ ModalStudyResult run_modal_study(const ModalStudyOptions& o) {
   if (o.modes < 1) throw InvalidStudyInput("modes", "must be >= 1, got " + std::to_string(o.modes));
   fe::ModalOptions modal;
   if (!o.axis.empty()) {
-    if (o.axis == "x" || o.axis == "X") modal.axis = fe::Vec3::UnitX();
-    else if (o.axis == "y" || o.axis == "Y") modal.axis = fe::Vec3::UnitY();
-    else if (o.axis == "z" || o.axis == "Z") modal.axis = fe::Vec3::UnitZ();
-    else throw InvalidStudyInput("axis", "expected x, y or z, got '" + o.axis + "'");
+    if (o.axis == "x" || o.axis == "X")
+      modal.axis = fe::Vec3::UnitX();
+    else if (o.axis == "y" || o.axis == "Y")
+      modal.axis = fe::Vec3::UnitY();
+    else if (o.axis == "z" || o.axis == "Z")
+      modal.axis = fe::Vec3::UnitZ();
+    else
+      throw InvalidStudyInput("axis", "expected x, y or z, got '" + o.axis + "'");
   }
   CalculixDeckOptions deck;
   deck.modes = o.modes;

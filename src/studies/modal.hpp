@@ -32,8 +32,7 @@ struct CoordinateCondition {
 };
 extern const char* const kCoordinateConditionSyntax;
 // "x<=0 && y>=0.01, z==0": terms joined by "&&" or ","; InvalidStudyInput(`input`).
-std::vector<CoordinateCondition> parse_coordinate_conditions(const std::string& text,
-                                                             const std::string& input = "fix");
+std::vector<CoordinateCondition> parse_coordinate_conditions(const std::string& text, const std::string& input = "fix");
 // Nodes satisfying every condition, within 1e-9 of the mesh size.
 std::vector<fe::Index> select_nodes(const fe::Mesh& mesh, const std::vector<CoordinateCondition>& conditions);
 
@@ -49,11 +48,11 @@ struct ModalStudyOptions {
   std::string mesh;  // .msh (Gmsh 4.1) or .inp file
   std::optional<fe::BoxMeshSpec> box;
   std::optional<fe::FingerMeshSpec> finger;
-  std::string fix;   // clamped nodes, parse_coordinate_conditions syntax
-  std::string material = "neo-hookean";             // or linear-elastic
+  std::string fix;                                     // clamped nodes, parse_coordinate_conditions syntax
+  std::string material = "neo-hookean";                // or linear-elastic
   std::string element_formulation = "nodal-pressure";  // tets: or constant-strain
-  double hourglass = 1.0;                           // hex FB hourglass stiffness coefficient
-  double E = 0.0, nu = 0.0, rho = 0.0;              // Pa, -, kg/m^3
+  double hourglass = 1.0;                              // hex FB hourglass stiffness coefficient
+  double E = 0.0, nu = 0.0, rho = 0.0;                 // Pa, -, kg/m^3
 
   int modes = 10;
   std::string axis;  // "x", "y", "z" or "" (from the node cloud)
@@ -66,14 +65,14 @@ struct ModalStudyOptions {
 struct ModalStudyResult {
   fe::ModalResult modes;
   long nodes = 0, elements = 0, fixed_nodes = 0;
-  std::string element_type;                   // hex8, tet4 or mixed
+  std::string element_type;                           // hex8, tet4 or mixed
   std::optional<fe::TetFormulation> tet_formulation;  // when the body has tets
-  fe::MaterialParameters material;            // of the first block
-  double mass = 0.0;                          // kg
-  std::string body;                           // the scene body's name ("" for a mesh)
-  std::string source;                         // what the body is, for a human table
-  std::string fix;                            // which nodes are constrained
-  std::string exported_mesh;                  // the deck's mesh file ("" without export_inp)
+  fe::MaterialParameters material;                    // of the first block
+  double mass = 0.0;                                  // kg
+  std::string body;                                   // the scene body's name ("" for a mesh)
+  std::string source;                                 // what the body is, for a human table
+  std::string fix;                                    // which nodes are constrained
+  std::string exported_mesh;                          // the deck's mesh file ("" without export_inp)
 };
 
 ModalStudyResult run_modal_study(const ModalStudyOptions& options);

@@ -105,13 +105,13 @@ RingDown analyse_ring_down(std::span<const double> time_s, std::span<const std::
   const std::size_t skip = static_cast<std::size_t>(std::max(0, options.skip_first_extremes));
   const std::size_t crossing_end = std::min(crossings.size(), usable);
   if (crossing_end >= skip + 2) {
-    r.frequency_hz = static_cast<double>(crossing_end - 1 - skip) /
-                     (2.0 * (crossings[crossing_end - 1] - crossings[skip]));
+    r.frequency_hz =
+        static_cast<double>(crossing_end - 1 - skip) / (2.0 * (crossings[crossing_end - 1] - crossings[skip]));
   } else {
     r.frequency_hz = 0.0;
-    r.frequency_not_applicable =
-        crossings.empty() ? "the response never crosses its settled value (overdamped, or not released)"
-                          : "fewer than 2 zero crossings about the settled value above the noise threshold";
+    r.frequency_not_applicable = crossings.empty()
+                                     ? "the response never crosses its settled value (overdamped, or not released)"
+                                     : "fewer than 2 zero crossings about the settled value above the noise threshold";
   }
   if (usable >= skip + 3) {
     // Least-squares slope of ln|y_k| against k.

@@ -37,9 +37,8 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   // 2. Output files.
   const fs::path out_arg(o.out);
   const bool out_is_file = out_arg.extension() == ".h5";
-  const fs::path dir =
-      prepare_out_dir(out_is_file ? (out_arg.has_parent_path() ? out_arg.parent_path().string() : ".") : o.out,
-                      o.out_setting);
+  const fs::path dir = prepare_out_dir(
+      out_is_file ? (out_arg.has_parent_path() ? out_arg.parent_path().string() : ".") : o.out, o.out_setting);
   const std::string stem = out_is_file ? out_arg.stem().string() : o.stem;
   fs::path file = out_is_file ? out_arg : spec.output.file.empty() ? dir / (stem + ".h5") : fs::path(spec.output.file);
   if (!out_is_file && file.is_relative() && !spec.output.file.empty()) file = dir / file;
@@ -115,8 +114,8 @@ Json scene_run_summary(const SceneSpec& spec, const SceneRunResult& r, const std
   Json stresses = Json::object(), hourglass = Json::object();
   for (std::size_t b = 0; b < r.fe_bodies.size(); ++b) {
     stresses.set(r.fe_bodies[b], s.peak_von_mises_Pa[b] * 1e-6);
-    hourglass.set(r.fe_bodies[b], s.body_peak_internal_J[b] > 0.0 ? s.body_peak_hourglass_J[b] / s.body_peak_internal_J[b]
-                                                                  : 0.0);
+    hourglass.set(r.fe_bodies[b],
+                  s.body_peak_internal_J[b] > 0.0 ? s.body_peak_hourglass_J[b] / s.body_peak_internal_J[b] : 0.0);
   }
   Json summary = Json::object();
   summary.set("scene", scene)

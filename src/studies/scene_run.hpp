@@ -24,9 +24,9 @@
 namespace cosim::app {
 
 struct SceneRunOptions {
-  std::string out = "out";  // directory, or FILE.h5
-  std::string stem;         // names the files when `out` is a directory (e.g. the scene file's stem)
-  bool progress = true;     // the progress bar (terminals only)
+  std::string out = "out";          // directory, or FILE.h5
+  std::string stem;                 // names the files when `out` is a directory (e.g. the scene file's stem)
+  bool progress = true;             // the progress bar (terminals only)
   std::string out_setting = "out";  // what names `out` in errors (the flag, e.g. "--out")
 };
 
@@ -34,10 +34,10 @@ struct SceneRunResult {
   RunStatistics statistics;
   double sim_time_s = 0.0;
   double wall_s = 0.0;
-  long elements = 0, nodes = 0;  // over all FE bodies
+  long elements = 0, nodes = 0;        // over all FE bodies
   std::vector<std::string> fe_bodies;  // FE body names, in model order
-  std::filesystem::path dir;     // where fields and plots went
-  std::filesystem::path file;    // the time history
+  std::filesystem::path dir;           // where fields and plots went
+  std::filesystem::path file;          // the time history
 };
 
 SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& options);

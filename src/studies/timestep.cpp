@@ -35,10 +35,9 @@ void check_material(StableStepElement element, double E, double rho, double nu) 
   // accept nu = 1/2 (the closed range [0, 0.5] of the paper's Table 3).
   if (!std::isfinite(nu) || nu <= -1.0 || nu > 0.5 || (is_solid(element) && nu == 0.5))
     throw InvalidStudyInput(
-        "nu", "Poisson's ratio must satisfy -1 < nu " + std::string(is_solid(element) ? "< 0.5" : "<= 0.5") +
-                  " for " + fe::to_string(element) +
-                  (is_solid(element) ? " (the dilatational wave speed is singular at 0.5)" : "") + ", got " +
-                  num(nu));
+        "nu", "Poisson's ratio must satisfy -1 < nu " + std::string(is_solid(element) ? "< 0.5" : "<= 0.5") + " for " +
+                  fe::to_string(element) +
+                  (is_solid(element) ? " (the dilatational wave speed is singular at 0.5)" : "") + ", got " + num(nu));
 }
 
 // Table 2 of the paper: shells, L1 = 10 mm, E = 69 GPa, rho = 2700, nu = 0.33.
@@ -71,11 +70,10 @@ constexpr Sweep kSweeps[] = {
 const char* kTable3Header = "E_Pa,rho_kg_m3,Le_over_L1,nu,Le_m,c_m_s,dt_c_us,steps_1ms\n";
 
 void run_table2(const fs::path& dir, TimestepStudyResult& result) {
-  std::string csv =
-      "model,element,L2/L1,Le/L1,dt_c_us,steps_1ms,c_m_s,paper_Le/L1,paper_dt_c_us,paper_steps_1ms\n";
+  std::string csv = "model,element,L2/L1,Le/L1,dt_c_us,steps_1ms,c_m_s,paper_Le/L1,paper_dt_c_us,paper_steps_1ms\n";
   for (const PaperTable2Row& p : kTable2) {
-    const auto s = fe::reference_element_stable_step(p.element, kL1, p.l2_over_l1 * kL1, kL1, kTable2E,
-                                                     kTable2Rho, kTable2Nu);
+    const auto s =
+        fe::reference_element_stable_step(p.element, kL1, p.l2_over_l1 * kL1, kL1, kTable2E, kTable2Rho, kTable2Nu);
     Table2Row r;
     r.model = p.model;
     r.element = p.element;
@@ -87,9 +85,9 @@ void run_table2(const fs::path& dir, TimestepStudyResult& result) {
     r.paper_le_over_l1 = p.paper_le_over_l1;
     r.paper_dt_us = p.paper_dt_us;
     r.paper_steps_1ms = p.paper_steps;
-    csv += std::string(r.model) + "," + fe::to_string(r.element) + "," + num(r.l2_over_l1) + "," +
-           num(r.le_over_l1) + "," + num(r.dt_us) + "," + num(r.steps_1ms) + "," + num(r.wave_speed) + "," +
-           num(r.paper_le_over_l1) + "," + num(r.paper_dt_us) + "," + num(r.paper_steps_1ms) + "\n";
+    csv += std::string(r.model) + "," + fe::to_string(r.element) + "," + num(r.l2_over_l1) + "," + num(r.le_over_l1) +
+           "," + num(r.dt_us) + "," + num(r.steps_1ms) + "," + num(r.wave_speed) + "," + num(r.paper_le_over_l1) + "," +
+           num(r.paper_dt_us) + "," + num(r.paper_steps_1ms) + "\n";
     result.table2.push_back(r);
   }
   const fs::path file = dir / "table2.csv";
@@ -106,15 +104,18 @@ void run_table3(const fs::path& dir, TimestepStudyResult& result) {
       const double v = sw.lo + (sw.hi - sw.lo) * i / (sw.count - 1);
       double E = kTable3E, rho = kTable3Rho, ratio = kTable3Ratio, nu = kTable3Nu;
       const std::string_view name = sw.name;
-      if (name == "E") E = v;
-      else if (name == "rho") rho = v;
-      else if (name == "Le") ratio = v;
-      else nu = v;
+      if (name == "E")
+        E = v;
+      else if (name == "rho")
+        rho = v;
+      else if (name == "Le")
+        ratio = v;
+      else
+        nu = v;
       const double side = ratio * kL1;
       const auto s = fe::reference_element_stable_step(StableStepElement::ShellQuad, side, side, side, E, rho, nu);
-      csv += num(E) + "," + num(rho) + "," + num(ratio) + "," + num(nu) + "," + num(s.characteristic_length) +
-             "," + num(s.wave_speed) + "," + num(s.critical_step * 1e6) + "," + num(1e-3 / s.critical_step) +
-             "\n";
+      csv += num(E) + "," + num(rho) + "," + num(ratio) + "," + num(nu) + "," + num(s.characteristic_length) + "," +
+             num(s.wave_speed) + "," + num(s.critical_step * 1e6) + "," + num(1e-3 / s.critical_step) + "\n";
     }
     files.emplace_back(dir / ("table3_" + std::string(sw.name) + ".csv"), std::move(csv));
   }
@@ -154,8 +155,8 @@ ElementStepResult compute_element_step(const ElementStepOptions& o) {
   const StableStepElement element = o.element;
   const int n = max_reference_lengths(element);
   if (o.lengths.empty())
-    throw InvalidStudyInput("lengths", std::string("required (") + fe::to_string(element) + ": " +
-                                           reference_geometry(element) + ", in m)");
+    throw InvalidStudyInput(
+        "lengths", std::string("required (") + fe::to_string(element) + ": " + reference_geometry(element) + ", in m)");
   for (double v : o.lengths)
     if (!std::isfinite(v) || v <= 0.0)
       throw InvalidStudyInput("lengths", "lengths must be finite and > 0 m, got " + num(v));
@@ -188,8 +189,10 @@ TimestepStudy parse_timestep_study(const std::string& name) {
 TimestepStudyResult run_timestep_study(const TimestepStudyOptions& o) {
   TimestepStudyResult result;
   result.study = o.study;
-  if (o.study == TimestepStudy::Table2) run_table2(o.out_dir, result);
-  else run_table3(o.out_dir, result);
+  if (o.study == TimestepStudy::Table2)
+    run_table2(o.out_dir, result);
+  else
+    run_table3(o.out_dir, result);
   return result;
 }
 

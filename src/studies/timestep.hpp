@@ -24,15 +24,15 @@ const char* reference_geometry(fe::StableStepElement element);
 struct ElementStepOptions {
   fe::StableStepElement element = fe::StableStepElement::SolidHex;
   std::vector<double> lengths;  // a[, b[, c]] (m); missing b, c default to a
-  double E = 0.0;                 // Young's modulus (Pa)
-  double rho = 0.0;               // density (kg/m^3)
-  double nu = 0.0;                // Poisson's ratio (-)
+  double E = 0.0;               // Young's modulus (Pa)
+  double rho = 0.0;             // density (kg/m^3)
+  double nu = 0.0;              // Poisson's ratio (-)
 };
 struct ElementStepResult {
   fe::StableStepElement element = fe::StableStepElement::SolidHex;
   std::vector<double> lengths;  // as given (1 to max_reference_lengths entries)
-  fe::ElementStableStep step;     // Le (m), c (m/s), dt_c (s), at rest (Q = 0)
-  double steps_per_ms = 0.0;      // 1e-3 s / dt_c (Table 2)
+  fe::ElementStableStep step;   // Le (m), c (m/s), dt_c (s), at rest (Q = 0)
+  double steps_per_ms = 0.0;    // 1e-3 s / dt_c (Table 2)
 };
 ElementStepResult compute_element_step(const ElementStepOptions& options);
 
@@ -59,10 +59,10 @@ struct Table2Row {
 
 struct TimestepStudyResult {
   TimestepStudy study = TimestepStudy::Table2;
-  std::vector<Table2Row> table2;            // Table2 only
-  std::vector<std::filesystem::path> files; // CSV files written, in order
-  std::vector<std::filesystem::path> plots; // PNG plots written (Table3)
-  std::string plots_skipped;                // why the Table3 plots were not made ("" = made)
+  std::vector<Table2Row> table2;             // Table2 only
+  std::vector<std::filesystem::path> files;  // CSV files written, in order
+  std::vector<std::filesystem::path> plots;  // PNG plots written (Table3)
+  std::string plots_skipped;                 // why the Table3 plots were not made ("" = made)
 };
 
 // Table2: OUT/table2.csv. Table3: OUT/table3_{E,rho,Le,nu}.csv (sweeps of quad 1, a

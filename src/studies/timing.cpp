@@ -57,9 +57,7 @@ MeshLengths mesh_lengths(const fe::Model& model, double dt_scale, const fe::Bulk
       double p[8][3];
       fe::element_coordinates(mesh, block, e, p);
       const double le = hex ? fe::hex_characteristic_length(p) : fe::tet_characteristic_length(p);
-      auto edge = [&](int i, int j) {
-        return std::hypot(p[i][0] - p[j][0], p[i][1] - p[j][1], p[i][2] - p[j][2]);
-      };
+      auto edge = [&](int i, int j) { return std::hypot(p[i][0] - p[j][0], p[i][1] - p[j][1], p[i][2] - p[j][2]); };
       if (hex)
         for (const auto& ed : kHexEdges) edge_sum += edge(ed[0], ed[1]), ++edges;
       else
@@ -165,7 +163,8 @@ void check_sweep(const TimingSweep& s) {
                                                                 : "> 0") +
                                            ")");
   }
-  if (s.values.size() < 2) throw InvalidStudyInput("sweep", "one value given (" + std::string(kTimingSweepSyntax) + ")");
+  if (s.values.size() < 2)
+    throw InvalidStudyInput("sweep", "one value given (" + std::string(kTimingSweepSyntax) + ")");
 }
 
 // The scene overrides that apply one sweep value to body `b` (resolved spec `body`).
@@ -214,8 +213,8 @@ std::vector<std::string> sweep_overrides(const TimingSweep& s, double v, int b, 
       return out;
     case MeshSourceSpec::Kind::File: break;
   }
-  throw InvalidStudyInput("sweep", s.key + " sweeps need a generated mesh (finger, box, ellipsoid); '" + body.name +
-                                        "' reads a mesh file");
+  throw InvalidStudyInput(
+      "sweep", s.key + " sweeps need a generated mesh (finger, box, ellipsoid); '" + body.name + "' reads a mesh file");
 }
 
 }  // namespace
@@ -242,7 +241,8 @@ ModelTimingResult time_finger_models(const TimingOptions& o, const std::vector<s
   const int body = select_body(base, o);
   const FeBodySpec& b = base.fe_bodies[static_cast<std::size_t>(body)];
   if (b.mesh.kind != MeshSourceSpec::Kind::Finger)
-    throw InvalidStudyInput("body", "'" + b.name + "' is not a generated finger (mesh.finger); timing models needs one");
+    throw InvalidStudyInput("body",
+                            "'" + b.name + "' is not a generated finger (mesh.finger); timing models needs one");
   ModelTimingResult result;
   result.body = b.name;
   result.threads = base.simulation.threads;
@@ -276,10 +276,10 @@ std::string timing_csv(const ModelTimingResult& result) {
     const PaperTable5Row* p = paper_table5_row(t.model);
     csv += t.model + "," + t.element_type + "," + num(t.lengths.mean_edge * 1e3) + "," + num(t.lengths.mean_le * 1e3) +
            "," + num(t.lengths.min_le * 1e3) + "," + std::to_string(t.nodes) + "," + std::to_string(t.elements) + "," +
-           num(t.dt * 1e6) + "," + num(t.lengths.dt_table1 * 1e6) + "," +
-           num(t.lengths.dt_table1_compressed * 1e6) + "," + num(t.stability_factor) + "," +
-           std::to_string(t.steps) + "," + num(t.step_ratio) + "," + num(t.wall_per_step * 1e3) + "," +
-           num(t.ns_per_element_step) + "," + num(t.wall) + "," + num(t.wall_ratio) + "," +
+           num(t.dt * 1e6) + "," + num(t.lengths.dt_table1 * 1e6) + "," + num(t.lengths.dt_table1_compressed * 1e6) +
+           "," + num(t.stability_factor) + "," + std::to_string(t.steps) + "," + num(t.step_ratio) + "," +
+           num(t.wall_per_step * 1e3) + "," + num(t.ns_per_element_step) + "," + num(t.wall) + "," + num(t.wall_ratio) +
+           "," +
            (p ? num(p->avg_length_mm) + "," + std::to_string(p->nodes) + "," + std::to_string(p->elements) + "," +
                     num(p->dt_us) + "," + std::to_string(p->steps) + "," + num(p->step_ratio)
               : std::string(",,,,,")) +
@@ -289,11 +289,11 @@ std::string timing_csv(const ModelTimingResult& result) {
 }
 
 std::string timing_markdown(const ModelTimingResult& result) {
-  std::string md =
-      "| model | element | mean edge / min Le (mm) | nodes / elements | dt (us) | steps to " + num(result.sim_time) +
-      " s | step ratio | wall per step (ms) | ns per element-step | wall to " + num(result.sim_time) +
-      " s (s) | wall ratio | paper: length, nodes / elements, dt (us), step ratio |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string md = "| model | element | mean edge / min Le (mm) | nodes / elements | dt (us) | steps to " +
+                   num(result.sim_time) + " s | step ratio | wall per step (ms) | ns per element-step | wall to " +
+                   num(result.sim_time) +
+                   " s (s) | wall ratio | paper: length, nodes / elements, dt (us), step ratio |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ModelTiming& t : result.models) {
     const PaperTable5Row* p = paper_table5_row(t.model);
     md += "| " + t.model + " | " + t.element_type + " | " + num(t.lengths.mean_edge * 1e3, 3) + " / " +
@@ -311,8 +311,9 @@ std::string timing_markdown(const ModelTimingResult& result) {
 
 std::string timing_note(const ModelTimingResult& result) {
   char note[200];
-  std::snprintf(note, sizeof note, "(wall: median of %d x %d co-simulation steps, %d thread(s); ratios relative to %s)\n",
-                result.repeats, result.measure_steps, result.threads, result.models[result.reference].model.c_str());
+  std::snprintf(note, sizeof note,
+                "(wall: median of %d x %d co-simulation steps, %d thread(s); ratios relative to %s)\n", result.repeats,
+                result.measure_steps, result.threads, result.models[result.reference].model.c_str());
   return note;
 }
 
@@ -349,8 +350,9 @@ SweepResult run_timing_sweep(const TimingOptions& o, const TimingSweep& s) {
 }
 
 std::string sweep_csv(const SweepResult& result) {
-  std::string csv = result.key + ",elements,min_Le_mm,mean_Le_mm,c_d_m_s,dt_us,stability_factor,dt_ratio,"
-                                 "predicted_ratio,dt_c_over_Le\n";
+  std::string csv = result.key +
+                    ",elements,min_Le_mm,mean_Le_mm,c_d_m_s,dt_us,stability_factor,dt_ratio,"
+                    "predicted_ratio,dt_c_over_Le\n";
   for (const SweepRow& r : result.rows)
     csv += num(r.value, 10) + "," + std::to_string(r.elements) + "," + num(r.lengths.min_le * 1e3, 10) + "," +
            num(r.lengths.mean_le * 1e3, 10) + "," + num(r.lengths.wave_speed, 10) + "," + num(r.dt * 1e6, 10) + "," +

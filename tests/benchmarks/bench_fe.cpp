@@ -68,17 +68,25 @@ static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
   // state.range(0): 0 = FB springs (k = 10 N/m), 1 = the assumed-strain form (default).
   const bool fb = state.range(0) == 0;
   const double nu = m.poisson_ratio;
-  SolidElementConstants k{m.shear_modulus(), m.lame_lambda(), m.bulk_modulus(),
+  SolidElementConstants k{m.shear_modulus(),
+                          m.lame_lambda(),
+                          m.bulk_modulus(),
                           dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio),
-                          m.density, 0.0, BulkViscosity{}, fb ? 10.0 : 0.0, 0.0,
+                          m.density,
+                          0.0,
+                          BulkViscosity{},
+                          fb ? 10.0 : 0.0,
+                          0.0,
                           fb ? HourglassForm::FlanaganBelytschko : HourglassForm::AssumedStrain,
-                          m.youngs_modulus, m.youngs_modulus / (1.0 - nu * nu), nu, 2.0 * m.shear_modulus()};
+                          m.youngs_modulus,
+                          m.youngs_modulus / (1.0 - nu * nu),
+                          nu,
+                          2.0 * m.shear_modulus()};
   std::vector<SolidElementResult> results(ne);  // every output kept: nothing is dead code
   for (auto _ : state) {
     for (Index e = 0; e < ne; ++e)
-      hex8_internal_force<MaterialModel::NeoHookean>(
-          refs[e], reinterpret_cast<const double(*)[8]>(xs[e].data()),
-          reinterpret_cast<const double(*)[8]>(vs[e].data()), k, results[e]);
+      hex8_internal_force<MaterialModel::NeoHookean>(refs[e], reinterpret_cast<const double(*)[8]>(xs[e].data()),
+                                                     reinterpret_cast<const double(*)[8]>(vs[e].data()), k, results[e]);
     benchmark::DoNotOptimize(results.data());
     benchmark::ClobberMemory();
   }
@@ -91,8 +99,8 @@ BENCHMARK(BM_Hex8NeoHookeanKernel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond
 static void BM_FingerInternalForces(benchmark::State& state) {
   Model model = finger_model(static_cast<int>(state.range(0)));
   for (auto _ : state) model.compute_internal_forces();
-  state.counters["element_updates_per_s"] = benchmark::Counter(
-      static_cast<double>(model.num_elements()) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["element_updates_per_s"] =
+      benchmark::Counter(static_cast<double>(model.num_elements()) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_FingerInternalForces)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
@@ -102,11 +110,11 @@ static void BM_FingerExplicitStep(benchmark::State& state) {
   Model model = finger_model(static_cast<int>(state.range(0)));
   const double dt = model.stable_time_step();
   for (auto _ : state) model.step(dt);
-  state.counters["element_updates_per_s"] = benchmark::Counter(
-      static_cast<double>(model.num_elements()) * state.iterations(), benchmark::Counter::kIsRate);
-  state.counters["ns_per_element_step"] = benchmark::Counter(
-      static_cast<double>(model.num_elements()) * state.iterations(),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["element_updates_per_s"] =
+      benchmark::Counter(static_cast<double>(model.num_elements()) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["ns_per_element_step"] =
+      benchmark::Counter(static_cast<double>(model.num_elements()) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_FingerExplicitStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 

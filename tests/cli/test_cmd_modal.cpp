@@ -26,7 +26,6 @@ using cosim::test::TempDir;
 
 namespace {
 
-
 // The scalar array under "key" (our JSON prints scalar arrays on one line).
 std::vector<std::string> json_array(const std::string& json, const std::string& key) {
   const std::regex re("\"" + key + "\"\\s*:\\s*\\[([^\\]]*)\\]");
@@ -59,8 +58,8 @@ std::string json_scalar(const std::string& json, const std::string& key) {
 }
 
 // Rubber cantilever 100 x 10 x 10 mm, 20 x 2 x 2 hexes, clamped at x = 0.
-const std::vector<std::string> kCantilever = {"modal",   "--box", "0.1,0.01,0.01,20,2,2", "--E", "6.1e6", "--nu",
-                                              "0.49",    "--rho", "1000",                 "--fix", "x<=0.0"};
+const std::vector<std::string> kCantilever = {
+    "modal", "--box", "0.1,0.01,0.01,20,2,2", "--E", "6.1e6", "--nu", "0.49", "--rho", "1000", "--fix", "x<=0.0"};
 
 std::vector<std::string> with(std::vector<std::string> base, const std::vector<std::string>& more) {
   base.insert(base.end(), more.begin(), more.end());
@@ -116,15 +115,15 @@ TEST(CmdModal, LinearElasticMatchesNeoHookeanAtReference) {
 // "x<=0 && y==0" fixes one line of nodes (the z edge at x = y = 0), which leaves the
 // rotation about that line free: the first mode is rigid.
 TEST(CmdModal, CombinedPredicateAndRigidMode) {
-  const CommandResult r = run_cosim({"modal", "--box", "0.1,0.01,0.01,20,2,2", "--E", "6.1e6", "--nu", "0.49",
-                                     "--rho", "1000", "--fix", "x<=0 && y==0", "--modes", "2", "--json"});
+  const CommandResult r = run_cosim({"modal", "--box", "0.1,0.01,0.01,20,2,2", "--E", "6.1e6", "--nu", "0.49", "--rho",
+                                     "1000", "--fix", "x<=0 && y==0", "--modes", "2", "--json"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_EQ(json_scalar(r.out, "fixed_nodes"), "3");
   EXPECT_EQ(json_scalar(r.out, "rigid_modes"), "1");
   EXPECT_EQ(json_array(r.out, "kinds").at(0), "rigid");
   // The comma form is the same predicate.
-  const CommandResult c = run_cosim({"modal", "--box", "0.1,0.01,0.01,20,2,2", "--E", "6.1e6", "--nu", "0.49",
-                                     "--rho", "1000", "--fix", "x<=0,y==0", "--modes", "1", "--json"});
+  const CommandResult c = run_cosim({"modal", "--box", "0.1,0.01,0.01,20,2,2", "--E", "6.1e6", "--nu", "0.49", "--rho",
+                                     "1000", "--fix", "x<=0,y==0", "--modes", "1", "--json"});
   ASSERT_EQ(c.exit_code, 0) << describe(c);
   EXPECT_EQ(json_scalar(c.out, "fixed_nodes"), "3");
 }
@@ -152,9 +151,9 @@ TEST(CmdModal, TetMeshFileAndFinger) {
   const std::string file = (dir.path() / "tets.inp").string();
   cosim::fe::write_inp(cosim::fe::split_hex_to_tets(cosim::fe::make_box_mesh(spec)), file);
   for (const char* formulation : {"nodal-pressure", "constant-strain"}) {
-    const CommandResult r = run_cosim({"modal", "--mesh", file, "--E", "6.1e6", "--nu", "0.49", "--rho", "1000",
-                                       "--fix", "x<=0.0", "--modes", "2", "--element-formulation", formulation,
-                                       "--json"});
+    const CommandResult r =
+        run_cosim({"modal", "--mesh", file, "--E", "6.1e6", "--nu", "0.49", "--rho", "1000", "--fix", "x<=0.0",
+                   "--modes", "2", "--element-formulation", formulation, "--json"});
     ASSERT_EQ(r.exit_code, 0) << formulation << describe(r);
     EXPECT_EQ(json_scalar(r.out, "element_type"), "tet4");
     EXPECT_EQ(json_scalar(r.out, "tet_formulation"), formulation);
@@ -193,13 +192,12 @@ TEST(CmdModal, ErrorsAreOneLineNamingTheFlagOrFile) {
                         "--E");
   expect_one_line_error(run_cosim(with(kCantilever, {"--modes", "0"})), "--modes");
   expect_one_line_error(run_cosim(with(kCantilever, {"--modes", "100000"})), "--modes");
-  expect_one_line_error(run_cosim({"modal", "--box", "0.1,0.01,20,2,2", "--E", "6.1e6", "--nu", "0.3", "--rho",
-                                   "1000", "--fix", "x<=0"}),
-                        "--box");
+  expect_one_line_error(
+      run_cosim({"modal", "--box", "0.1,0.01,20,2,2", "--E", "6.1e6", "--nu", "0.3", "--rho", "1000", "--fix", "x<=0"}),
+      "--box");
   expect_one_line_error(run_cosim({"modal", "--E", "6.1e6", "--nu", "0.3", "--rho", "1000", "--fix", "x<=0"}),
                         "--mesh");
-  expect_one_line_error(run_cosim(with(kCantilever, {"--element-formulation", "quadratic"})),
-                        "--element-formulation");
+  expect_one_line_error(run_cosim(with(kCantilever, {"--element-formulation", "quadratic"})), "--element-formulation");
 }
 
 // ---------------------------------------------------------------- --scene
@@ -284,9 +282,9 @@ TEST(CmdModal, SceneErrorsAreOneLine) {
   expect_one_line_error(run_cosim({"modal", "--scene", scene}), "--body");  // two FE bodies, none named
   expect_one_line_error(run_cosim({"modal", "--scene", scene, "--body", "finger", "--E", "5e6"}), "--E");
   expect_one_line_error(run_cosim({"modal", "--scene", scene, "--body", "finger", "--fix", "x<=0"}), "--fix");
-  expect_one_line_error(run_cosim({"modal", "--scene", scene, "--body", "finger", "--set",
-                                   "fe_bodies.0.mesh.finger.model=SM-X"}),
-                        "SM-X");
+  expect_one_line_error(
+      run_cosim({"modal", "--scene", scene, "--body", "finger", "--set", "fe_bodies.0.mesh.finger.model=SM-X"}),
+      "SM-X");
   expect_one_line_error(run_cosim(with(kCantilever, {"--body", "finger"})), "--body");
   expect_one_line_error(run_cosim({"modal", "--scene", (dir.path() / "missing.yaml").string()}), "missing.yaml");
   expect_one_line_error(run_cosim({"modal", "--scene", scene, "--body", "finger", "--export-inp",

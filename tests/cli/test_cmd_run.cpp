@@ -8,14 +8,14 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <variant>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "fe/mesh_io.hpp"
 #include "src/io/hdf5_support.hpp"
-#include "src/scene/parser.hpp"
 #include "src/run/scene_runtime.hpp"
+#include "src/scene/parser.hpp"
 #include "tests/support/run_command.hpp"
 
 namespace fs = std::filesystem;
@@ -64,8 +64,8 @@ CommandResult* CmdRunBlockDrop::result_ = nullptr;
 
 TEST_F(CmdRunBlockDrop, JsonSummaryHasTheKeys) {
   ASSERT_EQ(result_->exit_code, 0) << describe(*result_);
-  for (const char* k : {"steps", "dt_s", "wall_s", "energy_error", "hourglass_ratio", "max_penetration_mm",
-                        "contacts", "contact_impulse_Ns"})
+  for (const char* k : {"steps", "dt_s", "wall_s", "energy_error", "hourglass_ratio", "max_penetration_mm", "contacts",
+                        "contact_impulse_Ns"})
     EXPECT_TRUE(has_key(result_->out, k)) << k << " missing in " << result_->out;
   EXPECT_GT(json_number(result_->out, "steps"), 100);
   EXPECT_GT(json_number(result_->out, "dt_s"), 0.0);
@@ -136,7 +136,8 @@ TEST_F(CmdRunBlockDrop, EnergyErrorBelowTwoPercent) {
   const double error = json_number(result_->out, "energy_error");
   EXPECT_GE(error, 0.0);
   EXPECT_LT(error, 0.02);
-  EXPECT_LT(json_number(result_->out, "hourglass_ratio"), 0.5);  // measured 0.15: a resting box stores almost no internal energy
+  EXPECT_LT(json_number(result_->out, "hourglass_ratio"),
+            0.5);  // measured 0.15: a resting box stores almost no internal energy
   EXPECT_LT(json_number(result_->out, "max_penetration_mm"), 0.1);
   RecordProperty("energy_error", std::to_string(error));
   RecordProperty("hourglass_ratio", std::to_string(json_number(result_->out, "hourglass_ratio")));

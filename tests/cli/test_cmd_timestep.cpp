@@ -25,7 +25,6 @@ using cosim::test::TempDir;
 
 namespace {
 
-
 // The number under "key" in a flat JSON object (our output: "key": 1.234e-06).
 double json_number(const std::string& json, const std::string& key) {
   const std::regex re("\"" + key + "\"\\s*:\\s*(-?[0-9][0-9.eE+-]*)");
@@ -46,8 +45,8 @@ bool is_json_object(const std::string& s) {
 // Runs `cosim timestep --element ... --json` and checks that stdout is one JSON object.
 CommandResult element_json(const std::string& element, const std::string& lengths, const std::string& E,
                            const std::string& rho, const std::string& nu) {
-  auto r = run_cosim({"timestep", "--element", element, "--lengths", lengths, "--E", E, "--rho", rho, "--nu", nu,
-                  "--json"});
+  auto r =
+      run_cosim({"timestep", "--element", element, "--lengths", lengths, "--E", E, "--rho", rho, "--nu", nu, "--json"});
   EXPECT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_TRUE(r.err.empty()) << describe(r);
   EXPECT_TRUE(is_json_object(r.out)) << describe(r);
@@ -83,8 +82,10 @@ Csv read_csv(const fs::path& path) {
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (first) csv.header = cells;
-    else csv.rows.push_back(cells);
+    if (first)
+      csv.header = cells;
+    else
+      csv.rows.push_back(cells);
     first = false;
   }
   return csv;
@@ -175,8 +176,8 @@ TEST(TimestepCommand, BeamIsLengthOverBarSpeed) {
 }
 
 TEST(TimestepCommand, HumanOutputAndHelpGiveUnits) {
-  const auto r = run_cosim({"timestep", "--element", "shell-quad", "--lengths", "0.01", "--E", "69e9", "--rho", "2700",
-                        "--nu", "0.33"});
+  const auto r = run_cosim(
+      {"timestep", "--element", "shell-quad", "--lengths", "0.01", "--E", "69e9", "--rho", "2700", "--nu", "0.33"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_EQ(r.out.find('{'), std::string::npos) << r.out;
   for (const char* unit : {" m\n", "m/s", " s ", "us"}) EXPECT_NE(r.out.find(unit), std::string::npos) << unit;
@@ -195,8 +196,8 @@ TEST(TimestepCommand, Table2StudyWritesCsvWithPaperValues) {
   EXPECT_NE(r.out.find("table2.csv"), std::string::npos) << r.out;
   const Csv csv = read_csv(dir / "table2.csv");
   ASSERT_EQ(csv.rows.size(), 3u);
-  for (const char* col : {"element", "L2/L1", "Le/L1", "dt_c_us", "steps_1ms", "paper_Le/L1", "paper_dt_c_us",
-                          "paper_steps_1ms"})
+  for (const char* col :
+       {"element", "L2/L1", "Le/L1", "dt_c_us", "steps_1ms", "paper_Le/L1", "paper_dt_c_us", "paper_steps_1ms"})
     csv.col(col);
   const auto le = csv.numbers("Le/L1"), dt = csv.numbers("dt_c_us"), steps = csv.numbers("steps_1ms");
   const auto paper_le = csv.numbers("paper_Le/L1"), paper_dt = csv.numbers("paper_dt_c_us"),
@@ -283,8 +284,8 @@ TEST(TimestepCommand, Table3SkipsPlotsWithoutMatplotlib) {
   fs::create_directories(tmp.path() / "stub" / "matplotlib");
   std::ofstream(tmp.path() / "stub" / "matplotlib" / "__init__.py") << "raise ImportError('hidden by the test')\n";
   const fs::path dir = tmp.path() / "out";
-  const auto r = run_shell("PYTHONPATH='" + (tmp.path() / "stub").string() + "' '" COSIM_BINARY
-                           "' timestep --study table3 --json --out '" + dir.string() + "'");
+  const auto r = run_shell("PYTHONPATH='" + (tmp.path() / "stub").string() +
+                           "' '" COSIM_BINARY "' timestep --study table3 --json --out '" + dir.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_NE(r.err.find("cosim: warning: plots skipped"), std::string::npos) << describe(r);
   EXPECT_NE(r.out.find("\"plots_skipped\": \""), std::string::npos) << r.out;

@@ -45,7 +45,8 @@ double table1_step(cosim::app::FingerModel model) {
         p[a][1] = mesh.y[n];
         p[a][2] = mesh.z[n];
       }
-      le_min = std::min(le_min, hex ? cosim::fe::hex_characteristic_length(p) : cosim::fe::tet_characteristic_length(p));
+      le_min =
+          std::min(le_min, hex ? cosim::fe::hex_characteristic_length(p) : cosim::fe::tet_characteristic_length(p));
     }
   }
   return 0.9 * le_min / c;
@@ -62,8 +63,7 @@ YAML::Node sweep(const std::string& spec) {
 TEST(CmdTiming, ModelTableMatchesTable1AndTheMeshRecipes) {
   TempDir dir("cosim-timing");
   const CommandResult r = run_cosim({"timing", "--scene", kScene, "--set", kAtRest, "--models", "SM-A,SM-B,SM-C,DM",
-                                     "--measure-steps", "3", "--repeats", "2", "--json", "--out",
-                                     dir.path().string()});
+                                     "--measure-steps", "3", "--repeats", "2", "--json", "--out", dir.path().string()});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   const YAML::Node j = YAML::Load(r.out);
   EXPECT_EQ(j["reference_model"].as<std::string>(), "SM-A");

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "coupling/cosimulation.hpp"
-#include "tests/coupling/simple_rigid.hpp"
 #include "fe/mesh_generators.hpp"
 #include "fe/model.hpp"
+#include "tests/coupling/simple_rigid.hpp"
 
 namespace cosim::coupling::testing {
 

@@ -27,7 +27,9 @@ struct GraspSizedScene {
     fe::ModelOptions options;
     options.gravity = Vec3(0, -g, 0);
     ball_model = std::make_unique<fe::Model>(fe::make_ellipsoid_mesh({0.122, 0.066, 0.066}, 8),
-                   std::vector<fe::BlockSettings>{fe::BlockSettings{material(fe::MaterialModel::NeoHookean, 6.1e6, 0.49, 275.0), {}, {}}}, options);
+                                             std::vector<fe::BlockSettings>{fe::BlockSettings{
+                                                 material(fe::MaterialModel::NeoHookean, 6.1e6, 0.49, 275.0), {}, {}}},
+                                             options);
     fe::Model& ball = *ball_model;
     fe::FingerMeshSpec spec{0.114, 0.0076, 0.012, 5, 29};
     for (int k = 0; k < 4; ++k) {
@@ -41,8 +43,8 @@ struct GraspSizedScene {
         m.y[i] = -0.06 + x;  // finger axis vertical (world y), root at y = -0.06
         m.z[i] = z0 - z;
       }
-      fingers.push_back(std::make_unique<fe::Model>(m, std::vector<fe::BlockSettings>{fe::BlockSettings{rubber(), {}, {}}},
-                                                    options));
+      fingers.push_back(
+          std::make_unique<fe::Model>(m, std::vector<fe::BlockSettings>{fe::BlockSettings{rubber(), {}, {}}}, options));
       fingers.back()->fix_nodes(fingers.back()->mesh().node_sets.at("root"));
     }
     world_ptr = std::make_unique<rigid::World>();

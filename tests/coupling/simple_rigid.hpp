@@ -40,9 +40,9 @@ SurfacePoint shape_signed_distance(const RigidShape& shape, const Vec3& local_po
 Aabb shape_local_aabb(const RigidShape& shape);
 
 struct KinematicMotion {
-  std::function<Pose(double)> pose;             // pose at time t
-  std::function<Vec3(double)> linear_velocity;  // velocity of the body origin (m/s)
-  std::function<Vec3(double)> angular_velocity; // (rad/s), world frame; null = none
+  std::function<Pose(double)> pose;              // pose at time t
+  std::function<Vec3(double)> linear_velocity;   // velocity of the body origin (m/s)
+  std::function<Vec3(double)> angular_velocity;  // (rad/s), world frame; null = none
 };
 
 // Pure translation: pose(t) = {R0, p0 + s(t)}, velocity s'(t).
@@ -54,10 +54,10 @@ KinematicMotion rotating_motion(const Pose& initial, const Vec3& axis, const Vec
                                 double t_start = 0.0);
 
 struct DynamicProperties {
-  double mass = 1.0;                          // kg
-  Vec3 inertia_diagonal = Vec3::Ones();       // principal inertia in the body frame (kg m^2)
-  Vec3 velocity = Vec3::Zero();               // initial v_{-1/2} (m/s)
-  Vec3 angular_velocity = Vec3::Zero();       // initial (rad/s)
+  double mass = 1.0;                     // kg
+  Vec3 inertia_diagonal = Vec3::Ones();  // principal inertia in the body frame (kg m^2)
+  Vec3 velocity = Vec3::Zero();          // initial v_{-1/2} (m/s)
+  Vec3 angular_velocity = Vec3::Zero();  // initial (rad/s)
 };
 
 class SimpleRigidSystem final : public RigidSystem {

@@ -10,8 +10,8 @@
 #include <random>
 
 #include "coupling/cosimulation.hpp"
-#include "tests/coupling/simple_rigid.hpp"
 #include "tests/coupling/contact_fixtures.hpp"
+#include "tests/coupling/simple_rigid.hpp"
 
 using namespace cosim;
 using namespace cosim::coupling;

@@ -9,10 +9,10 @@
 #include <cstdio>
 #include <numbers>
 
-#include "tests/coupling/simple_rigid.hpp"
 #include "coupling/world_rigid_system.hpp"
 #include "rigid/world.hpp"
 #include "tests/coupling/contact_fixtures.hpp"
+#include "tests/coupling/simple_rigid.hpp"
 
 using namespace cosim;
 using namespace cosim::coupling;
@@ -142,13 +142,14 @@ TEST(CoSimulation, RigidBallOnFeBlockExchangesMomentum) {
 // node is exactly at R(t) X + T(t) of the drum's pose, to round-off (1e-15 m), while
 // the free finger lags and bends.
 TEST(CoSimulation, AttachedNodesFollowDrumAt20RpmExactly) {
-  fe::Model finger(block_mesh(0.04, 0.006, 0.006, 8, 1, 1, {0.0, -0.003, -0.003}), {fe::BlockSettings{rubber(), {}, {}}});
+  fe::Model finger(block_mesh(0.04, 0.006, 0.006, 8, 1, 1, {0.0, -0.003, -0.003}),
+                   {fe::BlockSettings{rubber(), {}, {}}});
   SimpleRigidSystem rigid;
   const double omega = 20.0 * 2.0 * std::numbers::pi / 60.0;
   Pose drum0;
   drum0.translation = Vec3(-0.08, 0.0, 0.0);
-  const std::size_t drum = rigid.add_kinematic("drum", SphereShape{0.079},
-                                               rotating_motion(drum0, Vec3::UnitZ(), drum0.translation, omega));
+  const std::size_t drum =
+      rigid.add_kinematic("drum", SphereShape{0.079}, rotating_motion(drum0, Vec3::UnitZ(), drum0.translation, omega));
   std::vector<fe::Index> root;
   for (fe::Index i = 0; i < finger.num_nodes(); ++i)
     if (finger.mesh().x[i] == 0.0) root.push_back(i);
@@ -181,7 +182,8 @@ TEST(CoSimulation, AttachedNodesFollowDrumAt20RpmExactly) {
 // two-way node-to-segment path and barycentric force distribution.
 TEST(CoSimulation, FeBlockSlidesOnFeSlabAtDynamicFrictionAcceleration) {
   const double theta = 30.0 * std::numbers::pi / 180.0, g = 9.81;
-  fe::Model slab(block_mesh(0.08, 0.04, 0.004, 16, 8, 1, {-0.02, -0.02, -0.004}), {fe::BlockSettings{rubber(), {}, {}}});
+  fe::Model slab(block_mesh(0.08, 0.04, 0.004, 16, 8, 1, {-0.02, -0.02, -0.004}),
+                 {fe::BlockSettings{rubber(), {}, {}}});
   fe::Model block(block_mesh(0.02, 0.02, 0.004, 4, 4, 2, {-0.01, -0.01, 0.0}), {fe::BlockSettings{rubber(), {}, {}}});
   std::vector<fe::Index> bottom;
   for (fe::Index i = 0; i < slab.num_nodes(); ++i)
@@ -323,7 +325,8 @@ TEST(CoSimulation, FingerRootAttachedToBulletDrumAt20RpmFollowsIt) {
   spin.pivot = Vec3::Zero();
   const rigid::BodyId drum = world.add_kinematic_body(rigid::Cylinder{0.083, 0.05}, rigid::Pose{}, spin);
   WorldRigidSystem rigid(world);
-  fe::Model finger(block_mesh(0.04, 0.006, 0.006, 8, 1, 1, {0.083, -0.003, -0.003}), {fe::BlockSettings{rubber(), {}, {}}});
+  fe::Model finger(block_mesh(0.04, 0.006, 0.006, 8, 1, 1, {0.083, -0.003, -0.003}),
+                   {fe::BlockSettings{rubber(), {}, {}}});
   std::vector<fe::Index> root;
   for (fe::Index i = 0; i < finger.num_nodes(); ++i)
     if (finger.mesh().x[i] == 0.083) root.push_back(i);

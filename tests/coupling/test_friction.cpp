@@ -181,8 +181,8 @@ struct Incline {
   void build() {
     fe::ModelOptions options;
     options.rayleigh.alpha = rayleigh_alpha;
-    model = std::make_unique<fe::Model>(block.mesh(), std::vector<fe::BlockSettings>{fe::BlockSettings{block.material, {}, {}}},
-                                        options);
+    model = std::make_unique<fe::Model>(
+        block.mesh(), std::vector<fe::BlockSettings>{fe::BlockSettings{block.material, {}, {}}}, options);
     rigid.add_static("incline", PlaneShape{0.5, 0.05}, Pose{});
     sim = std::make_unique<CoSimulation>();
     sim->set_rigid_system(rigid);
@@ -293,8 +293,8 @@ struct Conveyor {
   void build() {
     fe::ModelOptions options;
     options.gravity = Vec3(0, 0, -9.81);
-    model = std::make_unique<fe::Model>(block.mesh(), std::vector<fe::BlockSettings>{fe::BlockSettings{block.material, {}, {}}},
-                                        options);
+    model = std::make_unique<fe::Model>(
+        block.mesh(), std::vector<fe::BlockSettings>{fe::BlockSettings{block.material, {}, {}}}, options);
     rigid.add_kinematic("belt", PlaneShape{0.5, 0.05},
                         translating_motion(
                             Pose{}, [this](double t) { return Vec3(belt_position(t), 0, 0); },
@@ -403,12 +403,11 @@ PadRun pad_on_slope(double tan_theta, double mu_s, double mu_d, double t_begin, 
 // catch this case. Measured (with the FB hourglass form, the same with the assumed-
 // strain one): within the first 10 steps the pad's nodes reach a tangential speed
 // (2e-4 - 4e-4 m/s) above the rule's rest speed (mu_s - mu_d) N / (k_t dt) = 1.6e-4 m/s,
-// all 25 contacts slip from 0.6 ms on, and the pad slides at 0.47 m/s^2 (0.79 mm over 20-60 ms). Raising the rest speed to
-// 2 mu_s N / (k_t dt) changed nothing (same displacement to 6 digits): the bottom
-// nodes' tangential speeds come from the undamped pad's vibration after the sudden
-// load (the normal force swings by +-50%), not from a slow creep, so no nodal
-// rest-speed rule catches them. An open defect (issue 10, item 3); a fix likely needs
-// damping of the stick spring or a stick test on the pair as a whole.
+// all 25 contacts slip from 0.6 ms on, and the pad slides at 0.47 m/s^2 (0.79 mm over 20-60 ms). Raising the rest speed
+// to 2 mu_s N / (k_t dt) changed nothing (same displacement to 6 digits): the bottom nodes' tangential speeds come from
+// the undamped pad's vibration after the sudden load (the normal force swings by +-50%), not from a slow creep, so no
+// nodal rest-speed rule catches them. An open defect (issue 10, item 3); a fix likely needs damping of the stick spring
+// or a stick test on the pair as a whole.
 TEST(Friction, DISABLED_RubberPadUnderSuddenGravityHoldsOnSlopeBelowStaticFriction) {
   const PadRun r = pad_on_slope(0.35, 0.4, 0.3, 0.02, 0.06);
   RecordProperty("displacement_m", sci(r.displacement));

@@ -257,8 +257,8 @@ struct Conveyor {
     motion.direction = Vec3::UnitX();
     pallet = world.add_kinematic_body(rigid::Box{Vec3(0.3, 0.005, 0.1)},
                                       rigid::Pose::from_translation(Vec3(0, -0.005, 0)), motion);
-    ball = world.add_dynamic_body(rigid::Ellipsoid{Vec3::Constant(R)}, mass,
-                                  rigid::Pose::from_translation(Vec3(0, R, 0)));
+    ball =
+        world.add_dynamic_body(rigid::Ellipsoid{Vec3::Constant(R)}, mass, rigid::Pose::from_translation(Vec3(0, R, 0)));
     world.set_locked_dofs(ball, {false, false, false}, {true, true, true});
     rigid = std::make_unique<WorldRigidSystem>(world);
     sim = std::make_unique<CoSimulation>(rigid_only_options(1e-4));
@@ -286,8 +286,10 @@ TEST(RigidContact, BallIsCarriedByConveyorPallet) {
   double start = 0.0, drift = 0.0, velocity = 0.0, window = 0.0, worst = 0.0;
   while (c.sim->time() < 0.4) {
     c.sim->step();
-    if (c.sim->time() < 0.1) start = c.relative_x();
-    else drift = std::max(drift, std::abs(c.relative_x() - start));
+    if (c.sim->time() < 0.1)
+      start = c.relative_x();
+    else
+      drift = std::max(drift, std::abs(c.relative_x() - start));
     if (c.sim->time() > 0.35) {
       velocity += c.world.linear_velocity(c.ball).x() * c.sim->last_time_step();
       window += c.sim->last_time_step();
@@ -305,8 +307,8 @@ TEST(RigidContact, BallIsCarriedByConveyorPallet) {
 // a_belt = 8 m/s^2 > mu_s g: the ball slips and is dragged at mu_d g = 2.94 m/s^2
 // (fit over 0.13-0.3 s, within 3%: measured +2.6%, within 2% before slipping samples
 // could return to sticking when their slip per step is within the stick spring's
-// range (friction.hpp); the shift is attributed to that rule) until it has the belt's 0.8 m/s (at t = 0.37 s), then is carried (velocity
-// at 0.45 s within 1e-2 m/s).
+// range (friction.hpp); the shift is attributed to that rule) until it has the belt's 0.8 m/s (at t = 0.37 s), then is
+// carried (velocity at 0.45 s within 1e-2 m/s).
 TEST(RigidContact, BallSlipsOnConveyorAcceleratingAboveStaticFriction) {
   Conveyor c(8.0, 0.8);
   std::vector<double> t, x;

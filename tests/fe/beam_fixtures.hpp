@@ -14,7 +14,7 @@ namespace cosim::fe::testing {
 struct Cantilever {
   double length = 0.1, side = 0.01;  // m
   int n_section = 4, n_length = 40;
-  MaterialParameters material{};      // rubber by default (E 6.1 MPa, nu 0.49, rho 1000)
+  MaterialParameters material{};  // rubber by default (E 6.1 MPa, nu 0.49, rho 1000)
 
   Mesh mesh() const {
     BoxMeshSpec spec;
@@ -41,8 +41,8 @@ struct Cantilever {
   }
   // First cantilever mode shape (Euler-Bernoulli) at x, normalised to 2 at the tip.
   double mode_shape(double x) const {
-    const double b = 1.87510407 / length, s = (std::cosh(1.87510407) + std::cos(1.87510407)) /
-                                               (std::sinh(1.87510407) + std::sin(1.87510407));
+    const double b = 1.87510407 / length,
+                 s = (std::cosh(1.87510407) + std::cos(1.87510407)) / (std::sinh(1.87510407) + std::sin(1.87510407));
     return std::cosh(b * x) - std::cos(b * x) - s * (std::sinh(b * x) - std::sin(b * x));
   }
 };
@@ -57,8 +57,7 @@ inline std::vector<Index> nodes_at(const Mesh& mesh, int axis, double value, dou
 }
 
 // Times of successive local maxima of a sampled signal (parabolic refinement).
-inline std::vector<std::pair<double, double>> local_maxima(const std::vector<double>& t,
-                                                           const std::vector<double>& y) {
+inline std::vector<std::pair<double, double>> local_maxima(const std::vector<double>& t, const std::vector<double>& y) {
   std::vector<std::pair<double, double>> peaks;
   for (std::size_t i = 1; i + 1 < y.size(); ++i)
     if (y[i] > y[i - 1] && y[i] >= y[i + 1]) {

@@ -52,7 +52,6 @@ double enclosed_volume(const Mesh& mesh, const BoundarySurface& surface) {
   return volume;
 }
 
-
 }  // namespace
 
 TEST(Boundary, SingleHexHasSixOutwardFaces) {
@@ -64,8 +63,7 @@ TEST(Boundary, SingleHexHasSixOutwardFaces) {
     EXPECT_EQ(surface.faces[f].num_nodes, 4);
     EXPECT_EQ(surface.faces[f].element, 0);
     // Local face order and node order of kHexFaces are kept.
-    for (int a = 0; a < 4; ++a)
-      EXPECT_EQ(surface.faces[f].nodes[a], mesh.blocks[0].connectivity[kHexFaces[f][a]]);
+    for (int a = 0; a < 4; ++a) EXPECT_EQ(surface.faces[f].nodes[a], mesh.blocks[0].connectivity[kHexFaces[f][a]]);
   }
   EXPECT_NEAR(total_area(mesh, surface), 2 * (2 * 3 + 3 * 4 + 2 * 4), 1e-12);
   EXPECT_NEAR(enclosed_volume(mesh, surface), 24.0, 1e-12);

@@ -104,17 +104,18 @@ StripResult strip_sag(HourglassForm form, double nu) {
 // constraint a little stiffness) at nu = 0.3 and nu = 0.49. The kernel's stored
 // energy equals P delta / 2 (Clapeyron) within 0.2% (measured 6e-4: the kernel pulls
 // the hourglass vectors back with F^-1, nonlinear at the tip rotation of ~1e-2 rad;
-// the assembled stiffness is its linearisation), so kernel and stiffness agree. With one element through the thickness the centroid strain of
-// bending is zero: the bending energy is the stabilisation energy itself (a share
-// near 1 here, for either form), which for this form is the exact bending energy of
-// rectangular elements, not a spurious one.
+// the assembled stiffness is its linearisation), so kernel and stiffness agree. With one element through the thickness
+// the centroid strain of bending is zero: the bending energy is the stabilisation energy itself (a share near 1 here,
+// for either form), which for this form is the exact bending energy of rectangular elements, not a spurious one.
 TEST(Hourglass, OneElementThickStripSagsLikeEulerBernoulliWithAssumedStrain) {
   for (double nu : {0.3, 0.49}) {
     const StripResult r = strip_sag(HourglassForm::AssumedStrain, nu);
     RecordProperty("sag_over_eb_nu" + std::to_string(nu), std::to_string(r.sag_over_euler_bernoulli));
     EXPECT_NEAR(r.sag_over_euler_bernoulli, 1.0, 0.03) << "nu " << nu;
-    std::printf("[ assumed-strain strip, nu %.2f: sag / Euler-Bernoulli %.4f, hourglass share %.4f, "
-                "Clapeyron error %.1e ]\n", nu, r.sag_over_euler_bernoulli, r.hourglass_share, r.clapeyron_error);
+    std::printf(
+        "[ assumed-strain strip, nu %.2f: sag / Euler-Bernoulli %.4f, hourglass share %.4f, "
+        "Clapeyron error %.1e ]\n",
+        nu, r.sag_over_euler_bernoulli, r.hourglass_share, r.clapeyron_error);
     EXPECT_LT(r.clapeyron_error, 2e-3) << "nu " << nu;
     EXPECT_GT(r.hourglass_share, 0.9) << "nu " << nu;
   }

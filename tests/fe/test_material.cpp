@@ -46,8 +46,7 @@ Law neo_hookean_split_law(const MaterialParameters& m) {
 // P = dW/dF by central differences (step h, relative tolerance `tol` of |P|max), and
 // the finite-difference tangent A_iJkL = dP_iJ / dF_kL major-symmetric within
 // `tol_tangent` of |A|max.
-void expect_consistent_law(const Law& law, const Mat3& F, double h, double tol, double tol_tangent,
-                           const char* name) {
+void expect_consistent_law(const Law& law, const Mat3& F, double h, double tol, double tol_tangent, const char* name) {
   const auto [P, W] = law(F);
   (void)W;
   const double p_scale = P.cwiseAbs().maxCoeff();
@@ -92,8 +91,8 @@ TEST(Material, StressIsEnergyDerivativeAndTangentIsSymmetricForEveryMaterial) {
   std::uniform_real_distribution<double> d(-0.5, 0.5);
   const MaterialParameters m = rubber(0.45);
   const std::pair<const char*, Law> laws[] = {{"linear-elastic", linear_elastic_law(m)},
-                                               {"neo-hookean", neo_hookean_law(m)},
-                                               {"neo-hookean (split)", neo_hookean_split_law(m)}};
+                                              {"neo-hookean", neo_hookean_law(m)},
+                                              {"neo-hookean (split)", neo_hookean_split_law(m)}};
   for (int sample = 0; sample < 5; ++sample) {
     Mat3 F = Mat3::Identity();
     for (int i = 0; i < 3; ++i)

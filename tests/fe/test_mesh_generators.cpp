@@ -21,7 +21,6 @@ std::vector<double> element_volumes(const Mesh& mesh) {
   return volumes;
 }
 
-
 void expect_all_positive(const Mesh& mesh) {
   EXPECT_NO_THROW(mesh.validate());
   for (double v : element_volumes(mesh)) EXPECT_GT(v, 0.0);
@@ -78,9 +77,9 @@ TEST(MeshGenerators, BoxCountsVolumeAndNodeSets) {
   EXPECT_DOUBLE_EQ(box[4], 0.2 + 0.25);
   EXPECT_DOUBLE_EQ(box[5], 0.3 + 0.1);
 
-  const std::pair<const char*, std::pair<int, double>> faces[] = {
-      {"xmin", {0, -0.1}}, {"xmax", {0, 0.3}},  {"ymin", {1, 0.2}},
-      {"ymax", {1, 0.45}}, {"zmin", {2, 0.3}}, {"zmax", {2, 0.4}}};
+  const std::pair<const char*, std::pair<int, double>> faces[] = {{"xmin", {0, -0.1}}, {"xmax", {0, 0.3}},
+                                                                  {"ymin", {1, 0.2}},  {"ymax", {1, 0.45}},
+                                                                  {"zmin", {2, 0.3}},  {"zmax", {2, 0.4}}};
   for (const auto& [name, where] : faces) {
     const auto& set = mesh.node_sets.at(name);
     const std::size_t expected = where.first == 0 ? 4 * 3 : where.first == 1 ? 5 * 3 : 5 * 4;

@@ -29,8 +29,8 @@ class ScratchDir {
  public:
   ScratchDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("cosim_mesh_io_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    path_ =
+        fs::temp_directory_path() / ("cosim_mesh_io_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -56,7 +56,6 @@ std::string read_text(const std::string& path) {
   text << in.rdbuf();
   return text.str();
 }
-
 
 void expect_same_mesh(const Mesh& a, const Mesh& b) {
   EXPECT_EQ(a.x, b.x);  // bit-identical: the writer uses shortest round-trip digits
@@ -85,30 +84,28 @@ std::string error_of(Reader read, const std::string& text, const std::string& na
 }
 
 std::string msh_error(const std::string& text) {
-  return error_of([](std::istream& in, const std::string& name) { return read_gmsh_msh(in, name); }, text,
-                  "bad.msh");
+  return error_of([](std::istream& in, const std::string& name) { return read_gmsh_msh(in, name); }, text, "bad.msh");
 }
 std::string inp_error(const std::string& text) {
-  return error_of([](std::istream& in, const std::string& name) { return read_abaqus_inp(in, name); }, text,
-                  "bad.inp");
+  return error_of([](std::istream& in, const std::string& name) { return read_abaqus_inp(in, name); }, text, "bad.inp");
 }
 
 // A valid one-hex MSH 4.1 file; tests break one line of it at a time.
 const std::string kOneHexMsh =
-    "$MeshFormat\n"        // 1
-    "4.1 0 8\n"            // 2
-    "$EndMeshFormat\n"     // 3
-    "$Nodes\n"             // 4
-    "1 8 1 8\n"            // 5
-    "3 1 0 8\n"            // 6
-    "1\n2\n3\n4\n5\n6\n7\n8\n"  // 7-14
+    "$MeshFormat\n"                                             // 1
+    "4.1 0 8\n"                                                 // 2
+    "$EndMeshFormat\n"                                          // 3
+    "$Nodes\n"                                                  // 4
+    "1 8 1 8\n"                                                 // 5
+    "3 1 0 8\n"                                                 // 6
+    "1\n2\n3\n4\n5\n6\n7\n8\n"                                  // 7-14
     "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"  // 15-22
-    "$EndNodes\n"          // 23
-    "$Elements\n"          // 24
-    "1 1 1 1\n"            // 25
-    "3 1 5 1\n"            // 26
-    "1 1 2 3 4 5 6 7 8\n"  // 27
-    "$EndElements\n";      // 28
+    "$EndNodes\n"                                               // 23
+    "$Elements\n"                                               // 24
+    "1 1 1 1\n"                                                 // 25
+    "3 1 5 1\n"                                                 // 26
+    "1 1 2 3 4 5 6 7 8\n"                                       // 27
+    "$EndElements\n";                                           // 28
 
 std::string replace_once(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
@@ -127,8 +124,7 @@ TEST(MeshIo, ReadsHandWrittenMsh) {
   EXPECT_EQ(mesh.blocks[0].name, "rubber");
   EXPECT_EQ(mesh.blocks[0].type, ElementType::Hex8);
   // Sparse tags 10, 20, ... map to dense indices in file order.
-  EXPECT_EQ(mesh.blocks[0].connectivity,
-            (std::vector<Index>{0, 1, 4, 3, 6, 7, 10, 9, 1, 2, 5, 4, 7, 8, 11, 10}));
+  EXPECT_EQ(mesh.blocks[0].connectivity, (std::vector<Index>{0, 1, 4, 3, 6, 7, 10, 9, 1, 2, 5, 4, 7, 8, 11, 10}));
   EXPECT_EQ(mesh.x[2], 2.0);
   EXPECT_EQ(mesh.z[11], 1.0);
   EXPECT_NEAR(mesh_volume(mesh), 2.0, 1e-14);
@@ -139,8 +135,8 @@ TEST(MeshIo, ReadsHandWrittenMsh) {
 }
 
 TEST(MeshIo, MshWithoutPhysicalGroupsAndUnknownSections) {
-  const std::string text = replace_once(kOneHexMsh, "$Nodes\n",
-                                        "$Comments\nanything $Nodes here\n$EndComments\n$Nodes\n");
+  const std::string text =
+      replace_once(kOneHexMsh, "$Nodes\n", "$Comments\nanything $Nodes here\n$EndComments\n$Nodes\n");
   std::istringstream in(text);
   const Mesh mesh = read_gmsh_msh(in, "one.msh");
   ASSERT_EQ(mesh.blocks.size(), 1u);
@@ -167,8 +163,7 @@ TEST(MeshIo, MalformedMshReportsFileAndLine) {
   EXPECT_NE(msh_error(missing_node).find("bad.msh:27:"), std::string::npos) << msh_error(missing_node);
   EXPECT_NE(msh_error(missing_node).find("unknown node tag 9"), std::string::npos);
   // Unknown element type (in a surface block, where other known types are skipped).
-  const std::string unknown_type =
-      replace_once(kOneHexMsh, "1 1 1 1\n", "2 2 1 2\n2 1 777 1\n2 1 2 3\n");
+  const std::string unknown_type = replace_once(kOneHexMsh, "1 1 1 1\n", "2 2 1 2\n2 1 777 1\n2 1 2 3\n");
   EXPECT_NE(msh_error(unknown_type).find("bad.msh:26:"), std::string::npos) << msh_error(unknown_type);
   EXPECT_NE(msh_error(unknown_type).find("unknown element type 777"), std::string::npos);
   // Volume type we cannot use (prism).
@@ -224,9 +219,9 @@ TEST(MeshIo, GmshGeneratedMeshes) {
   tet_geo = replace_once(tet_geo, "Layers{2}; Recombine;", "");
   write_text(dir.file("tets.geo"), tet_geo);
   const std::string tet_msh = dir.file("block_tet.msh");
-  ASSERT_EQ(std::system(("gmsh -3 -format msh41 -clmax 0.004 -o " + tet_msh + " " + dir.file("tets.geo") +
-                         " > /dev/null 2>&1")
-                            .c_str()),
+  ASSERT_EQ(std::system(
+                ("gmsh -3 -format msh41 -clmax 0.004 -o " + tet_msh + " " + dir.file("tets.geo") + " > /dev/null 2>&1")
+                    .c_str()),
             0);
   const Mesh tets = read_mesh(tet_msh);
   ASSERT_GE(tets.num_elements(), 6);
@@ -433,8 +428,7 @@ TEST(MeshIo, WriteVtuRawAppended) {
 
   const std::string file = read_text(path);
   EXPECT_NE(file.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
-  EXPECT_NE(file.find("NumberOfPoints=\"" + std::to_string(num_points) + "\" NumberOfCells=\"8\""),
-            std::string::npos);
+  EXPECT_NE(file.find("NumberOfPoints=\"" + std::to_string(num_points) + "\" NumberOfCells=\"8\""), std::string::npos);
   EXPECT_NE(file.find("Name=\"pressure &amp; &lt;p&gt;\""), std::string::npos);
   EXPECT_TRUE(file.ends_with("</AppendedData>\n</VTKFile>\n"));
 

@@ -393,9 +393,7 @@ TEST(Modal, ExplicitFreeVibrationMatchesModalFrequency) {
   expect_explicit_matches_modal(beam, 10.0);
 }
 
-TEST(Modal, ExplicitFreeVibrationFineMeshLong) {
-  expect_explicit_matches_modal(Cantilever{}, 10.0);
-}
+TEST(Modal, ExplicitFreeVibrationFineMeshLong) { expect_explicit_matches_modal(Cantilever{}, 10.0); }
 
 // The classifier on synthetic fields of a box along z (so the axis is found from the
 // node cloud): a uniform axial field is elongation, a rigid rotation about the axis is
@@ -494,4 +492,3 @@ TEST(Modal, FingerFirstTenModes) {
   EXPECT_GE(torsion, 1);
   EXPECT_GE(elongation, 1);
 }
-

@@ -136,8 +136,8 @@ TEST(ExplicitModel, RayleighDampingRatioMatchesSdofFormula) {
   for (auto [alpha, beta] : {std::pair{70.0, 0.0}, std::pair{0.0, 5e-5}, std::pair{40.0, 3e-5}}) {
     const auto [zeta, omega] = measured_axial_damping(alpha, beta);
     const double expected = 0.5 * (alpha / omega + beta * omega);
-    EXPECT_NEAR(zeta / expected, 1.0, 0.02) << "alpha " << alpha << " beta " << beta << ": zeta "
-                                            << zeta << " expected " << expected;
+    EXPECT_NEAR(zeta / expected, 1.0, 0.02)
+        << "alpha " << alpha << " beta " << beta << ": zeta " << zeta << " expected " << expected;
   }
 }
 
@@ -319,8 +319,10 @@ TEST(ExplicitModel, TetsNeedMoreStepsThanHexesAtEqualEdgeLength) {
   hex_global.initialize();
   tet_global.initialize();
   const double ratio_global = hex_global.stable_time_step() / tet_global.stable_time_step();
-  std::printf("[ steps tet/hex at equal mean edge %.2f mm: %.2f by Table 1, %.2f with the global "
-              "estimate (paper, free tet mesh: 3.21) ]\n", mean_tet_edge * 1e3, ratio, ratio_global);
+  std::printf(
+      "[ steps tet/hex at equal mean edge %.2f mm: %.2f by Table 1, %.2f with the global "
+      "estimate (paper, free tet mesh: 3.21) ]\n",
+      mean_tet_edge * 1e3, ratio, ratio_global);
   // Kuhn tets of side h: smallest altitude h / sqrt(2) against the hex's mean-edge
   // length 1.26 h, so the Table 1 ratio is 1.26 sqrt(2) = 1.78. The paper's 3.21
   // comes from a free tet mesh, whose worst tets are flatter than Kuhn's.

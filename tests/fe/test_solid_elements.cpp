@@ -37,7 +37,7 @@ SolidElementConstants rubber_constants(double hourglass_stiffness = 0.0,
 
 // A distorted (non-parallelepiped) hex with positive volume.
 void distorted_hex(double X[8][3]) {
-  const double base[8][3] = {{0, 0, 0}, {1.1, 0.05, 0}, {1.0, 0.9, 0.1}, {-0.1, 1.0, 0.05},
+  const double base[8][3] = {{0, 0, 0},        {1.1, 0.05, 0},  {1.0, 0.9, 0.1},  {-0.1, 1.0, 0.05},
                              {0.05, 0.1, 1.0}, {1.2, 0.0, 0.9}, {1.05, 1.1, 1.2}, {0.0, 0.95, 1.0}};
   for (int a = 0; a < 8; ++a)
     for (int i = 0; i < 3; ++i) X[a][i] = 0.01 * base[a][i];
@@ -192,7 +192,8 @@ void expect_force_is_energy_gradient(double x[N][3], const Evaluate& evaluate) {
       x[a][i] = keep - h;
       evaluate(x, rm);
       x[a][i] = keep;
-      const double dE = ((rp.elastic_energy + rp.hourglass_energy) - (rm.elastic_energy + rm.hourglass_energy)) / (2 * h);
+      const double dE =
+          ((rp.elastic_energy + rp.hourglass_energy) - (rm.elastic_energy + rm.hourglass_energy)) / (2 * h);
       EXPECT_NEAR(r.force[i][a], dE, 1e-6 * scale) << "node " << a << " dir " << i;
     }
 }
@@ -221,7 +222,7 @@ TEST(Hex8, ForceIsGradientOfStoredEnergy) {
     SolidElementResult probe;
     ASSERT_TRUE(hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(x).v, Cm8(v).v, k, probe));
     EXPECT_GT(probe.hourglass_energy, 0.01 * probe.elastic_energy) << to_string(form) << ": hourglass modes excited";
-    expect_force_is_energy_gradient<8>(x, [&](const double (*xs)[3], SolidElementResult& r) {
+    expect_force_is_energy_gradient<8>(x, [&](const double(*xs)[3], SolidElementResult& r) {
       return hex8_internal_force<MaterialModel::NeoHookean>(ref, Cm8(xs).v, Cm8(v).v, k, r);
     });
   }
@@ -272,7 +273,7 @@ TEST(Tet4, ForceIsGradientOfStoredEnergy) {
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i) x[a][i] = X[a][i] * (1.0 + jitter(rng));
   const auto k = rubber_constants();
-  expect_force_is_energy_gradient<4>(x, [&](const double (*xs)[3], SolidElementResult& r) {
+  expect_force_is_energy_gradient<4>(x, [&](const double(*xs)[3], SolidElementResult& r) {
     return tet4_internal_force<MaterialModel::NeoHookean>(ref, Cm4(xs).v, Cm4(v).v, k, r);
   });
 }
@@ -291,7 +292,7 @@ TEST(Hex8, InvertedElementIsDetected) {
 
 // Table 1 for the solid hex at rest: Le = V / A_max, dt = Le / c.
 TEST(Hex8, StableStepMatchesTable1AtRest) {
-  const double X[8][3] = {{0, 0, 0}, {0.004, 0, 0}, {0.004, 0.003, 0}, {0, 0.003, 0},
+  const double X[8][3] = {{0, 0, 0},     {0.004, 0, 0},     {0.004, 0.003, 0},     {0, 0.003, 0},
                           {0, 0, 0.005}, {0.004, 0, 0.005}, {0.004, 0.003, 0.005}, {0, 0.003, 0.005}};
   const Hex8Reference ref = make_hex8_reference(X);
   EXPECT_NEAR(ref.volume, 0.004 * 0.003 * 0.005, 1e-18);

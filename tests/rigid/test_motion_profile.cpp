@@ -65,8 +65,8 @@ TEST(MotionProfile, TrapezoidArea) {
   EXPECT_NEAR(p.ramp_duration(0), 0.4, 1e-15);
   EXPECT_NEAR(p.ramp_duration(1), 0.6, 1e-15);
   EXPECT_EQ(p.integral(0.1), 0.0);
-  EXPECT_NEAR(p.integral(0.5), 0.5 * 2.0 * 0.4, 1e-12);           // triangle
-  EXPECT_NEAR(p.integral(1.0), 0.4 + 2.0 * 0.5, 1e-12);           // + held level
+  EXPECT_NEAR(p.integral(0.5), 0.5 * 2.0 * 0.4, 1e-12);                // triangle
+  EXPECT_NEAR(p.integral(1.0), 0.4 + 2.0 * 0.5, 1e-12);                // + held level
   EXPECT_NEAR(p.integral(1.6), 1.4 + 0.5 * (2.0 - 1.0) * 0.6, 1e-12);  // ramp area
   EXPECT_NEAR(p.integral(2.0), 1.7 - 1.0 * 0.4, 1e-12);
   EXPECT_NEAR(p.value(0.3), 1.0, 1e-12);
@@ -92,8 +92,7 @@ double simpson(const MotionProfile& p, double a, double b) {
 TEST(MotionProfile, SCurveContinuityAndBounds) {
   const double a_max = 2.0, j_max = 10.0;
   // Full ramp (|dv| >= a^2/j = 0.4), full ramp down, triangular ramp (|dv| < 0.4).
-  const MotionProfile p =
-      MotionProfile::s_curve({{0.2, 1.5}, {2.0, 0.3}, {3.5, 0.31}}, a_max, j_max, 0.0);
+  const MotionProfile p = MotionProfile::s_curve({{0.2, 1.5}, {2.0, 0.3}, {3.5, 0.31}}, a_max, j_max, 0.0);
   EXPECT_NEAR(p.ramp_duration(0), 1.5 / 2.0 + 2.0 / 10.0, 1e-15);
   EXPECT_NEAR(p.ramp_duration(1), 1.2 / 2.0 + 2.0 / 10.0, 1e-15);
   EXPECT_NEAR(p.ramp_duration(2), 2.0 * std::sqrt(0.01 / 10.0), 1e-15);
@@ -113,8 +112,7 @@ TEST(MotionProfile, SCurveContinuityAndBounds) {
     // Lipschitz bounds plus 1e-12: no jump in integral, value or acceleration.
     EXPECT_LE(std::abs(p.integral(tb + e) - p.integral(tb - e)), 2 * e * 1.5 + 1e-12) << tb;
     EXPECT_LE(std::abs(p.value(tb + e) - p.value(tb - e)), 2 * e * a_max + 1e-12) << tb;
-    EXPECT_LE(std::abs(p.derivative(tb + e) - p.derivative(tb - e)), 2 * e * j_max + 1e-12)
-        << tb;
+    EXPECT_LE(std::abs(p.derivative(tb + e) - p.derivative(tb - e)), 2 * e * j_max + 1e-12) << tb;
   }
   // Bounds on a dense grid: |a| <= a_max, |jerk| <= j_max, and the finite-difference
   // jerk of the acceleration stays within j_max.
@@ -143,10 +141,8 @@ TEST(MotionProfile, SCurveContinuityAndBounds) {
     EXPECT_NEAR(p.integral(knots[i + 1]), sum, 1e-12) << knots[i + 1];
   }
   // Each ramp covers (v0 + v1) T / 2 (point symmetry).
-  EXPECT_NEAR(p.integral(0.2 + p.ramp_duration(0)) - p.integral(0.2),
-              0.75 * p.ramp_duration(0), 1e-12);
-  EXPECT_NEAR(p.integral(2.0 + p.ramp_duration(1)) - p.integral(2.0), 0.9 * p.ramp_duration(1),
-              1e-12);
+  EXPECT_NEAR(p.integral(0.2 + p.ramp_duration(0)) - p.integral(0.2), 0.75 * p.ramp_duration(0), 1e-12);
+  EXPECT_NEAR(p.integral(2.0 + p.ramp_duration(1)) - p.integral(2.0), 0.9 * p.ramp_duration(1), 1e-12);
   // Derivative of the value and of the integral by central differences inside a phase.
   for (double t : {0.3, 0.8, 1.1, 2.1, 2.5, 3.52}) {
     const double d = 1e-6;
@@ -161,8 +157,7 @@ TEST(MotionProfile, SCurveFromInitialValueDown) {
   const MotionProfile p = MotionProfile::s_curve({{1.19, 0.254}}, 1.0, 20.0, 0.457);
   const double T = p.ramp_duration(0);
   EXPECT_NEAR(T, 0.203 / 1.0 + 1.0 / 20.0, 1e-15);
-  EXPECT_NEAR(p.integral(2.0), 0.457 * 1.19 + 0.5 * (0.457 + 0.254) * T + 0.254 * (0.81 - T),
-              1e-12);
+  EXPECT_NEAR(p.integral(2.0), 0.457 * 1.19 + 0.5 * (0.457 + 0.254) * T + 0.254 * (0.81 - T), 1e-12);
   EXPECT_NEAR(p.derivative(1.19 + 0.5 * T), -1.0, 1e-12);
 }
 
@@ -183,8 +178,7 @@ TEST(MotionProfile, ValidationNamesTheField) {
   EXPECT_EQ(field([] { MotionProfile::s_curve({{0.0, 1.0}}, 1.0, 0.0); }), "j_max");
   EXPECT_EQ(field([] { MotionProfile::s_curve({{0.0, 1.0}}, -1.0, 1.0); }), "a_max");
   // The ramp 0 -> 1 at 1 m/s^2 lasts 1 s: the next level at 0.5 s is too early.
-  EXPECT_EQ(field([] { MotionProfile::trapezoidal({{0.0, 1.0}, {0.5, 0.0}}, 1.0); }),
-            "levels[1].t_start");
+  EXPECT_EQ(field([] { MotionProfile::trapezoidal({{0.0, 1.0}, {0.5, 0.0}}, 1.0); }), "levels[1].t_start");
   EXPECT_EQ(field([] { MotionProfile::constant(std::nan("")); }), "initial_value");
   EXPECT_NO_THROW(MotionProfile::trapezoidal({{0.0, 1.0}, {1.0, 0.0}}, 1.0));  // exactly fits
   EXPECT_NO_THROW(MotionProfile::steps({}, 0.3));

@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -77,7 +77,7 @@ TEST(Shapes, BoxSignedDistance) {
 }
 
 TEST(Shapes, CylinderSignedDistance) {
-  const Cylinder c{0.2, 0.5};  // axis y
+  const Cylinder c{0.2, 0.5};                             // axis y
   auto r = signed_distance(c, Vector3d(0.15, 0.1, 0.0));  // inside, side nearest
   EXPECT_NEAR(r.distance, -0.05, 1e-15);
   EXPECT_TRUE(r.normal.isApprox(Vector3d::UnitX()));
@@ -267,8 +267,8 @@ TEST(Shapes, EllipsoidSpeed) {
   double sink = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
   for (const Vector3d& p : pts) sink += signed_distance(el, p).distance;
-  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
-                        .count() / pts.size();
+  const double ns =
+      std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / pts.size();
   RecordProperty("ellipsoid_signed_distance_ns", sci(ns));
   std::printf("[ info ] ellipsoid signed_distance: %.0f ns per query (sink %g)\n", ns, sink);
   EXPECT_LT(ns, 20000.0);  // generous: a few hundred ns expected in Release

@@ -26,7 +26,7 @@ using Eigen::Vector3d;
 
 constexpr double kPi = 3.14159265358979323846;
 const Ellipsoid kFootball{Vector3d(0.122, 0.066, 0.066)};  // 244 x 132 x 132 mm
-constexpr double kFootballMass = 0.425;                     // kg (Table 8)
+constexpr double kFootballMass = 0.425;                    // kg (Table 8)
 
 WorldOptions gravity_free() {
   WorldOptions o;
@@ -122,8 +122,9 @@ TEST(World, KinematicDrumAt20RpmIsExact) {
   // Half-step queries for the coupling.
   const double th = omega * (2.0 + 0.5 * dt - 0.75);
   const Pose mid = w.pose_at(drum, 2.0 + 0.5 * dt);
-  EXPECT_LE((mid.rotation - Eigen::AngleAxisd(th, Vector3d::UnitY()).toRotationMatrix() * p0.rotation)
-                .cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE(
+      (mid.rotation - Eigen::AngleAxisd(th, Vector3d::UnitY()).toRotationMatrix() * p0.rotation).cwiseAbs().maxCoeff(),
+      1e-12);
 }
 
 // Table 7: pallet 0.457 m/s, then 0.254 m/s from 1.19 s, along +X.
@@ -132,7 +133,8 @@ TEST(World, KinematicConveyorPallet) {
   KinematicMotion m;
   m.translation = MotionProfile::steps({{0.0, 0.457}, {1.19, 0.254}});
   m.direction = Vector3d::UnitX();
-  const BodyId pallet = w.add_kinematic_body(Box{Vector3d(0.1, 0.005, 0.025)}, Pose::from_translation(Vector3d(0.1, 0, 0)), m);
+  const BodyId pallet =
+      w.add_kinematic_body(Box{Vector3d(0.1, 0.005, 0.025)}, Pose::from_translation(Vector3d(0.1, 0, 0)), m);
   for (int i = 0; i < 2000; ++i) w.step(1e-3);
   EXPECT_NEAR(w.time(), 2.0, 1e-14);
   EXPECT_NEAR(w.pose(pallet).translation.x(), 0.1 + 0.457 * 1.19 + 0.254 * 0.81, 1e-12);
@@ -200,8 +202,7 @@ TEST(World, OffCentreForceGivesTorqueAndAngularAcceleration) {
     World w(gravity_free());
     const double mass = 3.0, dt = 1e-5;
     const Pose pose{rot, Vector3d(0.5, 1.0, -0.2)};
-    const std::optional<Matrix3d> inertia =
-        variant == 0 ? std::nullopt : std::optional<Matrix3d>(override_inertia);
+    const std::optional<Matrix3d> inertia = variant == 0 ? std::nullopt : std::optional<Matrix3d>(override_inertia);
     const BodyId b = w.add_dynamic_body(Box{Vector3d(0.3, 0.2, 0.1)}, mass, pose, inertia);
     const Matrix3d i_body = w.mass_properties(b).inertia;
     if (variant == 1) {
@@ -241,8 +242,7 @@ TEST(World, ReactionsOnKinematicAndStaticBodiesEqualTheAppliedWrench) {
   w.step(1e-4);
   const Vector3d o = before.translation;
   EXPECT_LE((w.reaction_force(drum) - (f1 + f2)).norm(), 1e-15);
-  EXPECT_LE((w.reaction_torque(drum) - ((x1 - o).cross(f1) + (x2 - o).cross(f2) + Vector3d(0, 0.1, 0)))
-                .norm(), 1e-15);
+  EXPECT_LE((w.reaction_torque(drum) - ((x1 - o).cross(f1) + (x2 - o).cross(f2) + Vector3d(0, 0.1, 0))).norm(), 1e-15);
   EXPECT_EQ(w.reaction_force(ground), Vector3d(0, -5, 0));
   EXPECT_LE((w.reaction_torque(ground) - Vector3d(1, 0, 1).cross(Vector3d(0, -5, 0))).norm(), 1e-15);
   // The wrench moved nothing: the drum is still on its profile.
@@ -297,8 +297,7 @@ Matrix3d tumble_reference(double t_end) {
   const int n = 20000;
   const double h_step = t_end / n;
   for (int i = 0; i < n; ++i) {
-    const Matrix3d k1 = f(r), k2 = f(r + 0.5 * h_step * k1), k3 = f(r + 0.5 * h_step * k2),
-                   k4 = f(r + h_step * k3);
+    const Matrix3d k1 = f(r), k2 = f(r + 0.5 * h_step * k1), k3 = f(r + 0.5 * h_step * k2), k4 = f(r + h_step * k3);
     r += h_step / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
   Eigen::JacobiSVD<Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -330,10 +329,11 @@ TEST(World, SpinningBodyConservesAngularMomentum) {
   const double dl_b = (b.l1 - b.l0).norm() / b.l0.norm();
   const double dl_c = (c.l1 - c.l0).norm() / c.l0.norm();
   const double de_b = (b.e1 - b.e0) / b.e0;
-  std::printf("[ info ] |dL|/|L| after 1 s: midpoint %.2e, bullet implicit %.2e, bullet none %.2e;"
-              " dE/E: midpoint %.2e, bullet implicit %.2e; R error midpoint %.2e (dt 1e-3), %.2e (5e-4),"
-              " bullet implicit %.2e\n",
-              dl, dl_b, dl_c, de, de_b, err1, err2, (b.r - ref).norm());
+  std::printf(
+      "[ info ] |dL|/|L| after 1 s: midpoint %.2e, bullet implicit %.2e, bullet none %.2e;"
+      " dE/E: midpoint %.2e, bullet implicit %.2e; R error midpoint %.2e (dt 1e-3), %.2e (5e-4),"
+      " bullet implicit %.2e\n",
+      dl, dl_b, dl_c, de, de_b, err1, err2, (b.r - ref).norm());
   EXPECT_GT(dl_b, 1e-9);
   EXPECT_GT(dl_c, 1e-3);
 
@@ -372,10 +372,11 @@ TEST(World, BulletCollisionsAreDisabled) {
   w.add_static_body(Plane{}, Pose{});
   w.add_static_body(Box{Vector3d::Constant(0.5)}, Pose::from_translation(Vector3d(0, -0.4, 0)));
   const BodyId a = w.add_dynamic_body(Box{Vector3d::Constant(0.1)}, 1.0, Pose::from_translation(Vector3d(0, 0.05, 0)));
-  const BodyId b = w.add_dynamic_body(Ellipsoid{Vector3d::Constant(0.1)}, 1.0,
-                                      Pose::from_translation(Vector3d(0.05, 0.05, 0)));
+  const BodyId b =
+      w.add_dynamic_body(Ellipsoid{Vector3d::Constant(0.1)}, 1.0, Pose::from_translation(Vector3d(0.05, 0.05, 0)));
   World alone(o);
-  const BodyId c = alone.add_dynamic_body(Box{Vector3d::Constant(0.1)}, 1.0, Pose::from_translation(Vector3d(0, 0.05, 0)));
+  const BodyId c =
+      alone.add_dynamic_body(Box{Vector3d::Constant(0.1)}, 1.0, Pose::from_translation(Vector3d(0, 0.05, 0)));
   for (int i = 0; i < 500; ++i) {
     w.step(1e-3);
     alone.step(1e-3);
@@ -390,8 +391,9 @@ TEST(World, BulletCollisionsAreDisabled) {
 TEST(World, DeterministicAndMovable) {
   const auto run = [] {
     World w;
-    const BodyId b = w.add_dynamic_body(kFootball, kFootballMass, Pose::from_translation(Vector3d(0.6855, 0.184, 0.0508)),
-                                        std::nullopt, {Vector3d(0.457, 0, 0), Vector3d(1, 2, 3)});
+    const BodyId b =
+        w.add_dynamic_body(kFootball, kFootballMass, Pose::from_translation(Vector3d(0.6855, 0.184, 0.0508)),
+                           std::nullopt, {Vector3d(0.457, 0, 0), Vector3d(1, 2, 3)});
     for (int i = 0; i < 200; ++i) {
       w.add_force_at_point(b, Vector3d(0.1, 4.0, -0.2), w.pose(b).apply(Vector3d(0.1, 0.0, 0.02)));
       w.step(1e-4);
@@ -408,7 +410,8 @@ TEST(World, DeterministicAndMovable) {
 TEST(World, PointVelocityOfDynamicBody) {
   World w(gravity_free());
   const Vector3d v(0.1, -0.2, 0.3), om(0.0, 2.0, 0.0);
-  const BodyId b = w.add_dynamic_body(kFootball, kFootballMass, Pose::from_translation(Vector3d(1, 2, 3)), std::nullopt, {v, om});
+  const BodyId b =
+      w.add_dynamic_body(kFootball, kFootballMass, Pose::from_translation(Vector3d(1, 2, 3)), std::nullopt, {v, om});
   const Vector3d x(1.1, 2.0, 3.05);
   EXPECT_LE((w.point_velocity(b, x) - (v + om.cross(x - Vector3d(1, 2, 3)))).norm(), 1e-15);
   EXPECT_LE((w.linear_momentum(b) - kFootballMass * v).norm(), 1e-15);
@@ -426,8 +429,11 @@ TEST(World, InvalidInputsThrow) {
   };
   EXPECT_EQ(field([&] { w.add_dynamic_body(Box{}, 0.0, Pose{}); }), "mass");
   EXPECT_EQ(field([&] { w.add_dynamic_body(Plane{}, 1.0, Pose{}); }), "shape");
-  EXPECT_EQ(field([&] { w.add_dynamic_body(Box{}, 1.0, Pose{}, Matrix3d(Vector3d(1, 1, 3).asDiagonal())); }), "inertia");
-  EXPECT_EQ(field([&] { w.add_dynamic_body(Box{}, 1.0, Pose{Matrix3d::Constant(1.0), Vector3d::Zero()}); }),
+  EXPECT_EQ(field([&] { w.add_dynamic_body(Box{}, 1.0, Pose{}, Matrix3d(Vector3d(1, 1, 3).asDiagonal())); }),
+            "inertia");
+  EXPECT_EQ(field([&] {
+              w.add_dynamic_body(Box{}, 1.0, Pose{Matrix3d::Constant(1.0), Vector3d::Zero()});
+            }),
             "pose.rotation");
   EXPECT_EQ(field([&] { w.add_static_body(Box{Vector3d(0, 1, 1)}, Pose{}); }), "box.half_extents");
   KinematicMotion bad;
@@ -465,7 +471,8 @@ TEST(World, LockedDofsKeepTheSymmetryPlaneMotion) {
   const int steps = 1000;
   for (int n = 0; n < steps; ++n) {
     // Applied at an offset in x: torque (0, -0.05 F_z, 0.05 F_y) about the centre.
-    world.add_force_at_point(ball, force, world.pose(ball).translation + world.pose(ball).rotation * Vector3d(0.05, 0, 0));
+    world.add_force_at_point(ball, force,
+                             world.pose(ball).translation + world.pose(ball).rotation * Vector3d(0.05, 0, 0));
     world.step(dt);
   }
   const double t = steps * dt, m = kFootballMass;

@@ -21,7 +21,8 @@ namespace {
 // A 1 cm rubber cube falling freely for 2 ms, one displacement probe.
 SceneSpec falling_cube(double end_time_s) {
   return parse_scene(R"(
-simulation: {end_time_s: )" + std::to_string(end_time_s) + R"(}
+simulation: {end_time_s: )" +
+                         std::to_string(end_time_s) + R"(}
 fe_bodies:
   - name: cube
     mesh: {box: {lengths_m: [0.01, 0.01, 0.01], divisions: [2, 2, 2]}}

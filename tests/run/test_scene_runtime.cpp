@@ -10,9 +10,9 @@
 #include <numbers>
 #include <string>
 
-#include "src/scene/parser.hpp"
-#include "src/run/scene_runtime.hpp"
 #include "fe/mesh_io.hpp"
+#include "src/run/scene_runtime.hpp"
+#include "src/scene/parser.hpp"
 #include "tests/support/run_command.hpp"
 
 using namespace cosim::app;
@@ -86,8 +86,10 @@ TEST(SceneRigidContact, GraspSceneWithRigidFootballBuilds) {
   double pallet = 0.0;
   for (std::size_t c = 0; c < pairs.size(); ++c) {
     const auto& o = rt.simulation().pair_outputs()[c];
-    if (pairs[c].name == "football-pallet") pallet = o.normal_force;
-    else EXPECT_EQ(o.active, 0) << pairs[c].name;
+    if (pairs[c].name == "football-pallet")
+      pallet = o.normal_force;
+    else
+      EXPECT_EQ(o.active, 0) << pairs[c].name;
   }
   EXPECT_GT(pallet, 0.0) << "the football presses on the pallet";
 }

@@ -185,10 +185,12 @@ TEST(SceneFileParameters, ErrorsNameLineColumnOrOverride) {
 }
 
 TEST(SceneLoads, ParsedWithHistoriesAndChecked) {
-  const std::string base = "simulation: {end_time_s: 0.01}\nfe_bodies:\n  - name: b\n    mesh: {box: {lengths_m: [0.01, "
-                           "0.01, 0.01], divisions: [1, 1, 1]}}\n    loads: ";
-  const SceneSpec s = parse_scene(base + "[{node_set: xmax, impulse_N_s: [0, -0.005, 0], duration_s: 1e-3}, "
-                                         "{node_set: xmin, force_N: [1, 0, 0], shape: ramp, duration_s: 0.002}]\n",
+  const std::string base =
+      "simulation: {end_time_s: 0.01}\nfe_bodies:\n  - name: b\n    mesh: {box: {lengths_m: [0.01, "
+      "0.01, 0.01], divisions: [1, 1, 1]}}\n    loads: ";
+  const SceneSpec s = parse_scene(base +
+                                      "[{node_set: xmax, impulse_N_s: [0, -0.005, 0], duration_s: 1e-3}, "
+                                      "{node_set: xmin, force_N: [1, 0, 0], shape: ramp, duration_s: 0.002}]\n",
                                   "scene.yaml");
   ASSERT_EQ(s.fe_bodies[0].loads.size(), 2u);
   const LoadSpec& impulse = s.fe_bodies[0].loads[0];

@@ -254,7 +254,6 @@ TEST(SceneParser, LoadSceneUnreadableFile) {
   }
 }
 
-
 // ---- helpers ----------------------------------------------------------------------------
 
 TEST(SceneHelpers, EditDistanceAndSuggestions) {

@@ -13,9 +13,9 @@
 #include <sstream>
 #include <string>
 
+#include "src/scene/parser.hpp"
 #include "src/studies/damping.hpp"
 #include "src/studies/measured_record.hpp"
-#include "src/scene/parser.hpp"
 #include "tests/support/run_command.hpp"
 
 namespace cosim::app {

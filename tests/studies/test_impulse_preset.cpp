@@ -62,13 +62,12 @@ TEST(ImpulsePreset, OptionsAreTheSceneKeys) {
   o.fields_every = 0.0;
   o.threads = 2;
   SceneSpec preset = impulse_scene(o);
-  SceneSpec file = load_scene(kScene, {"output.plots=true", "fe_bodies.0.mesh.finger.length_m=0.0762",
-                                       "fe_bodies.0.mesh.finger.model=SM-B", "fe_bodies.0.material.E=5e6",
-                                       "fe_bodies.0.damping.alpha=40", "fe_bodies.0.damping.beta=1e-5",
-                                       "strike.impulse_N_s=0.002", "strike.duration_s=0.5e-3",
-                                       "simulation.end_time_s=0.1", "fe_bodies.0.point_masses.0.mass_kg=1e-3",
-                                       "fe_bodies.0.hourglass.stiffness=0.5", "output.every_s=2e-4",
-                                       "output.fields.every_s=0", "simulation.threads=2"});
+  SceneSpec file = load_scene(
+      kScene, {"output.plots=true", "fe_bodies.0.mesh.finger.length_m=0.0762", "fe_bodies.0.mesh.finger.model=SM-B",
+               "fe_bodies.0.material.E=5e6", "fe_bodies.0.damping.alpha=40", "fe_bodies.0.damping.beta=1e-5",
+               "strike.impulse_N_s=0.002", "strike.duration_s=0.5e-3", "simulation.end_time_s=0.1",
+               "fe_bodies.0.point_masses.0.mass_kg=1e-3", "fe_bodies.0.hourglass.stiffness=0.5", "output.every_s=2e-4",
+               "output.fields.every_s=0", "simulation.threads=2"});
   EXPECT_EQ(preset.description, "clamped 3-in SM-B finger with a tip magnet, struck at the tip (-y)");
   file.description = preset.description;
   EXPECT_EQ(resolved(preset), resolved(file));
@@ -99,8 +98,8 @@ TEST(ImpulsePreset, RejectedOptionsNameTheirField) {
 TEST(ImpulsePreset, CommandWritesTheRunOutputs) {
   test::TempDir dir;
   const std::string out = (dir.path() / "run").string();
-  const auto r = test::run_cosim({"impulse", "--duration", "0.002", "--fields-every", "0", "--out", out, "--json",
-                                  "--quiet"});
+  const auto r =
+      test::run_cosim({"impulse", "--duration", "0.002", "--fields-every", "0", "--out", out, "--json", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << test::describe(r);
   EXPECT_NE(r.out.find("\"scene\": \"impulse\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"file\": \"" + out + "/impulse.h5\""), std::string::npos) << r.out;

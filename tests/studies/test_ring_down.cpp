@@ -29,9 +29,11 @@ Record step_release(double s, double f_hz, double zeta, double rate, double t_en
   std::normal_distribution<double> n(0.0, noise);
   Record r;
   for (double t = -0.2; t <= t_end; t += 1.0 / rate) {
-    const double x = t < 0 ? 0.0 : s * (1 - std::exp(-zeta * w * t) * (std::cos(wd * t) + zeta * w / wd * std::sin(wd * t)));
+    const double x =
+        t < 0 ? 0.0 : s * (1 - std::exp(-zeta * w * t) * (std::cos(wd * t) + zeta * w / wd * std::sin(wd * t)));
     r.t.push_back(t);
-    r.d.push_back({e[0] * x + (noise > 0 ? n(rng) : 0.0), noise > 0 ? n(rng) : 0.0, e[2] * x + (noise > 0 ? n(rng) : 0.0)});
+    r.d.push_back(
+        {e[0] * x + (noise > 0 ? n(rng) : 0.0), noise > 0 ? n(rng) : 0.0, e[2] * x + (noise > 0 ? n(rng) : 0.0)});
   }
   return r;
 }

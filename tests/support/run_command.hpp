@@ -92,9 +92,7 @@ inline CommandResult run_command(const std::vector<std::string>& argv) {
 }
 
 // Runs a command line through /bin/sh -c (for pipes and redirections).
-inline CommandResult run_shell(const std::string& command_line) {
-  return run_command({"/bin/sh", "-c", command_line});
-}
+inline CommandResult run_shell(const std::string& command_line) { return run_command({"/bin/sh", "-c", command_line}); }
 
 // A fresh directory under $TMPDIR (or /tmp), removed with its contents on destruction.
 class TempDir {
