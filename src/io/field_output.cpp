@@ -109,9 +109,7 @@ FieldWriter::FieldWriter(const fs::path& dir, const std::string& stem, const Att
   m.file = h5::create_file(m.partial);
   m.open = true;
   try {
-    h5::Handle root(H5Gopen2(m.file.get(), "/", H5P_DEFAULT), H5Gclose);
-    h5::write_attributes(root.get(), attributes, m.name);
-    h5::write_attribute(root.get(), "cosim_version", std::string(COSIM_VERSION), m.name);
+    h5::write_root_attributes(m.file.get(), attributes, m.name);
   } catch (...) {
     m.close_handles();
     std::error_code ignored;

@@ -73,6 +73,12 @@ void write_dataset_impl(hid_t parent, const std::string& name, const std::vector
 }
 }  // namespace
 
+void write_root_attributes(hid_t file, const Attributes& attributes, const std::string& name) {
+  Handle root(H5Gopen2(file, "/", H5P_DEFAULT), H5Gclose);
+  write_attributes(root.get(), attributes, name);
+  write_attribute(root.get(), "cosim_version", std::string(COSIM_VERSION), name);
+}
+
 void close_and_publish(Handle& file, const fs::path& partial, const fs::path& path, bool keep_partial,
                        const std::string& name) {
   if (!file.reset()) throw OutputError(name + ": closing the HDF5 file failed: " + error_message());
@@ -371,9 +377,8 @@ TimeHistoryWriter::TimeHistoryWriter(fs::path path, const Attributes& attributes
   m.file = h5::create_file(m.partial);
   m.open = true;
   try {
+    h5::write_root_attributes(m.file.get(), attributes, m.name);
     h5::Handle root(H5Gopen2(m.file.get(), "/", H5P_DEFAULT), H5Gclose);
-    h5::write_attributes(root.get(), attributes, m.name);
-    h5::write_attribute(root.get(), "cosim_version", std::string(COSIM_VERSION), m.name);
     h5::write_attribute(root.get(), "created", utc_now(), m.name);
     m.time_dataset = m.create_extendible("/time", 0);
     h5::write_attribute(m.time_dataset.get(), "units", std::string("s"), m.name);

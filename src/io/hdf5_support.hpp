@@ -76,6 +76,8 @@ void write_dataset(hid_t parent, const std::string& name, const std::vector<hsiz
 // 1-D arrays of them, numbers as float64 / int64 scalars or 1-D arrays.
 void write_attribute(hid_t object, const std::string& name, const AttributeValue& value, const std::string& file);
 void write_attributes(hid_t object, const Attributes& attributes, const std::string& file);
+// The root attributes every cosim HDF5 file carries: `attributes` and cosim_version.
+void write_root_attributes(hid_t file, const Attributes& attributes, const std::string& name);
 // Reading back (tests, tools): a string / string-list / number attribute.
 std::string read_string_attribute(hid_t object, const std::string& name);
 std::vector<std::string> read_string_list_attribute(hid_t object, const std::string& name);
