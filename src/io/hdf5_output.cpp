@@ -81,7 +81,12 @@ void write_root_attributes(hid_t file, const Attributes& attributes, const std::
 
 void close_and_publish(Handle& file, const fs::path& partial, const fs::path& path, bool keep_partial,
                        const std::string& name) {
-  if (!file.reset()) throw OutputError(name + ": closing the HDF5 file failed: " + error_message());
+  if (!file.reset()) {
+    const std::string message = error_message();
+    std::error_code ignored;
+    if (!keep_partial) fs::remove(partial, ignored);
+    throw OutputError(name + ": closing the HDF5 file failed: " + message);
+  }
   std::error_code ec;
   fs::rename(partial, path, ec);
   if (ec) {

@@ -59,7 +59,7 @@ hid_t check(hid_t id, const std::string& file, const std::string& what);
 
 Handle create_file(const std::filesystem::path& path);  // truncates
 // Closes `file` (written under `partial`) and renames it to `path`; on a failed
-// rename the .partial is removed unless `keep_partial`. Throws OutputError naming
+// close or rename the .partial is removed unless `keep_partial`. Throws OutputError naming
 // `name`.
 void close_and_publish(Handle& file, const std::filesystem::path& partial, const std::filesystem::path& path,
                        bool keep_partial, const std::string& name);

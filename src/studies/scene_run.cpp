@@ -14,20 +14,6 @@ namespace cosim::app {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-class ProgressObserver : public RunObserver {
- public:
-  explicit ProgressObserver(ProgressBar& bar) : bar_(bar) {}
-  void on_start(const SceneModel& m, StopToken&) override { bar_.update(m.time(), m.simulation().step_count()); }
-  void on_step(const SceneModel& m, StopToken&) override { bar_.update(m.time(), m.simulation().step_count()); }
-
- private:
-  ProgressBar& bar_;
-};
-
-}  // namespace
-
 SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   // 1. Everything that can fail on the input, before any file exists.
   SceneRuntime rt(spec);
@@ -42,7 +28,7 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   const std::string stem = out_is_file ? out_arg.stem().string() : o.stem;
   fs::path file = out_is_file ? out_arg : spec.output.file.empty() ? dir / (stem + ".h5") : fs::path(spec.output.file);
   if (!out_is_file && file.is_relative() && !spec.output.file.empty()) file = dir / file;
-  if (!file.parent_path().empty()) fs::create_directories(file.parent_path());
+  if (!file.parent_path().empty()) prepare_out_dir(file.parent_path().string(), o.out_setting);
   Attributes attributes = scene_attributes(spec);
   attributes.emplace_back("scene_stem", stem);
   TimeHistoryOptions history_options;
@@ -57,7 +43,8 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   po.enabled = o.progress;
   po.label = stem;
   ProgressBar progress(spec.simulation.end_time_s, po);
-  ProgressObserver progress_observer(progress);
+  CallbackObserver progress_observer(
+      [&progress](const SceneModel& m) { progress.update(m.time(), m.simulation().step_count()); });
   std::vector<RunObserver*> observers{&progress_observer};
   if (fields) observers.push_back(fields.get());
   StopToken stop;
