@@ -30,14 +30,4 @@ std::string ErrorContext::prefix() const {
 Error::Error(ErrorContext context, std::string message)
     : std::runtime_error(context.prefix() + message), context_(std::move(context)), message_(std::move(message)) {}
 
-void rethrow_with_context(const ErrorContext& context) {
-  try {
-    throw;
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw Error(context, e.what());
-  }
-}
-
 }  // namespace cosim::app

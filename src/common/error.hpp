@@ -1,14 +1,12 @@
 #pragma once
-// The application's one root error type. Every error that reaches the command line
-// derives from cosim::app::Error and carries the context a user needs to find the
-// cause: the file and 1-based line (0 = unknown), the setting in --set syntax
+// The application's root error type: the errors of the src/ layers (scene, model,
+// io, records) derive from cosim::app::Error and carry the context a user needs to
+// find the cause: the file and 1-based line (0 = unknown), the setting in --set syntax
 // ("fe_bodies.0.damping.alpha"), the body, and the step and time of a run. The engine
 // libraries (fe/, rigid/, coupling/) keep their own typed errors (fe depends on Eigen
-// only); the application converts them at its boundary with rethrow_with_context(),
-// so a message always names where it happened. The command line prints what() as one
-// line.
+// only); the model layer converts those raised while building a scene into
+// SceneRuntimeError naming the setting. The command line prints what() as one line.
 #include <cstdint>
-#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -38,11 +36,5 @@ class Error : public std::runtime_error {
   ErrorContext context_;
   std::string message_;
 };
-
-// Rethrows the exception in flight as an app::Error: an app::Error unchanged, an
-// engine error (fe::, rigid::, coupling:: or any std::exception) wrapped with
-// `context` prepended to its message. Use it in a catch (...) block at a layer's
-// boundary.
-[[noreturn]] void rethrow_with_context(const ErrorContext& context);
 
 }  // namespace cosim::app
