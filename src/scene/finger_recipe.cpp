@@ -17,8 +17,6 @@ FingerModel parse_finger_model(const std::string& name) {
 }
 
 FingerRecipe effective_finger(const FingerGeneratorSpec& g) {
-  if (!(g.length_m > 0.0) || !(g.semi_axis_y_m > 0.0) || !(g.semi_axis_z_m > 0.0))
-    throw fe::InvalidParameter("finger", "length and semi-axes must be > 0 m");
   // Axial element lengths: SM-A 3.89 mm gives Table 5's 29 divisions on the 114.3 mm
   // finger and Table 8's 20 on the 76.2 mm fingers C, D, E (500 elements / 756 nodes);
   // any length in (3.875, 3.908) mm gives both. SM-B: 114.3 mm / 58 (Table 5).

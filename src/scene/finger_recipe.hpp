@@ -34,19 +34,20 @@ const char* to_string(FingerModel model);
 // name throws fe::InvalidParameter("--model", ...) listing the models.
 FingerModel parse_finger_model(const std::string& name);
 
-// What a scene file says about a generated finger; empty = the model's recipe.
+// What a scene file says about a generated finger; empty = the model's recipe
+// (effective_finger()). Units, ranges and docs: the visit in src/scene/visit.hpp.
 struct FingerGeneratorSpec {
   FingerModel model = FingerModel::SmA;
-  double length_m = 0.1143;                   // m (4.5 in), > 0
-  double semi_axis_y_m = 0.0076;              // m, > 0 (bending direction)
-  double semi_axis_z_m = 0.012;               // m, > 0
-  std::optional<int> divisions_section;       // >= 1; recipe: 5 (SM-B: 9)
-  std::optional<int> divisions_length;        // >= 1; recipe: round(length / 3.89 mm) (SM-B: / 1.97 mm), >= 4
-  std::optional<double> root_taper_length_m;  // m, >= 0; recipe: 0 (DM: 0.2 length)
-  std::optional<double> root_taper_scale;     // (-), > 0; recipe: 1 (DM: 1.4)
-  std::optional<int> rib_count;               // >= 0; recipe: 0 (DM: 4)
-  std::optional<double> rib_height_m;         // m, >= 0; recipe: 0 (DM: 1.5 mm)
-  std::optional<double> rib_width_m;          // m, >= 0; recipe: 0 (DM: 2.5 axial elements)
+  double length_m = 0.1143;       // 4.5 in
+  double semi_axis_y_m = 0.0076;  // the bending direction
+  double semi_axis_z_m = 0.012;
+  std::optional<int> divisions_section;
+  std::optional<int> divisions_length;
+  std::optional<double> root_taper_length_m;
+  std::optional<double> root_taper_scale;
+  std::optional<int> rib_count;
+  std::optional<double> rib_height_m;
+  std::optional<double> rib_width_m;
 };
 
 // The values the mesh generator gets (fe::FingerMeshSpec, in the scene's key names).
@@ -65,7 +66,8 @@ struct FingerRecipe {
 
 // The model's recipe for the geometry, with the values the spec gives in its place.
 // For DM a rib width left out is 2.5 axial elements of the effective divisions_length.
-// Throws fe::InvalidParameter("finger", ...) for a length or semi-axis <= 0.
+// Ranges are the scene's (src/scene/visit.hpp) and the generator's
+// (fe::make_finger_mesh), not checked again here.
 FingerRecipe effective_finger(const FingerGeneratorSpec& finger);
 
 }  // namespace cosim::app

@@ -39,16 +39,17 @@ namespace cosim::app {
 using Vec3d = std::array<double, 3>;
 
 // ---- simulation -------------------------------------------------------------------
+// Units, ranges and docs of every member below: its visit in src/scene/visit.hpp.
 struct SimulationSpec {
-  double end_time_s = 0.0;                // s, required, > 0
-  double dt_scale = 0.9;                  // a in dt = a min dt_i (-), (0, 1]
-  double mass_scaling_target_dt_s = 0.0;  // s, >= 0; 0 = no mass scaling
-  int threads = 1;                        // element-loop threads (-), >= 1
-  bool global_step_estimate = true;       // power-iteration max-frequency check at t = 0
-  int global_step_interval = 1000;        // steps between re-estimates of it (-), >= 1
-  int global_step_iterations = 20;        // warm-started iterations per re-estimate (-), >= 1
-  Vec3d gravity{0.0, -9.81, 0.0};         // m/s^2
-  fe::BulkViscosity bulk_viscosity;       // linear C1 = 0.06, quadratic C0 = 1.5 (-)
+  double end_time_s = 0.0;
+  double dt_scale = 0.9;  // a in dt = a min dt_i (paper eq. 4)
+  double mass_scaling_target_dt_s = 0.0;
+  int threads = 1;
+  bool global_step_estimate = true;  // power-iteration check of the element estimate
+  int global_step_interval = 1000;
+  int global_step_iterations = 20;
+  Vec3d gravity{0.0, -9.81, 0.0};
+  fe::BulkViscosity bulk_viscosity;
 };
 
 // ---- placement (FE bodies) and pose (rigid bodies) --------------------------------
@@ -60,15 +61,15 @@ struct PlacementSpec {
   // (R = R_n ... R_2 R_1).
   enum class Rotation { None, AxisAngle, Euler, Sequence };
   struct AxisAngle {
-    Vec3d axis{0.0, 0.0, 1.0};  // normalised
+    Vec3d axis{0.0, 0.0, 1.0};
     double angle_deg = 0.0;
   };
-  Vec3d translation_m{0.0, 0.0, 0.0};  // m
+  Vec3d translation_m{0.0, 0.0, 0.0};
   Rotation rotation = Rotation::None;
-  Vec3d axis{0.0, 0.0, 1.0};        // rotation.axis (-), nonzero; normalised by the parser
-  double angle_deg = 0.0;           // rotation.angle_deg (deg)
-  Vec3d euler_deg{0.0, 0.0, 0.0};   // euler_deg [x, y, z] (deg)
-  std::vector<AxisAngle> sequence;  // rotations: [{axis, angle_deg}, ...]
+  Vec3d axis{0.0, 0.0, 1.0};  // AxisAngle; normalised by the reader
+  double angle_deg = 0.0;     // AxisAngle
+  Vec3d euler_deg{0.0, 0.0, 0.0};
+  std::vector<AxisAngle> sequence;
 };
 
 // ---- node selection ----------------------------------------------------------------
@@ -102,16 +103,16 @@ struct NodeSelector {
 
 // ---- FE bodies ---------------------------------------------------------------------
 struct BoxGeneratorSpec {
-  Vec3d lengths_m{0.0, 0.0, 0.0};         // m, required, each > 0
-  std::array<int, 3> divisions{1, 1, 1};  // elements along x, y, z, required, each >= 1
-  Vec3d origin_m{0.0, 0.0, 0.0};          // m, lower corner
+  Vec3d lengths_m{0.0, 0.0, 0.0};
+  std::array<int, 3> divisions{1, 1, 1};
+  Vec3d origin_m{0.0, 0.0, 0.0};  // lower corner
 };
 
 // A finger of the paper: FingerGeneratorSpec, src/scene/finger_recipe.hpp.
 
 struct EllipsoidGeneratorSpec {
-  Vec3d semi_axes_m{0.0, 0.0, 0.0};  // m, required, each > 0
-  int divisions = 8;                 // cube-grid divisions (-), >= 1; even when half is set
+  Vec3d semi_axes_m{0.0, 0.0, 0.0};
+  int divisions = 8;  // of the cube grid
   // half: keep only the half x_axis >= 0 (positive) or <= 0 of a symmetric model;
   // -1 = the whole ellipsoid. Node set "cut" holds the nodes on the cut plane.
   int half_axis = -1;
@@ -122,11 +123,11 @@ struct MeshSourceSpec {
   enum class Kind { Box, Finger, Ellipsoid, File };
   static constexpr NameTable<Kind, 4> kKindNames{
       {{Kind::Box, "box"}, {Kind::Finger, "finger"}, {Kind::Ellipsoid, "ellipsoid"}, {Kind::File, "file"}}};
-  Kind kind = Kind::Box;  // exactly one of mesh.box / .finger / .ellipsoid / .file
+  Kind kind = Kind::Box;  // which of the members below is the source
   BoxGeneratorSpec box;
   FingerGeneratorSpec finger;
   EllipsoidGeneratorSpec ellipsoid;
-  std::string file;  // .msh or .inp; resolved against the scene file's directory
+  std::string file;  // resolved against the scene file's directory
 };
 
 // Element choice: Auto = what the source gives (hex8 for the generators except
@@ -157,9 +158,9 @@ inline constexpr NameTable<fe::MaterialModel, 2> kMaterialModelNames{
 inline constexpr NameTable<int, 3> kAxisNames{{{0, "x"}, {1, "y"}, {2, "z"}}};
 
 struct SymmetryPlaneSpec {
-  int normal = 0;             // 0 = x, 1 = y, 2 = z (world axis)
-  double at_m = 0.0;          // m, plane position along the normal
-  double tolerance_m = 1e-6;  // m, >= 0: nodes this close to the plane are constrained
+  int normal = 0;  // world axis: 0 = x, 1 = y, 2 = z
+  double at_m = 0.0;
+  double tolerance_m = 1e-6;
 };
 
 struct ConstraintSpec {
@@ -174,8 +175,8 @@ struct AttachSpec {
 };
 
 struct PointMassSpec {
-  NodeSelector node_set;  // mass split equally over the selected nodes
-  double mass_kg = 0.0;   // kg, required, >= 0 (0 = none)
+  NodeSelector node_set;  // the mass is split equally over these nodes
+  double mass_kg = 0.0;
 };
 
 // An applied load on FE nodes, split equally over them, in the world frame. Its
@@ -192,9 +193,9 @@ struct LoadSpec {
   NodeSelector node_set;
   bool impulse = false;  // vector is impulse_N_s (N s) rather than force_N (N)
   Vec3d vector{0.0, 0.0, 0.0};
-  Shape shape = Shape::Auto;  // auto: effective_shape()
-  double start_s = 0.0;       // s, >= 0
-  double duration_s = 0.0;    // s, >= 0; > 0 for impulses and half_sine
+  Shape shape = Shape::Auto;  // Auto: effective_shape()
+  double start_s = 0.0;
+  double duration_s = 0.0;
 
   // The history that runs: `shape`, or for Auto constant (a force) / half_sine (an impulse).
   Shape effective_shape() const;
@@ -203,19 +204,19 @@ struct LoadSpec {
 };
 
 struct FeBodySpec {
-  std::string name;  // required, unique among all bodies; [A-Za-z0-9_-]+
+  std::string name;
   MeshSourceSpec mesh;
   ElementChoice element = ElementChoice::Auto;
   TetFormulationChoice tet_formulation = TetFormulationChoice::Auto;
-  fe::MaterialParameters material;  // model neo-hookean, E 6.1e6 Pa, nu 0.49, rho 1000 kg/m^3
-  fe::HourglassControl hourglass;   // stiffness 1.0, viscous 0.0 (-)
-  fe::RayleighDamping damping;      // alpha 0 1/s, beta 0 s
+  fe::MaterialParameters material;  // defaults: the paper's rubber (Table 8), fe/material.hpp
+  fe::HourglassControl hourglass;
+  fe::RayleighDamping damping;
   PlacementSpec placement;
   ConstraintSpec constraints;
   std::optional<AttachSpec> attach_to;
   std::vector<PointMassSpec> point_masses;
   std::vector<LoadSpec> loads;
-  Vec3d initial_velocity_m_s{0.0, 0.0, 0.0};  // m/s, all nodes
+  Vec3d initial_velocity_m_s{0.0, 0.0, 0.0};  // of every node
 };
 
 // ---- rigid bodies ------------------------------------------------------------------
@@ -226,12 +227,12 @@ struct RigidShapeSpec {
                                                   {Kind::Plane, "plane"},
                                                   {Kind::Ellipsoid, "ellipsoid"},
                                                   {Kind::Mesh, "mesh"}}};
-  Kind kind = Kind::Box;                // exactly one of shape.box / cylinder / plane / ellipsoid / mesh
-  Vec3d half_extents_m{0.0, 0.0, 0.0};  // box, m, each > 0
-  double radius_m = 0.0;                // cylinder, m, > 0 (axis = local y)
-  double half_height_m = 0.0;           // cylinder, m, > 0
-  Vec3d semi_axes_m{0.0, 0.0, 0.0};     // ellipsoid, m, each > 0
-  std::string mesh_file;                // mesh: surface file (.stl | .obj), resolved against the scene dir
+  Kind kind = Kind::Box;                // which of the members below apply
+  Vec3d half_extents_m{0.0, 0.0, 0.0};  // Box
+  double radius_m = 0.0;                // Cylinder (axis = local y)
+  double half_height_m = 0.0;           // Cylinder
+  Vec3d semi_axes_m{0.0, 0.0, 0.0};     // Ellipsoid
+  std::string mesh_file;                // Mesh: resolved against the scene file's directory
 };
 
 enum class RigidBodyType { Static, Kinematic, Dynamic };
@@ -250,23 +251,23 @@ inline constexpr NameTable<int, 6> kDofNames{{{0, "ux"}, {1, "uy"}, {2, "uz"}, {
 // converted); a_max in m/s^2 or rad/s^2, j_max in m/s^3 or rad/s^3.
 struct MotionSpec {
   bool has_translation = false;
-  Vec3d direction{1.0, 0.0, 0.0};  // (-), nonzero, normalised by the parser
+  Vec3d direction{1.0, 0.0, 0.0};  // normalised by the reader
   rigid::MotionProfileSpec translation;
   bool has_rotation = false;
-  Vec3d axis{0.0, 1.0, 0.0};     // (-), nonzero, normalised by the parser
-  Vec3d pivot_m{0.0, 0.0, 0.0};  // m, world point of the axis at t = 0
+  Vec3d axis{0.0, 1.0, 0.0};  // normalised by the reader
+  Vec3d pivot_m{0.0, 0.0, 0.0};
   rigid::MotionProfileSpec rotation;
 };
 
 struct RigidBodySpec {
-  std::string name;  // required, unique among all bodies
+  std::string name;
   RigidShapeSpec shape;
   RigidBodyType type = RigidBodyType::Static;
-  double mass_kg = 0.0;  // kg, required and > 0 for dynamic bodies, else unused
+  double mass_kg = 0.0;  // Dynamic
   PlacementSpec pose;
-  std::optional<MotionSpec> motion;                     // kinematic bodies only (none = at rest)
-  Vec3d initial_velocity_m_s{0.0, 0.0, 0.0};            // dynamic: body-origin velocity (m/s)
-  Vec3d initial_angular_velocity_rad_s{0.0, 0.0, 0.0};  // dynamic (rad/s)
+  std::optional<MotionSpec> motion;  // Kinematic (none = at rest)
+  Vec3d initial_velocity_m_s{0.0, 0.0, 0.0};
+  Vec3d initial_angular_velocity_rad_s{0.0, 0.0, 0.0};
   // Dynamic: world-axis translations / rotations held at zero velocity (locked_dofs).
   std::array<bool, 3> locked_translation{false, false, false};
   std::array<bool, 3> locked_rotation{false, false, false};
@@ -287,19 +288,18 @@ inline constexpr NameTable<FrictionConvention, 2> kFrictionConventionNames{
     {{FrictionConvention::StickSlip, "stick_slip"}, {FrictionConvention::LsDyna, "lsdyna"}}};
 
 struct ContactSpec {
-  std::string name;                 // optional, unique among contacts ("A": finger A on the football)
-  std::array<std::string, 2> pair;  // body names (FE or rigid), distinct; two rigid: one dynamic
-  double mu_static = 0.4;           // (-), >= 0
-  double mu_dynamic = 0.3;          // (-), >= 0, <= mu_static
-  double decay = 0.0;               // s/m, >= 0: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|)
+  std::string name;  // optional ("A": finger A on the football)
+  std::array<std::string, 2> pair;
+  double mu_static = 0.4;
+  double mu_dynamic = 0.3;
+  double decay = 0.0;
   FrictionConvention friction_convention = FrictionConvention::StickSlip;
-  double penalty_scale = 0.1;  // (-), > 0
-  double damping_ratio = 0.0;  // (-), >= 0
-  double thickness_m = 0.0;    // m, >= 0
-  // Rigid-rigid pairs only (coupling::RigidRigidParameters): spacing of the sampled
-  // body's surface points and the Winkler foundation modulus K_f (k_i = K_f A_i).
-  double sample_spacing_m = 0.004;    // m, > 0
-  double rigid_stiffness_N_m3 = 1e8;  // N/m^3, > 0
+  double penalty_scale = 0.1;
+  double damping_ratio = 0.0;
+  double thickness_m = 0.0;
+  // Rigid-rigid pairs (coupling::RigidRigidParameters): k_i = K_f A_i per sample.
+  double sample_spacing_m = 0.004;
+  double rigid_stiffness_N_m3 = 1e8;  // K_f
 };
 
 // ---- probes ------------------------------------------------------------------------
@@ -319,7 +319,7 @@ inline constexpr NameTable<ProbeKind, 6> kProbeKindNames{{{ProbeKind::Point, "po
                                                           {ProbeKind::Energies, "energies"}}};
 
 struct ProbeSpec {
-  std::string name;  // required, unique among probes; [A-Za-z0-9_-]+
+  std::string name;
   ProbeKind kind = ProbeKind::Point;
   std::string body;  // Point, FingerTip, BodyCenter (FE or rigid), MaxStress
   // Point / FingerTip: the mean displacement of the selected nodes (one node for
@@ -340,10 +340,10 @@ struct ProbeSpec {
 // resting height, once it has settled); lift_max and the longest continuous interval
 // above threshold_m. Release: the last time any of release_contacts carried load.
 struct LiftAnalysisSpec {
-  std::string body;            // FE or rigid body
-  int axis = 1;                // 0 = x, 1 = y, 2 = z
-  double threshold_m = 0.005;  // m, > 0
-  double rest_time_s = 0.0;    // s, >= 0
+  std::string body;  // FE or rigid
+  int axis = 1;      // 0 = x, 1 = y, 2 = z
+  double threshold_m = 0.005;
+  double rest_time_s = 0.0;
 };
 
 struct AnalysisSpec {
@@ -356,22 +356,22 @@ enum class FieldFormat { Xdmf, Vtu };
 inline constexpr NameTable<FieldFormat, 2> kFieldFormatNames{{{FieldFormat::Xdmf, "xdmf"}, {FieldFormat::Vtu, "vtu"}}};
 
 struct FieldOutputSpec {
-  double every_s = 0.0;                    // s, >= 0; 0 = no field snapshots
-  std::vector<std::string> bodies;         // FE body names; empty = all FE bodies
-  FieldFormat format = FieldFormat::Xdmf;  // xdmf (HDF5 + XDMF 3) | vtu (VTU + PVD)
+  double every_s = 0.0;             // 0 = no snapshots
+  std::vector<std::string> bodies;  // empty = every FE body
+  FieldFormat format = FieldFormat::Xdmf;
 };
 
 struct OutputSpec {
-  std::string file;       // .h5 time history; "" = OUT/SCENE.h5 (--out dir, scene file stem); relative = to OUT
-  double every_s = 1e-4;  // s, > 0: time-history (probe) sampling interval
+  std::string file;  // the time-history HDF5 file; "" = OUT/SCENE.h5
+  double every_s = 1e-4;
   FieldOutputSpec fields;
-  bool plots = true;          // run the plot scripts after the run
-  bool keep_partial = false;  // keep the temporary .h5 of a run that failed
+  bool plots = true;
+  bool keep_partial = false;
 };
 
 // ---- the whole run -----------------------------------------------------------------
 struct SceneSpec {
-  std::string description;  // free text
+  std::string description;
   SimulationSpec simulation;
   std::vector<FeBodySpec> fe_bodies;
   std::vector<RigidBodySpec> rigid_bodies;
