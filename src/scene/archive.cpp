@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 
 #include "src/common/text.hpp"
 
@@ -48,9 +49,11 @@ SchemaEntry& SchemaArchive::add(const std::string& key, SchemaType type, const M
   e.has_max = m.has_max, e.max_open = m.max_open, e.max = m.max;
   e.nonzero = m.is_nonzero;
   e.extensions = m.file_extensions;
-  e.one_of = m.one_of_keys;
-  e.one_of_required = m.one_of_required;
+  e.one_of_required = m.one_alternative_required;
+  e.only_for = m.only_for_who;
+  e.required_for = m.required_for_who;
   e.doc = m.doc;
+  if (std::exchange(next_is_alternative_, false)) alternatives_.push_back(key);
   return e;
 }
 

@@ -11,7 +11,9 @@
 // All three share the same calls: field, optional, enumeration, map, optional_map,
 // list, half, dofs, parameters, selects (the next call is one alternative of a
 // variant: read sets the kind when its key is present, JSON writes it only for that
-// kind) and check.
+// kind; the schema adds the key to the map's one_of group), alternative (the next key
+// is an alternative with no kind), marks (the next key's presence sets a flag) and
+// check.
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -38,10 +40,13 @@ struct Meta {
   double min = 0.0, max = 0.0;
   bool is_nonzero = false, is_unit_vector = false, is_existing_file = false, has_when = false;
   double scale = 1.0;  // Levels: read value * scale (rpm -> rad/s)
-  std::vector<std::string> file_extensions, one_of_keys;
-  bool one_of_required = false;
-  bool in_json = true;                         // false: JSON leaves the key out
-  std::string applies_to;                      // set: the key is not allowed here ("applies to " + applies_to)
+  std::vector<std::string> file_extensions;
+  bool one_alternative_required = false;  // map / list entry: exactly one (else at most one) of its alternatives
+  bool in_json = true;                    // false: JSON leaves the key out
+  // A key that only some entries take (only_for) or need (required_for): who they are
+  // ("dynamic bodies"), whether this entry is one of them, and what this one is instead.
+  std::string only_for_who, required_for_who, this_one;
+  bool taken_here = true, required_here = false;
   std::string after_key;                       // JSON: written after this key (the order the writer has always had)
   std::function<std::optional<Json>()> shown;  // JSON: what runs instead of the field (effective_*())
 
@@ -61,16 +66,21 @@ struct Meta {
   }
   Meta& existing_file() { return is_existing_file = true, *this; }
   Meta& scaled(double s) { return scale = s, *this; }
-  Meta& one_of(std::vector<std::string> keys, bool required) {
-    return one_of_keys = std::move(keys), one_of_required = required, *this;
-  }
+  // The alternatives (the keys after selects()/alternative() in the visit) of this map
+  // or of each entry of this list: exactly one is given (else at most one).
+  Meta& exactly_one_alternative() { return one_alternative_required = true, *this; }
   Meta& with_when() { return has_when = true, *this; }
   Meta& json_if(bool print) { return in_json = print, *this; }
-  // A key that only some entries take: JSON writes it only where `holds`; a file giving
-  // it elsewhere is an error "applies to WHAT".
-  Meta& only_for(bool holds, std::string what) {
-    if (!holds) applies_to = std::move(what);
+  // A key that only `who` take ("dynamic bodies"); `holds`: this entry is one of them.
+  // JSON writes it only there; a file giving it elsewhere is an error "applies to WHO
+  // only (this one is THIS_ONE)"; the docs say "WHO only".
+  Meta& only_for(bool holds, std::string who, std::string this_one_ = "") {
+    only_for_who = std::move(who), taken_here = holds, this_one = std::move(this_one_);
     return json_if(holds);
+  }
+  // A key that `who` need; `holds`: this entry is one of them (missing there: an error).
+  Meta& required_for(bool holds, std::string who) {
+    return required_for_who = std::move(who), required_here = holds, has_default = false, *this;
   }
   Meta& json_after(std::string key) { return after_key = std::move(key), *this; }
   Meta& json_shows(std::function<std::optional<Json>()> f) { return shown = std::move(f), *this; }
@@ -150,8 +160,11 @@ class SchemaArchive {
 
   template <class K>
   SchemaArchive& selects(K&, K) {
-    return *this;
+    return alternative();
   }
+  // The next key is one alternative of this map (its parent's one_of group).
+  SchemaArchive& alternative() { return next_is_alternative_ = true, *this; }
+  SchemaArchive& marks(bool&) { return *this; }
   template <class F>
   void check(F&&) {}
 
@@ -179,9 +192,10 @@ class SchemaArchive {
   }
   template <class F>
   void map_with(const std::string& key, const Meta& m, F&& fn) {
-    add(key, SchemaType::Map, m, "{}");
+    const std::size_t at = index_of(add(key, SchemaType::Map, m, "{}"));
     SchemaArchive sub(out_, join_pattern(prefix_, key));
     fn(sub);
+    out_[at].one_of = std::move(sub.alternatives_);
   }
   template <class S>
   void map(const std::string& key, S& s, const Meta& m) {
@@ -195,14 +209,15 @@ class SchemaArchive {
   }
   template <class S, class F>
   void list(const std::string& key, std::vector<S>&, const Meta& m, F&& fn) {
-    add(key, SchemaType::MapList, m, "[]");
+    const std::size_t at = index_of(add(key, SchemaType::MapList, m, "[]"));
     SchemaArchive sub(out_, join_pattern(prefix_, key) + "[]");
     S s{};
     fn(sub, s);
     if (m.has_when) {
       std::string when = "true";
-      sub.field("when", when, Meta("", kWhenDoc));
+      sub.field(kWhenKey, when, Meta("", kWhenDoc));
     }
+    out_[at].one_of = std::move(sub.alternatives_);
   }
   template <class S>
   void list(const std::string& key, std::vector<S>& v, const Meta& m) {
@@ -215,8 +230,11 @@ class SchemaArchive {
 
  private:
   SchemaEntry& add(const std::string& key, SchemaType type, const Meta& m, std::string default_value);
+  std::size_t index_of(const SchemaEntry& e) const { return static_cast<std::size_t>(&e - out_.data()); }
   std::vector<SchemaEntry>& out_;
   std::string prefix_;
+  bool next_is_alternative_ = false;
+  std::vector<std::string> alternatives_;  // this map's keys given after selects()/alternative()
 };
 
 // ---- ReadArchive ------------------------------------------------------------------------
@@ -251,6 +269,11 @@ class ReadArchive {
     select_ = [&kind, value] { kind = value; };
     return *this;
   }
+  ReadArchive& alternative() { return *this; }
+  ReadArchive& marks(bool& flag) {
+    select_ = [&flag] { flag = true; };
+    return *this;
+  }
   template <class F>
   void check(F&& fn) {
     fn(Check(r_, m_));
@@ -263,17 +286,17 @@ class ReadArchive {
   }
   template <class T>
   void optional(const std::string& key, std::optional<T>& v, const Meta& m) {
-    if (!present(key)) return;
+    if (!present(key, m)) return;
     T value{};
     read(key, value, m);
     v = value;
   }
   template <class E, std::size_t N>
-  void enumeration(const std::string& key, E& v, const NameTable<E, N>& names, const Meta&) {
-    if (present(key)) v = r_.enumeration(m_, key, names);
+  void enumeration(const std::string& key, E& v, const NameTable<E, N>& names, const Meta& m) {
+    if (present(key, m)) v = r_.enumeration(m_, key, names);
   }
-  void half(const std::string& key, int& axis, bool& positive, const Meta&) {
-    if (!present(key)) return;
+  void half(const std::string& key, int& axis, bool& positive, const Meta& m) {
+    if (!present(key, m)) return;
     const std::string h = r_.string(m_, key);
     if (h == "none") return;
     axis = h[1] - 'x';
@@ -294,8 +317,9 @@ class ReadArchive {
   // Taken out of the tree before validation (src/scene/scene_parameters.cpp).
   void parameters(const std::string&, std::vector<std::pair<std::string, std::string>>&, const Meta&) {}
   template <class F>
-  void map_with(const std::string& key, const Meta&, F&& fn) {
+  void map_with(const std::string& key, const Meta& m, F&& fn) {
     if (!gate(key)) return;
+    if (r_.has(m_, key)) taken(key, m);
     ReadArchive sub(r_, r_.child(m_, key));
     fn(sub);
   }
@@ -305,7 +329,7 @@ class ReadArchive {
   }
   template <class S>
   void optional_map(const std::string& key, std::optional<S>& v, const Meta& m) {
-    if (!r_.has(m_, key)) return;
+    if (!present(key, m)) return;
     S s{};
     map(key, s, m);
     v = s;
@@ -313,6 +337,7 @@ class ReadArchive {
   template <class S, class F>
   void list(const std::string& key, std::vector<S>& v, const Meta& m, F&& fn) {
     if (!gate(key)) return;
+    if (r_.has(m_, key)) taken(key, m);
     for (const Level& item : m.has_when ? r_.active_items(m_, key) : r_.items(m_, key)) {
       S s{};
       ReadArchive sub(r_, item);
@@ -336,11 +361,25 @@ class ReadArchive {
     set();
     return true;
   }
-  bool present(const std::string& key) { return gate(key) && r_.has(m_, key); }
+  // Whether `key` is given (and taken here: only_for), after gate(); a key that this
+  // entry needs (required_for) and that is missing is an error.
   bool present(const std::string& key, const Meta& m) {
-    if (!present(key)) return false;
-    if (!m.applies_to.empty()) r_.ctx().fail(join_pattern(m_.path, key), "applies to " + m.applies_to);
+    if (!gate(key)) return false;
+    if (!r_.has(m_, key)) {
+      if (m.required_here)
+        r_.ctx().fail(join_pattern(m_.path, key),
+                      "missing required key '" + key + "' for " + m.required_for_who + this_one_text(m));
+      return false;
+    }
+    taken(key, m);
     return true;
+  }
+  void taken(const std::string& key, const Meta& m) const {
+    if (!m.taken_here)
+      r_.ctx().fail(join_pattern(m_.path, key), "applies to " + m.only_for_who + " only" + this_one_text(m));
+  }
+  static std::string this_one_text(const Meta& m) {
+    return m.this_one.empty() ? std::string() : " (this one is " + m.this_one + ")";
   }
   YAML::Node node(const std::string& key) const { return r_.get(m_, key); }
   void read(const std::string& key, double& v, const Meta&) { v = *as_number(node(key)); }
@@ -377,6 +416,8 @@ class JsonArchive {
     selected_ = kind == value ? 1 : 0;
     return *this;
   }
+  JsonArchive& alternative() { return *this; }
+  JsonArchive& marks(bool& flag) { return selects(flag, true); }
   template <class F>
   void check(F&&) {}
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "src/common/text.hpp"
+#include "src/scene/schema_index.hpp"
 #include "src/scene/yaml_tree.hpp"
 
 namespace cosim::app {
@@ -38,13 +39,13 @@ SceneSpec parse_scene(const std::string& text, const std::string& name, const st
       if (p.overridden)
         for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {
           const std::string k = trim(it->substr(0, it->find('=')));
-          if (k == p.name || k == "parameters." + p.name)
-            throw SceneError(name, 0, 0, "parameters." + p.name, e.what(), *it);
+          if (k == p.name || k == parameter_path(p.name))
+            throw SceneError(name, 0, 0, parameter_path(p.name), e.what(), *it);
         }
       const Location at = parameter_at[p.name];
-      throw SceneError(name, at.line, at.column, "parameters." + p.name, e.what());
+      throw SceneError(name, at.line, at.column, parameter_path(p.name), e.what());
     }
-    throw SceneError(name, 0, 0, "parameters", e.what());
+    throw SceneError(name, 0, 0, kParametersKey, e.what());
   }
   std::vector<OverrideRecord> records;
   for (const std::string& arg : tree_overrides)

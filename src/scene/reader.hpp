@@ -53,15 +53,15 @@ class Reader {
   std::vector<Level> active_items(const Level& m, const std::string& key) const {
     std::vector<Level> out;
     for (const Level& item : items(m, key)) {
-      if (!has(item, "when")) {
+      if (!has(item, kWhenKey)) {
         out.push_back(item);
         continue;
       }
       bool active = false;
       try {
-        active = evaluate_condition(string(item, "when"));
+        active = evaluate_condition(string(item, kWhenKey));
       } catch (const ExpressionError& e) {
-        ctx_.fail(item.path + ".when", e.what());
+        ctx_.fail(join_pattern(item.path, kWhenKey), e.what());
       }
       if (active) out.push_back(item);
     }

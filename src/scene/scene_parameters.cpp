@@ -13,18 +13,18 @@ namespace cosim::app::scene_detail {
 SceneParameters take_parameters(YAML::Node& root, const std::string& file, std::map<std::string, Location>& where) {
   SceneParameters params;
   if (!root.IsDefined() || !root.IsMap()) return params;
-  const YAML::Node block = root["parameters"];
+  const YAML::Node block = root[kParametersKey];
   if (!block.IsDefined()) return params;
   const Location block_at = location_of(block.Mark());
   if (!block.IsNull() && !block.IsMap())
-    throw SceneError(file, block_at.line, block_at.column, "parameters",
+    throw SceneError(file, block_at.line, block_at.column, kParametersKey,
                      "expected a map of NAME: VALUE, got " + describe(block));
   const std::vector<std::string>& top_keys = schema().keys("");
   if (block.IsMap()) {
     for (auto it = block.begin(); it != block.end(); ++it) {
       const Location at = location_of(it->first.Mark());
       const std::string name = it->first.IsScalar() ? it->first.Scalar() : "";
-      const std::string path = "parameters." + name;
+      const std::string path = parameter_path(name);
       if (!SceneParameters::valid_name(name))
         throw SceneError(file, at.line, at.column, path,
                          "invalid parameter name '" + name + "': use [A-Za-z_][A-Za-z0-9_.]* (not 'pi')");
@@ -42,7 +42,7 @@ SceneParameters take_parameters(YAML::Node& root, const std::string& file, std::
       where[name] = location_of(value.Mark());
     }
   }
-  root.remove("parameters");
+  root.remove(kParametersKey);
   return params;
 }
 
@@ -58,8 +58,9 @@ std::vector<std::string> set_parameters(SceneParameters& params, const std::vect
       continue;
     }
     std::string key = trim(arg.substr(0, eq));
-    const bool prefixed = key.rfind("parameters.", 0) == 0;
-    if (prefixed) key = key.substr(std::string("parameters.").size());
+    const std::string prefix = parameter_path("");
+    const bool prefixed = key.rfind(prefix, 0) == 0;
+    if (prefixed) key = key.substr(prefix.size());
     if (!params.has(key)) {
       const std::vector<std::string>& top_keys = schema().keys("");
       // "fe_bodies[finger].x": a list entry by name is a scene key too.
@@ -81,7 +82,7 @@ std::vector<std::string> set_parameters(SceneParameters& params, const std::vect
             arg);
       }
       const std::string guess = did_you_mean(key, params.names());
-      throw SceneError(file, 0, 0, "parameters." + key,
+      throw SceneError(file, 0, 0, parameter_path(key),
                        "unknown parameter '" + key + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
                            (params.all().empty() ? "; the scene declares no parameters"
                                                  : "; the scene declares: " + join(params.names())),
@@ -91,10 +92,10 @@ std::vector<std::string> set_parameters(SceneParameters& params, const std::vect
     try {
       value = YAML::Load(arg.substr(eq + 1));
     } catch (const YAML::Exception& ex) {
-      throw SceneError(file, 0, 0, "parameters." + key, "the value is not valid YAML: " + ex.msg, arg);
+      throw SceneError(file, 0, 0, parameter_path(key), "the value is not valid YAML: " + ex.msg, arg);
     }
     if (!value.IsScalar())
-      throw SceneError(file, 0, 0, "parameters." + key, "a parameter is a number or a text, got " + describe(value),
+      throw SceneError(file, 0, 0, parameter_path(key), "a parameter is a number or a text, got " + describe(value),
                        arg);
     params.set(key, value.Scalar());
   }

@@ -45,11 +45,18 @@ struct SchemaEntry {
   bool nonzero = false;                  // Vec3: not the zero vector
   std::vector<std::string> enum_values;  // Enum
   std::vector<std::string> extensions;   // Path: allowed extensions (".msh"), lower case
-  // Map: exactly one (one_of_required) or at most one of these children.
+  // Map (or each entry of a list): exactly one (one_of_required) or at most one of these
+  // children, the alternatives of its visit.
   std::vector<std::string> one_of;
   bool one_of_required = false;
+  std::string only_for;      // only these entries take the key ("dynamic bodies"); "" = all
+  std::string required_for;  // these entries need the key; "" = see `required`
   std::string doc;
 };
+
+// Keys the scene reader handles before or beside the visits.
+inline constexpr char kWhenKey[] = "when";              // a list entry's condition (src/scene/conditions.hpp)
+inline constexpr char kParametersKey[] = "parameters";  // the parameters block (src/scene/parameters.hpp)
 
 // The table, in document order (parents before children).
 const std::vector<SchemaEntry>& scene_schema();

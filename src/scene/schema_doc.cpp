@@ -35,6 +35,11 @@ std::string scene_schema_markdown() {
     if (e.nonzero) range = range.empty() ? "nonzero" : range + ", nonzero";
     if (e.type == SchemaType::Levels) range = "t_s >= 0, increasing";
     std::string doc = e.doc;
+    if (!e.only_for.empty()) doc += "; " + e.only_for + " only";
+    if (e.required_for == e.only_for && !e.only_for.empty())
+      doc += ", required there";
+    else if (!e.required_for.empty())
+      doc += "; required for " + e.required_for;
     if (!e.one_of.empty())
       doc += std::string(e.one_of_required ? "; exactly one of " : "; at most one of ") + join(e.one_of);
     std::string def = e.default_doc.empty() ? e.default_value : e.default_doc;

@@ -42,5 +42,7 @@ std::string range_text(const SchemaEntry& e);
 // "in (0, 1]", "> 0", "<= 1": how a message says what is allowed.
 std::string range_phrase(const SchemaEntry& e);
 bool in_range(const SchemaEntry& e, double v);
+// "parameters.NAME": where a parameter is, in messages and --set.
+inline std::string parameter_path(const std::string& name) { return join_pattern(kParametersKey, name); }
 
 }  // namespace cosim::app::scene_detail

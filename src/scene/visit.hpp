@@ -64,18 +64,14 @@ void visit(A& a, PlacementSpec& p, const std::string& what) {
                 [&](auto& r) { visit_axis_angle(r, p.axis, p.angle_deg); });
   a.selects(p.rotation, R::Euler)
       .field("euler_deg", p.euler_deg,
-             Meta("deg",
-                  "rotations about the fixed x, y, z axes applied in that order (R = Rz Ry Rx); "
-                  "alternative to rotation")
-                 .no_default());
+             Meta("deg", "rotations about the fixed x, y, z axes applied in that order (R = Rz Ry Rx)").no_default());
   a.selects(p.rotation, R::Sequence)
       .list("rotations", p.sequence,
             Meta("",
                  "a sequence of rotations about fixed world axes through the local origin, the first applied first "
-                 "(R = R_n ... R_1); alternative to rotation and euler_deg")
+                 "(R = R_n ... R_1)")
                 .no_default());
 }
-inline std::vector<std::string> rotation_keys() { return {"rotation", "euler_deg", "rotations"}; }
 
 // ---- FE bodies ----------------------------------------------------------------------------
 template <class A>
@@ -255,7 +251,7 @@ void visit(A& a, FeBodySpec& b) {
   a.map("mesh", b.mesh,
         Meta("", "the mesh, built in the body's local frame: one generator or a file")
             .required()
-            .one_of(names_of(MeshSourceSpec::kKindNames), true));
+            .exactly_one_alternative());
   a.enumeration(
       "element", b.element, kElementChoiceNames,
       Meta("", "element type: auto (the source's own; SM-C fingers are tets), hex8, tet4 (hexes split into 6 tets)")
@@ -278,17 +274,14 @@ void visit(A& a, FeBodySpec& b) {
   });
   a.map("hourglass", b.hourglass, Meta("", "hourglass control of the one-point hex"));
   a.map("damping", b.damping, Meta("", "Rayleigh damping C = alpha M + beta K (paper eq. 5)"));
-  a.map_with("placement",
-             Meta("", "placement of the local frame in the world: x = R x_local + t").one_of(rotation_keys(), false),
+  a.map_with("placement", Meta("", "placement of the local frame in the world: x = R x_local + t"),
              [&](auto& p) { visit(p, b.placement, "the body"); });
   a.map("constraints", b.constraints, Meta("", "displacement constraints"));
   a.optional_map("attach_to", b.attach_to, Meta("", "nodes that follow a rigid body exactly (finger root on a drum)"));
   a.list("point_masses", b.point_masses, Meta("", "concentrated masses (a tip magnet)"));
   a.list("loads", b.loads,
-         Meta("",
-              "applied nodal loads: each a force history or an impulse (one of force_N, impulse_N_s), split "
-              "equally over the selected nodes")
-             .one_of({"force_N", "impulse_N_s"}, true));
+         Meta("", "applied nodal loads: each a force history or an impulse, split equally over the selected nodes")
+             .exactly_one_alternative());
   a.field("initial_velocity_m_s", b.initial_velocity_m_s, Meta("m/s", "initial velocity of all nodes"));
 }
 
@@ -327,11 +320,11 @@ void visit(A& a, rigid::MotionProfileSpec& p, bool rotation) {
                      "how the rate switches between levels: instantly, with a constant-acceleration ramp, or a "
                      "jerk-limited ramp"));
   if (rotation) {
-    a.field("levels_rpm", p.levels,
-            Meta("s, rpm", "[t_start, rate] levels: the rate in effect from t_start (0 before the first)")
-                .scaled(rigid::rpm_to_rad_per_s(1.0))
-                .json_if(false));
-    a.field("levels_rad_s", p.levels, Meta("s, rad/s", "as levels_rpm, rates in rad/s"));
+    a.alternative().field("levels_rpm", p.levels,
+                          Meta("s, rpm", "[t_start, rate] levels: the rate in effect from t_start (0 before the first)")
+                              .scaled(rigid::rpm_to_rad_per_s(1.0))
+                              .json_if(false));
+    a.alternative().field("levels_rad_s", p.levels, Meta("s, rad/s", "as levels_rpm, rates in rad/s"));
   } else {
     a.field(
         "levels", p.levels,
@@ -360,19 +353,16 @@ void visit(A& a, rigid::MotionProfileSpec& p, bool rotation) {
 
 template <class A>
 void visit(A& a, MotionSpec& s) {
-  a.selects(s.has_translation, true)
+  a.marks(s.has_translation)
       .map_with("translation", Meta("", "translation s(t) along direction").no_default(), [&](auto& t) {
         t.field("direction", s.direction, Meta("-", "direction (normalised)").nonzero().unit_vector());
         t.map_with("profile", Meta("", "speed profile").required(), [&](auto& p) { visit(p, s.translation, false); });
       });
-  a.selects(s.has_rotation, true)
+  a.marks(s.has_rotation)
       .map_with("rotation", Meta("", "rotation theta(t) about axis through pivot_m").no_default(), [&](auto& t) {
         t.field("axis", s.axis, Meta("-", "rotation axis (normalised)").nonzero().unit_vector());
         t.field("pivot_m", s.pivot_m, Meta("m", "a world point of the axis at t = 0"));
-        t.map_with("profile",
-                   Meta("", "angular rate profile: levels_rpm or levels_rad_s")
-                       .required()
-                       .one_of({"levels_rpm", "levels_rad_s"}, true),
+        t.map_with("profile", Meta("", "angular rate profile").required().exactly_one_alternative(),
                    [&](auto& p) { visit(p, s.rotation, true); });
       });
 }
@@ -381,46 +371,37 @@ template <class A>
 void visit(A& a, RigidBodySpec& b) {
   a.field("name", b.name, Meta("", "unique body name").name().required());
   a.map("shape", b.shape,
-        Meta("", "exact contact geometry in the body frame: one of the shapes")
-            .required()
-            .one_of(names_of(RigidShapeSpec::kKindNames), true));
+        Meta("", "exact contact geometry in the body frame: one of the shapes").required().exactly_one_alternative());
   a.enumeration("type", b.type, kRigidBodyTypeNames,
                 Meta("", "static (fixed), kinematic (moved by `motion`), dynamic (moved by forces and gravity)"));
   const bool dynamic = b.type == RigidBodyType::Dynamic;
-  const std::string dynamic_only = std::string("dynamic bodies only (this one is ") + to_string(b.type) + ")";
+  const std::string dynamic_bodies = "dynamic bodies", type = to_string(b.type);
   a.check([&](const Check& c) {
-    if (dynamic && !c.has("mass_kg")) c.fail("mass_kg", "a dynamic body needs mass_kg (kg)");
     if (b.shape.kind == RigidShapeSpec::Kind::Plane && dynamic)
       c.fail("shape", "a plane has no mass: it can only be static or kinematic");
   });
   a.field("mass_kg", b.mass_kg,
-          Meta("kg", "mass, dynamic bodies only (required there)").gt(0).no_default().only_for(dynamic, dynamic_only));
+          Meta("kg", "mass").gt(0).only_for(dynamic, dynamic_bodies, type).required_for(dynamic, dynamic_bodies));
   // JSON: the pose after the dynamic bodies' keys and sampled_half.
-  a.map_with("pose",
-             Meta("", "pose at t = 0: x = R x_body + t").one_of(rotation_keys(), false).json_after("sampled_half"),
+  a.map_with("pose", Meta("", "pose at t = 0: x = R x_body + t").json_after("sampled_half"),
              [&](auto& p) { visit(p, b.pose, "the body frame"); });
   a.field("initial_velocity_m_s", b.initial_velocity_m_s,
-          Meta("m/s", "dynamic bodies: velocity of the body origin").only_for(dynamic, dynamic_only));
+          Meta("m/s", "velocity of the body origin").only_for(dynamic, dynamic_bodies, type));
   a.field("initial_angular_velocity_rad_s", b.initial_angular_velocity_rad_s,
-          Meta("rad/s", "dynamic bodies: angular velocity").only_for(dynamic, dynamic_only));
+          Meta("rad/s", "angular velocity").only_for(dynamic, dynamic_bodies, type));
   a.dofs("locked_dofs", b.locked_translation, b.locked_rotation,
          Meta("",
-              "dynamic bodies: world-axis translations (ux uy uz) and rotations (rx ry rz) held at zero velocity; a "
-              "body cut by the symmetry plane z = const of a half model: [uz, rx, ry]")
-             .only_for(dynamic, dynamic_only));
+              "world-axis translations (ux uy uz) and rotations (rx ry rz) held at zero velocity; a body cut by the "
+              "symmetry plane z = const of a half model: [uz, rx, ry]")
+             .only_for(dynamic, dynamic_bodies, type));
   a.half("sampled_half", b.sampled_half_axis, b.sampled_half_positive,
          Meta("",
               "half-symmetric model: only this half of the surface (body frame; -z: z <= 0) is sampled when the body "
               "is the sampled side of a rigid-rigid contact")
              .json_if(b.sampled_half_axis >= 0));
-  a.check([&](const Check& c) {
-    if (c.has("motion") && b.type != RigidBodyType::Kinematic)
-      c.fail("motion", std::string("only kinematic bodies have a motion (this one is ") + to_string(b.type) + ")");
-  });
   a.optional_map("motion", b.motion,
-                 Meta("",
-                      "kinematic bodies: commanded motion x(t) = Rot(axis, theta(t)) (x0 - pivot) + pivot + "
-                      "direction s(t)"));
+                 Meta("", "commanded motion x(t) = Rot(axis, theta(t)) (x0 - pivot) + pivot + direction s(t)")
+                     .only_for(b.type == RigidBodyType::Kinematic, "kinematic bodies", type));
 }
 
 // ---- contacts, probes: the cross-references ---------------------------------------------------
@@ -473,14 +454,13 @@ void visit(A& a, ContactSpec& c, SceneNames& names) {
   a.field("thickness_m", c.thickness_m, Meta("m", "contact thickness (gap at which contact starts)").ge(0));
   const bool rigid_rigid = names.rigid_pair(c.pair);
   a.field("sample_spacing_m", c.sample_spacing_m,
-          Meta("m", "rigid-rigid pairs: spacing of the points sampled on the slave body's surface")
+          Meta("m", "spacing of the points sampled on the slave body's surface")
               .gt(0)
-              .json_if(rigid_rigid));
+              .only_for(rigid_rigid, "rigid-rigid pairs"));
   a.field("rigid_stiffness_N_m3", c.rigid_stiffness_N_m3,
-          Meta("N/m^3",
-               "rigid-rigid pairs: Winkler foundation modulus K_f (pressure per penetration; E / h of a surface layer)")
+          Meta("N/m^3", "Winkler foundation modulus K_f (pressure per penetration; E / h of a surface layer)")
               .gt(0)
-              .json_if(rigid_rigid));
+              .only_for(rigid_rigid, "rigid-rigid pairs"));
   a.check([&](const Check& k) {
     if (k.has("name")) {
       const auto [it, fresh] = names.contact_names.emplace(c.name, k.path() + ".name");
@@ -495,9 +475,6 @@ void visit(A& a, ContactSpec& c, SceneNames& names) {
       if (!names.dynamic(c.pair[0]) && !names.dynamic(c.pair[1]))
         k.fail("pair", "rigid-rigid contact needs a dynamic body: '" + c.pair[0] + "' and '" + c.pair[1] +
                            "' are both static or kinematic");
-    } else {
-      for (const char* key : {"sample_spacing_m", "rigid_stiffness_N_m3"})
-        if (k.has(key)) k.fail(key, "applies to rigid-rigid pairs only");
     }
     const auto key = std::minmax(c.pair[0], c.pair[1]);
     if (!names.pairs.insert({key.first, key.second}).second)
@@ -509,41 +486,21 @@ void visit(A& a, ContactSpec& c, SceneNames& names) {
   });
 }
 
-// Which keys each probe kind takes, and the names they refer to.
+// The names a probe refers to, and the rules that join its keys.
 inline void check_probe(const Check& c, const ProbeSpec& p, SceneNames& names) {
   const auto [it, fresh] = names.probe_names.emplace(p.name, c.path() + ".name");
   if (!fresh) c.fail("name", "duplicate probe name '" + p.name + "' (also " + it->second + ")");
-  const std::string kind = to_string(p.kind);
-  std::vector<std::string> takes;
-  switch (p.kind) {
-    case ProbeKind::Point:
-    case ProbeKind::FingerTip: takes = {"body", "node_set", "nearest_to_m"}; break;
-    case ProbeKind::BodyCenter:
-    case ProbeKind::MaxStress: takes = {"body"}; break;
-    case ProbeKind::ContactForce: takes = {"pair"}; break;
-    case ProbeKind::Energies: break;
-  }
-  for (const char* key : {"body", "node_set", "nearest_to_m", "pair"})
-    if (c.has(key) && !SceneNames::in(key, takes))
-      c.fail(key, "does not apply to a " + kind + " probe" +
-                      (takes.empty() ? std::string(" (it takes no keys)") : " (it takes " + join(takes) + ")"));
-  if (SceneNames::in("body", takes)) {
-    if (!c.has("body")) c.fail("body", "missing required key 'body' for a " + kind + " probe");
+  if (c.has("body")) {
     const bool fe_only = p.kind != ProbeKind::BodyCenter;
     const std::vector<std::string>& known = fe_only ? names.fe : names.all;
     if (!SceneNames::in(p.body, known))
       c.fail("body",
              std::string("no ") + (fe_only ? "FE " : "") + "body named '" + p.body + "'" + suggestion(p.body, known));
   }
-  if (p.kind == ProbeKind::Point || p.kind == ProbeKind::FingerTip) {
-    const bool has_set = c.has("node_set"), has_point = c.has("nearest_to_m");
-    if (has_set && has_point) c.fail("nearest_to_m", "give node_set or nearest_to_m, not both");
-    // A finger_tip probe with neither: effective_node_set().
-    if (!has_set && !has_point && p.kind == ProbeKind::Point)
-      c.fail("", "a point probe needs node_set or nearest_to_m");
-  }
-  if (p.kind == ProbeKind::ContactForce) {
-    if (!c.has("pair")) c.fail("pair", "missing required key 'pair' for a contact_force probe");
+  // A finger_tip probe with neither: effective_node_set().
+  if (p.kind == ProbeKind::Point && !c.has("node_set") && !c.has("nearest_to_m"))
+    c.fail("", "a point probe needs node_set or nearest_to_m");
+  if (c.has("pair")) {
     const auto key = std::minmax(p.pair[0], p.pair[1]);
     if (!names.pairs.count({key.first, key.second}))
       c.fail("pair",
@@ -561,19 +518,29 @@ void visit(A& a, ProbeSpec& p, SceneNames& names) {
                      "normal, tangential force, stick, slip of a pair; max_stress: max von Mises of an FE body; "
                      "energies: global energies")
                     .required());
-  a.field(
-      "body", p.body,
-      Meta("", "the body (point, finger_tip, body_center, max_stress)").name().no_default().json_if(!p.body.empty()));
-  a.optional("node_set", p.node_set,
-             Meta("", "point / finger_tip: the nodes whose mean displacement is recorded (finger_tip: tip_center)")
-                 .json_shows([&p]() -> std::optional<Json> {
-                   if (const auto nodes = p.effective_node_set()) return Json(nodes->text);
-                   return std::nullopt;
-                 }));
-  a.optional("nearest_to_m", p.nearest_to_m, Meta("m", "point / finger_tip: the node nearest this local-frame point"));
+  // Which kinds take which keys, stated once here.
+  using K = ProbeKind;
+  const std::string kind = to_string(p.kind);
+  const bool nodes = p.kind == K::Point || p.kind == K::FingerTip;
+  const bool has_body = nodes || p.kind == K::BodyCenter || p.kind == K::MaxStress;
+  const std::string node_kinds = "point and finger_tip probes",
+                    body_kinds = "point, finger_tip, body_center and max_stress probes";
+  a.field("body", p.body,
+          Meta("", "the body").name().only_for(has_body, body_kinds, kind).required_for(has_body, body_kinds));
+  a.alternative().optional("node_set", p.node_set,
+                           Meta("", "the nodes whose mean displacement is recorded (finger_tip: tip_center)")
+                               .only_for(nodes, node_kinds, kind)
+                               .json_shows([&p]() -> std::optional<Json> {
+                                 if (const auto set = p.effective_node_set()) return Json(set->text);
+                                 return std::nullopt;
+                               }));
+  a.alternative().optional("nearest_to_m", p.nearest_to_m,
+                           Meta("m", "the node nearest this local-frame point").only_for(nodes, node_kinds, kind));
+  const bool contact = p.kind == K::ContactForce;
   a.field("pair", p.pair,
-          Meta("", "contact_force: the pair of a contacts entry (either order)")
-              .json_if(p.kind == ProbeKind::ContactForce));
+          Meta("", "the pair of a contacts entry (either order)")
+              .only_for(contact, "contact_force probes", kind)
+              .required_for(contact, "contact_force probes"));
   a.check([&](const Check& c) { check_probe(c, p, names); });
 }
 
@@ -620,7 +587,7 @@ void visit(A& a, OutputSpec& s) {
 template <class A>
 void visit(A& a, SceneSpec& s) {
   a.field("description", s.description, Meta("", "free text describing the scene"));
-  a.parameters("parameters", s.parameters,
+  a.parameters(kParametersKey, s.parameters,
                Meta("",
                     "named values used anywhere as ${NAME} or ${EXPRESSION} and set with --set NAME=VALUE (see "
                     "src/scene/parameters.hpp); names [A-Za-z_][A-Za-z0-9_.]*, values numbers or text")

@@ -165,9 +165,23 @@ TEST(SceneParserErrors, CrossReferences) {
 TEST(SceneParserErrors, ProbeKinds) {
   const SceneError key = parse_error(box_scene("probes:\n  - {name: e, kind: energies, body: a}\n"));
   EXPECT_AT(key, 6, 37, "probes.0.body");
-  EXPECT_TRUE(contains(key.message(), "does not apply to a energies probe")) << key.what();
+  EXPECT_TRUE(contains(key.message(),
+                       "applies to point, finger_tip, body_center and max_stress probes only (this one is energies)"))
+      << key.what();
+  const SceneError nodes =
+      parse_error(box_scene("probes:\n  - {name: m, kind: max_stress, body: a, node_set: xmin}\n"));
+  EXPECT_AT(nodes, 6, 52, "probes.0.node_set");
+  EXPECT_TRUE(contains(nodes.message(), "applies to point and finger_tip probes only (this one is max_stress)"))
+      << nodes.what();
+  const SceneError both =
+      parse_error(box_scene("probes:\n  - {name: p, kind: point, body: a, node_set: xmin, nearest_to_m: [0, 0, 0]}\n"));
+  EXPECT_TRUE(contains(both.message(), "exclude each other: give only one of node_set, nearest_to_m")) << both.what();
   const SceneError body = parse_error(box_scene("probes:\n  - {name: s, kind: max_stress}\n"));
   EXPECT_AT(body, 6, 5, "probes.0.body");
+  EXPECT_TRUE(contains(body.message(),
+                       "missing required key 'body' for point, finger_tip, body_center and max_stress "
+                       "probes (this one is max_stress)"))
+      << body.what();
   const SceneError point = parse_error(box_scene("probes:\n  - {name: p, kind: point, body: a}\n"));
   EXPECT_AT(point, 6, 5, "probes.0");
   const SceneError pair = parse_error(box_scene("probes:\n  - {name: c, kind: contact_force, pair: [a, a]}\n"));
@@ -191,6 +205,31 @@ TEST(SceneParserErrors, RigidBodyTypes) {
                                         "rigid_bodies:\n  - name: b\n    shape: {plane: {}}\n    motion:\n      "
                                         "translation: {profile: {levels: [[0, 1]]}}\n");
   EXPECT_AT(motion, 7, 7, "rigid_bodies.0.motion");
+  EXPECT_TRUE(contains(motion.message(), "applies to kinematic bodies only (this one is static)")) << motion.what();
+}
+
+// Keys that only some entries take are stated once, in their visit: the schema's docs
+// and one_of groups come from there.
+TEST(SceneSchema, OnlyForAndAlternativesComeFromTheVisits) {
+  auto entry = [](const std::string& path) -> const SchemaEntry& {
+    for (const SchemaEntry& e : scene_schema())
+      if (e.path == path) return e;
+    throw std::logic_error("no schema entry " + path);
+  };
+  EXPECT_EQ(entry("rigid_bodies[].mass_kg").only_for, "dynamic bodies");
+  EXPECT_EQ(entry("rigid_bodies[].mass_kg").required_for, "dynamic bodies");
+  EXPECT_EQ(entry("rigid_bodies[].motion").only_for, "kinematic bodies");
+  EXPECT_EQ(entry("contacts[].sample_spacing_m").only_for, "rigid-rigid pairs");
+  EXPECT_EQ(entry("fe_bodies[].mesh").one_of, (std::vector<std::string>{"box", "finger", "ellipsoid", "file"}));
+  EXPECT_TRUE(entry("fe_bodies[].mesh").one_of_required);
+  EXPECT_EQ(entry("fe_bodies[].placement").one_of, (std::vector<std::string>{"rotation", "euler_deg", "rotations"}));
+  EXPECT_FALSE(entry("fe_bodies[].placement").one_of_required);
+  EXPECT_EQ(entry("fe_bodies[].loads").one_of, (std::vector<std::string>{"force_N", "impulse_N_s"}));
+  EXPECT_EQ(entry("probes").one_of, (std::vector<std::string>{"node_set", "nearest_to_m"}));
+  EXPECT_FALSE(entry("probes").one_of_required);
+  // A motion may translate and rotate at once: marks(), not alternatives.
+  EXPECT_TRUE(entry("rigid_bodies[].motion").one_of.empty());
+  EXPECT_TRUE(contains(scene_schema_markdown(), "velocity of the body origin; dynamic bodies only")) << "docs";
 }
 
 TEST(SceneParserErrors, ProfileChecks) {
