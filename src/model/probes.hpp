@@ -12,6 +12,9 @@
 //                      internal + contact stored (penalty, stick springs), damping = FE
 //                      damping + friction and contact damping dissipation,
 //                      external_work = loads, gravity and drives
+#include <array>
+#include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,17 @@ namespace cosim::app {
 struct Column {
   std::string name;  // "ux"
   std::string unit;  // "m"
+};
+
+// One probe's values now: its columns, held without allocation (the recorders read
+// them every sample, inside the run).
+struct ProbeValues {
+  static constexpr std::size_t kMaxColumns = 6;  // energies
+  std::array<double, kMaxColumns> values{};
+  std::size_t count = 0;
+  std::span<const double> span() const { return {values.data(), count}; }
+  double operator[](std::size_t i) const { return values[i]; }
+  std::size_t size() const { return count; }
 };
 
 struct ProbeDefinition {

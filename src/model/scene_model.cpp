@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 
@@ -357,9 +358,14 @@ Vector3d SceneModel::body_center(int fe_body, int rigid_body) const {
   return {c[0] / total, c[1] / total, c[2] / total};
 }
 
-std::vector<double> SceneModel::probe_values(std::size_t index) const {
+ProbeValues SceneModel::probe_values(std::size_t index) const {
   const ProbeDefinition& p = probes_.at(index);
   const coupling::CoSimEnergy& E = sim_->energies();
+  auto values = [](std::initializer_list<double> v) {
+    ProbeValues out;
+    for (double x : v) out.values[out.count++] = x;
+    return out;
+  };
   switch (p.kind) {
     case ProbeKind::Point:
     case ProbeKind::FingerTip: {
@@ -367,25 +373,22 @@ std::vector<double> SceneModel::probe_values(std::size_t index) const {
       Vector3d u = Vector3d::Zero();
       for (fe::Index i : p.nodes) u += m.displacement(i);
       u /= static_cast<double>(p.nodes.size());
-      return {u.x(), u.y(), u.z()};
+      return values({u.x(), u.y(), u.z()});
     }
     case ProbeKind::BodyCenter: {
       const Vector3d c = body_center(p.fe_body, p.rigid_body);
-      return {c.x(), c.y(), c.z()};
+      return values({c.x(), c.y(), c.z()});
     }
     case ProbeKind::ContactForce: {
       const coupling::ContactPairOutput& o = sim_->pair_outputs().at(static_cast<std::size_t>(p.pair));
-      return {o.normal_force, o.tangential_force, static_cast<double>(o.sticking), static_cast<double>(o.slipping),
-              o.max_penetration};
+      return values({o.normal_force, o.tangential_force, static_cast<double>(o.sticking),
+                     static_cast<double>(o.slipping), o.max_penetration});
     }
-    case ProbeKind::MaxStress: return {models_[static_cast<std::size_t>(p.fe_body)]->max_von_mises()};
+    case ProbeKind::MaxStress: return values({models_[static_cast<std::size_t>(p.fe_body)]->max_von_mises()});
     case ProbeKind::Energies:
-      return {E.fe_kinetic + E.rigid_mechanical,
-              E.fe_internal + E.contact.stored(),
-              E.fe_hourglass,
-              E.fe_damping + E.contact.friction_work + E.contact.damping_work,
-              E.external_work(),
-              E.balance_error()};
+      return values({E.fe_kinetic + E.rigid_mechanical, E.fe_internal + E.contact.stored(), E.fe_hourglass,
+                     E.fe_damping + E.contact.friction_work + E.contact.damping_work, E.external_work(),
+                     E.balance_error()});
   }
   return {};
 }

@@ -62,7 +62,7 @@ class SceneModel {
 
   // The probes, in spec order, and their values now (the columns of each series).
   const std::vector<ProbeDefinition>& probes() const { return probes_; }
-  std::vector<double> probe_values(std::size_t probe) const;
+  ProbeValues probe_values(std::size_t probe) const;
 
  private:
   struct AppliedLoad {

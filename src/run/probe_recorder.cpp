@@ -25,7 +25,7 @@ ProbeRecorder::ProbeRecorder(const SceneModel& model, TimeHistorySink& sink)
 }
 
 void ProbeRecorder::sample(const SceneModel& model, StopToken& /*stop*/) {
-  for (std::size_t p = 0; p < probe_series_.size(); ++p) sink_.set(probe_series_[p], model.probe_values(p));
+  for (std::size_t p = 0; p < probe_series_.size(); ++p) sink_.set(probe_series_[p], model.probe_values(p).span());
   const coupling::CoSimEnergy& E = model.simulation().energies();
   const double row[] = {E.fe_kinetic,       E.fe_internal,      E.fe_hourglass,          E.fe_damping,
                         E.fe_external_work, E.rigid_mechanical, E.rigid_external_work,   E.drive_work,

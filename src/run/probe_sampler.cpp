@@ -14,7 +14,7 @@ ProbeSampler::ProbeSampler(std::size_t probe, double every_s, double end_time_s,
 }
 
 void ProbeSampler::sample(const SceneModel& model, StopToken& stop) {
-  const std::vector<double> v = model.probe_values(probe_);
+  const ProbeValues v = model.probe_values(probe_);
   if (v.size() != 3)
     throw Error({}, "probe " + model.spec().probes.at(probe_).name + " has " + std::to_string(v.size()) +
                         " columns; the sampler records three-column (point, finger_tip, body_center) probes");

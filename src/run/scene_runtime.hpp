@@ -57,7 +57,7 @@ class SceneRuntime {
   double time() const { return model_.time(); }
   const RunStatistics& statistics() const { return statistics_.statistics(); }
   std::size_t samples() const { return static_cast<std::size_t>(statistics().samples); }
-  std::vector<double> probe_values(std::size_t probe) const { return model_.probe_values(probe); }
+  ProbeValues probe_values(std::size_t probe) const { return model_.probe_values(probe); }
 
  private:
   SceneModel model_;

@@ -108,7 +108,7 @@ TEST(RunLoop, CompleteRunLandsOnEndTime) {
   EXPECT_EQ(outcome.stop_reason, StopReason::None);
   EXPECT_NEAR(model.time(), 0.002, 1e-15);
   EXPECT_EQ(counter.steps, model.simulation().step_count());
-  const std::vector<double> u = model.probe_values(0);
+  const ProbeValues u = model.probe_values(0);
   EXPECT_NEAR(u[1], -0.5 * 9.81 * 0.002 * 0.002, 1e-9);  // uniform motion: no deformation
 }
 
