@@ -7,23 +7,40 @@
 namespace cosim::fe {
 
 const char* to_string(MaterialModel model) {
-  return model == MaterialModel::LinearElastic ? "linear-elastic" : "neo-hookean";
+  switch (model) {
+    case MaterialModel::LinearElastic: return "linear-elastic";
+    case MaterialModel::NeoHookean: return "neo-hookean";
+    case MaterialModel::MooneyRivlin: return "mooney-rivlin";
+  }
+  return "?";
 }
 
 MaterialModel parse_material_model(const std::string& name) {
-  if (name == "linear-elastic") return MaterialModel::LinearElastic;
-  if (name == "neo-hookean") return MaterialModel::NeoHookean;
-  throw InvalidParameter("material.model", "unknown model '" + name + "' (expected linear-elastic or neo-hookean)");
+  for (MaterialModel m : {MaterialModel::LinearElastic, MaterialModel::NeoHookean, MaterialModel::MooneyRivlin})
+    if (name == to_string(m)) return m;
+  throw InvalidParameter("material.model",
+                         "unknown model '" + name + "' (expected linear-elastic, neo-hookean or mooney-rivlin)");
 }
 
 void MaterialParameters::validate(const std::string& prefix) const {
   auto fmt = [](double v) { return std::to_string(v); };
+  if (!std::isfinite(density) || !(density > 0.0))
+    throw InvalidParameter(prefix + ".rho", "density must be > 0 kg/m^3, got " + fmt(density));
+  if (model == MaterialModel::MooneyRivlin) {
+    // C10 > 0, C01 >= 0: the energy is then polyconvex, so stable in every deformation
+    // (Holzapfel 2000, sec. 6.5); a fit with C01 < 0 can lose stability at large strain.
+    if (!std::isfinite(mooney_c10) || !(mooney_c10 > 0.0))
+      throw InvalidParameter(prefix + ".C10", "must be > 0 Pa, got " + fmt(mooney_c10));
+    if (!std::isfinite(mooney_c01) || !(mooney_c01 >= 0.0))
+      throw InvalidParameter(prefix + ".C01", "must be >= 0 Pa (stable in every deformation), got " + fmt(mooney_c01));
+    if (!std::isfinite(mooney_kappa) || !(mooney_kappa > 0.0))
+      throw InvalidParameter(prefix + ".K", "the bulk modulus must be > 0 Pa, got " + fmt(mooney_kappa));
+    return;
+  }
   if (!std::isfinite(youngs_modulus) || !(youngs_modulus > 0.0))
     throw InvalidParameter(prefix + ".E", "Young's modulus must be > 0 Pa, got " + fmt(youngs_modulus));
   if (!std::isfinite(poisson_ratio) || !(poisson_ratio > -1.0 && poisson_ratio < 0.5))
     throw InvalidParameter(prefix + ".nu", "Poisson's ratio must satisfy -1 < nu < 0.5, got " + fmt(poisson_ratio));
-  if (!std::isfinite(density) || !(density > 0.0))
-    throw InvalidParameter(prefix + ".rho", "density must be > 0 kg/m^3, got " + fmt(density));
 }
 
 }  // namespace cosim::fe

@@ -4,7 +4,10 @@
 // the element loop), never by a virtual call per point.
 //
 // Parameters are given as E, nu (as the paper does) and converted to Lame constants:
-// mu = E / (2 (1 + nu)), lambda = E nu / ((1 + nu)(1 - 2 nu)), kappa = lambda + 2 mu / 3.
+// mu = E / (2 (1 + nu)), lambda = E nu / ((1 + nu)(1 - 2 nu)), kappa = lambda + 2 mu / 3;
+// the Mooney-Rivlin law takes C10, C01 and kappa instead, and its small-strain limit
+// has mu = 2 (C10 + C01), from which E and nu follow (for wave speeds and hourglass
+// stiffness).
 #include <Eigen/Core>
 #include <cmath>
 #include <string>
@@ -16,27 +19,53 @@ using Mat3 = Eigen::Matrix3d;
 enum class MaterialModel {
   LinearElastic,  // small-strain Hooke's law; verification only (not objective)
   NeoHookean,     // compressible, decoupled Neo-Hookean (large deformation)
+  MooneyRivlin,   // compressible, decoupled two-term Mooney-Rivlin (large deformation)
 };
 const char* to_string(MaterialModel model);
-MaterialModel parse_material_model(const std::string& name);  // "linear-elastic" | "neo-hookean"
+MaterialModel parse_material_model(const std::string& name);  // "linear-elastic" | "neo-hookean" | "mooney-rivlin"
 
 struct MaterialParameters {
   MaterialModel model = MaterialModel::NeoHookean;
   double youngs_modulus = 6.1e6;  // E (Pa), paper Table 8 rubber
   double poisson_ratio = 0.49;    // nu (-)
   double density = 1000.0;        // rho (kg/m^3)
+  // MooneyRivlin only (E and nu unused): W = C10 (I1_bar - 3) + C01 (I2_bar - 3) +
+  // kappa/2 (J - 1)^2.
+  double mooney_c10 = 0.0;    // C10 (Pa)
+  double mooney_c01 = 0.0;    // C01 (Pa)
+  double mooney_kappa = 0.0;  // kappa (Pa), the bulk modulus (Abaqus D1 = 2 / kappa)
 
-  // Throws InvalidParameter naming `prefix`.E / .nu / .rho unless E > 0,
-  // -1 < nu < 0.5 and rho > 0 (and all finite).
+  // Throws InvalidParameter naming `prefix`.E / .nu / .rho (.C10 / .C01 / .K for
+  // Mooney-Rivlin) unless E > 0, -1 < nu < 0.5 (C10 > 0, C01 >= 0, K > 0) and rho > 0
+  // (and all finite).
   void validate(const std::string& prefix = "material") const;
 
-  double shear_modulus() const { return youngs_modulus / (2.0 * (1.0 + poisson_ratio)); }
+  // The small-strain moduli of every law.
+  double shear_modulus() const {
+    return model == MaterialModel::MooneyRivlin ? 2.0 * (mooney_c10 + mooney_c01)
+                                                : youngs_modulus / (2.0 * (1.0 + poisson_ratio));
+  }
+  double bulk_modulus() const {
+    return model == MaterialModel::MooneyRivlin ? mooney_kappa : youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio));
+  }
   double lame_lambda() const {
+    if (model == MaterialModel::MooneyRivlin) return mooney_kappa - 2.0 * shear_modulus() / 3.0;
     return youngs_modulus * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio));
   }
-  double bulk_modulus() const { return youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio)); }
   // lambda + 2 mu, the P-wave (constrained) modulus.
   double p_wave_modulus() const { return lame_lambda() + 2.0 * shear_modulus(); }
+  // E = 9 kappa mu / (3 kappa + mu), nu = (3 kappa - 2 mu) / (2 (3 kappa + mu)): the
+  // given E and nu, or those of Mooney-Rivlin's small-strain limit.
+  double small_strain_youngs_modulus() const {
+    if (model != MaterialModel::MooneyRivlin) return youngs_modulus;
+    const double mu = shear_modulus(), kappa = bulk_modulus();
+    return 9.0 * kappa * mu / (3.0 * kappa + mu);
+  }
+  double small_strain_poisson_ratio() const {
+    if (model != MaterialModel::MooneyRivlin) return poisson_ratio;
+    const double mu = shear_modulus(), kappa = bulk_modulus();
+    return (3.0 * kappa - 2.0 * mu) / (2.0 * (3.0 * kappa + mu));
+  }
 };
 
 // Stress at one point. The Kirchhoff stress tau = J sigma is returned because the
@@ -103,7 +132,32 @@ inline PointStress neo_hookean_deviatoric_stress(const Mat3& F, double J, double
   return out;
 }
 
-// Volumetric Neo-Hookean energy U(J) = kappa/2 (J - 1)^2 and pressure p = U'(J).
+// Decoupled compressible Mooney-Rivlin (Abaqus/CalculiX *HYPERELASTIC, MOONEY-RIVLIN;
+// Holzapfel, Nonlinear Solid Mechanics, 2000, eq. 6.148 and sec. 6.6):
+//   W = C10 (I1_bar - 3) + C01 (I2_bar - 3) + kappa/2 (J - 1)^2,
+//   I2_bar = (I1_bar^2 - tr(B_bar^2)) / 2,
+//   tau = dev(2 (C10 + C01 I1_bar) B_bar - 2 C01 B_bar^2) + kappa J (J - 1) I.
+// C01 = 0 is the Neo-Hookean law with mu = 2 C10. The deviatoric part alone (for the
+// nodal-pressure tetrahedra): mooney_rivlin_deviatoric_stress.
+inline PointStress mooney_rivlin_deviatoric_stress(const Mat3& F, double J, double c10, double c01) {
+  const double j23 = inverse_two_thirds_power(J);
+  const Mat3 B_bar = j23 * (F * F.transpose());
+  const Mat3 B_bar2 = B_bar * B_bar;
+  const double i1 = B_bar.trace(), i2 = 0.5 * (i1 * i1 - B_bar2.trace());
+  PointStress out;
+  out.kirchhoff = 2.0 * (c10 + c01 * i1) * B_bar - 2.0 * c01 * B_bar2;
+  out.kirchhoff.diagonal().array() -= out.kirchhoff.trace() / 3.0;
+  out.energy_density = c10 * (i1 - 3.0) + c01 * (i2 - 3.0);
+  return out;
+}
+inline PointStress mooney_rivlin_stress(const Mat3& F, double J, double c10, double c01, double kappa) {
+  PointStress out = mooney_rivlin_deviatoric_stress(F, J, c10, c01);
+  out.kirchhoff.diagonal().array() += kappa * J * (J - 1.0);
+  out.energy_density += 0.5 * kappa * (J - 1.0) * (J - 1.0);
+  return out;
+}
+
+// Volumetric energy U(J) = kappa/2 (J - 1)^2 and pressure p = U'(J) of both laws.
 inline double neo_hookean_volumetric_energy(double J, double kappa) { return 0.5 * kappa * (J - 1) * (J - 1); }
 inline double neo_hookean_pressure(double J, double kappa) { return kappa * (J - 1.0); }
 

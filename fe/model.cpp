@@ -87,8 +87,8 @@ Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
     require(settings.hourglass.stiffness >= 0.0 && settings.hourglass.viscous >= 0.0, prefix + ".hourglass",
             "coefficients must be >= 0");
     if (mb.type == ElementType::Tet4 && settings.tet_formulation == TetFormulation::NodalPressure)
-      require(settings.material.model == MaterialModel::NeoHookean, prefix + ".tet_formulation",
-              "nodal-pressure tets need the neo-hookean material (use constant-strain for linear-elastic)");
+      require(settings.material.model != MaterialModel::LinearElastic, prefix + ".tet_formulation",
+              "nodal-pressure tets need a hyperelastic material (use constant-strain for linear-elastic)");
 
     BlockData data;
     data.type = mb.type;
@@ -125,17 +125,19 @@ Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
       k.shear_modulus = m.shear_modulus();
       k.lame_lambda = m.lame_lambda();
       k.bulk_modulus = m.bulk_modulus();
+      k.mooney_c10 = m.mooney_c10;
+      k.mooney_c01 = m.mooney_c01;
       k.density = m.density;
-      k.wave_speed = dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
+      const double E = m.small_strain_youngs_modulus(), nu = m.small_strain_poisson_ratio();
+      k.wave_speed = dilatational_wave_speed(E, m.density, nu);
       k.beta = options_.rayleigh.beta;
       k.bulk = options_.bulk_viscosity;
       const HourglassControl& hg = settings.hourglass;
       k.hourglass_form = hg.form;
       const bool fb = hg.form == HourglassForm::FlanaganBelytschko;
-      k.hourglass_stiffness = fb ? hg.stiffness * m.youngs_modulus * volume * sum_grad_sq / 72.0 : 0.0;
-      const double nu = m.poisson_ratio;
-      k.hourglass_youngs = fb ? 0.0 : hg.stiffness * m.youngs_modulus;
-      k.hourglass_plane = fb ? 0.0 : hg.stiffness * m.youngs_modulus / (1.0 - nu * nu);
+      k.hourglass_stiffness = fb ? hg.stiffness * E * volume * sum_grad_sq / 72.0 : 0.0;
+      k.hourglass_youngs = fb ? 0.0 : hg.stiffness * E;
+      k.hourglass_plane = fb ? 0.0 : hg.stiffness * E / (1.0 - nu * nu);
       k.hourglass_poisson = nu;
       k.hourglass_two_mu = fb ? 0.0 : hg.stiffness * 2.0 * m.shear_modulus();
       k.hourglass_damping = 0.0;  // set in initialize() once the density is final
@@ -235,7 +237,8 @@ void Model::initialize() {
       const double Le =
           block.type == ElementType::Hex8 ? volume / hex8_max_face_area(X) : 3.0 * volume / tet4_max_face_area(X);
       k.density = m.density;
-      k.wave_speed = dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
+      const double E = m.small_strain_youngs_modulus(), nu = m.small_strain_poisson_ratio();
+      k.wave_speed = dilatational_wave_speed(E, m.density, nu);
       physical_mass_ += m.density * volume;
       if (target > 0.0) {
         const double dt_now = detail::damped_solid_step(Le, 0.0, k);
@@ -248,7 +251,7 @@ void Model::initialize() {
           const double scale = (dt_c_needed / dt_c_now) * (dt_c_needed / dt_c_now);
           added += (scale - 1.0) * m.density * volume;
           k.density = m.density * scale;
-          k.wave_speed = dilatational_wave_speed(m.youngs_modulus, k.density, m.poisson_ratio);
+          k.wave_speed = dilatational_wave_speed(E, k.density, nu);
         }
       }
       k.hourglass_damping = blocks_[b].hourglass.viscous * k.density * k.wave_speed * std::cbrt(volume * volume) / 32.0;
@@ -426,6 +429,10 @@ void Model::compute_internal_forces() {
         element_loop<8>(block, [&](Index e, const double(*x)[8], const double(*v)[8], SolidElementResult& r) {
           return hex8_internal_force<MaterialModel::NeoHookean>(block.hex[e], x, v, block.constants[e], r);
         });
+      else if (block.model == MaterialModel::MooneyRivlin)
+        element_loop<8>(block, [&](Index e, const double(*x)[8], const double(*v)[8], SolidElementResult& r) {
+          return hex8_internal_force<MaterialModel::MooneyRivlin>(block.hex[e], x, v, block.constants[e], r);
+        });
       else
         element_loop<8>(block, [&](Index e, const double(*x)[8], const double(*v)[8], SolidElementResult& r) {
           return hex8_internal_force<MaterialModel::LinearElastic>(block.hex[e], x, v, block.constants[e], r);
@@ -455,16 +462,26 @@ void Model::compute_internal_forces() {
         nodal_pressure_[i] = neo_hookean_pressure(J, kappa);
         nodal_volumetric_energy_ += nodal_volume0_[i] * neo_hookean_volumetric_energy(J, kappa);
       }
-      element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {
-        const Index* nodes = mb.element_nodes(e);
-        const double p = 0.25 * (nodal_pressure_[nodes[0]] + nodal_pressure_[nodes[1]] + nodal_pressure_[nodes[2]] +
-                                 nodal_pressure_[nodes[3]]);
-        return tet4_nodal_pressure_force(block.tet[e], x, v, p, block.constants[e], r);
-      });
+      auto nodal_pressure_loop = [&]<MaterialModel Model>() {
+        element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {
+          const Index* nodes = mb.element_nodes(e);
+          const double p = 0.25 * (nodal_pressure_[nodes[0]] + nodal_pressure_[nodes[1]] + nodal_pressure_[nodes[2]] +
+                                   nodal_pressure_[nodes[3]]);
+          return tet4_nodal_pressure_force<Model>(block.tet[e], x, v, p, block.constants[e], r);
+        });
+      };
+      if (block.model == MaterialModel::MooneyRivlin)
+        nodal_pressure_loop.template operator()<MaterialModel::MooneyRivlin>();
+      else
+        nodal_pressure_loop.template operator()<MaterialModel::NeoHookean>();
     } else {
       if (block.model == MaterialModel::NeoHookean)
         element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {
           return tet4_internal_force<MaterialModel::NeoHookean>(block.tet[e], x, v, block.constants[e], r);
+        });
+      else if (block.model == MaterialModel::MooneyRivlin)
+        element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {
+          return tet4_internal_force<MaterialModel::MooneyRivlin>(block.tet[e], x, v, block.constants[e], r);
         });
       else
         element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {

@@ -97,6 +97,7 @@ struct SolidElementConstants {
   // AssumedStrain moduli, already times the stiffness coefficient: E, E / (1 - nu^2),
   // nu and 2 mu (Pa, -).
   double hourglass_youngs, hourglass_plane, hourglass_poisson, hourglass_two_mu;
+  double mooney_c10, mooney_c01;  // Mooney-Rivlin C10, C01 (Pa); unused by the other laws
 };
 
 // Assumed-strain hourglass stabilisation (HourglassForm::AssumedStrain). Q[i][r] is the
@@ -179,9 +180,21 @@ inline PointStress elastic_stress(const Mat3& F, double J, const SolidElementCon
   if constexpr (Model == MaterialModel::LinearElastic) {
     (void)J;
     return linear_elastic_stress(F, k.shear_modulus, k.lame_lambda);
+  } else if constexpr (Model == MaterialModel::MooneyRivlin) {
+    return mooney_rivlin_stress(F, J, k.mooney_c10, k.mooney_c01, k.bulk_modulus);
   } else {
     return neo_hookean_stress(F, J, k.shear_modulus, k.bulk_modulus);
   }
+}
+
+// The deviatoric part alone (nodal-pressure tetrahedra), for the hyperelastic laws.
+template <MaterialModel Model>
+inline PointStress deviatoric_stress(const Mat3& F, double J, const SolidElementConstants& k) {
+  static_assert(Model != MaterialModel::LinearElastic, "nodal-pressure elements need a hyperelastic law");
+  if constexpr (Model == MaterialModel::MooneyRivlin)
+    return mooney_rivlin_deviatoric_stress(F, J, k.mooney_c10, k.mooney_c01);
+  else
+    return neo_hookean_deviatoric_stress(F, J, k.shear_modulus);
 }
 
 // Viscous Cauchy stress: bulk viscosity pressure q (LS-DYNA Theory Manual, sec. 18:
@@ -442,10 +455,11 @@ inline double tet4_jacobian(const Tet4Reference& ref, const double x[3][4]) {
 }
 
 // Nodal-averaged pressure tet4 (Bonet & Burton 1998), second pass: the deviatoric
-// Neo-Hookean stress from the element's own F plus the element average of the
-// nodal pressures p_n = kappa (J_n - 1), J_n = V_n / V0_n over the nodal patches.
+// stress of the hyperelastic law from the element's own F plus the element average of
+// the nodal pressures p_n = kappa (J_n - 1), J_n = V_n / V0_n over the nodal patches.
 // The volumetric energy is stored per node by the caller, so elastic_energy holds
 // the deviatoric part only. The force is the exact gradient of that total energy.
+template <MaterialModel Model>
 inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[3][4], const double v[3][4],
                                       double element_pressure, const SolidElementConstants& k,
                                       SolidElementResult& out) {
@@ -455,10 +469,10 @@ inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[3
   out.jacobian = J;
   if (!(J > 0.0)) return false;
   const double Le = 3.0 * J * ref.volume / tet4_max_face_area(x);
-  PointStress elastic = neo_hookean_deviatoric_stress(F, J, k.shear_modulus);
+  PointStress elastic = detail::deviatoric_stress<Model>(F, J, k);
   out.elastic_energy = ref.volume * elastic.energy_density;
   elastic.kirchhoff.diagonal().array() += J * element_pressure;  // tau_vol = J p I
-  const Mat3 P = detail::first_piola<MaterialModel::NeoHookean>(F, Fdot, J, Le, k, out, ref.volume, elastic);
+  const Mat3 P = detail::first_piola<Model>(F, Fdot, J, Le, k, out, ref.volume, elastic);
   detail::tet4_nodal_forces(ref, P, out);
   out.hourglass_energy = 0.0;
   out.hourglass_power = 0.0;

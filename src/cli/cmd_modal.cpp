@@ -144,7 +144,7 @@ void print_json(const ModalStudyResult& r, const std::string& export_inp) {
   j.set("element_type", r.element_type);
   j.set("tet_formulation", r.tet_formulation ? Json(fe::to_string(*r.tet_formulation)) : Json());
   j.set("material", fe::to_string(r.material.model));
-  j.set("E", r.material.youngs_modulus);
+  j.set("E", r.material.small_strain_youngs_modulus());
   j.set("nu", r.material.poisson_ratio);
   j.set("rho", r.material.density);
   j.set("mass", r.mass);
@@ -161,8 +161,9 @@ void print_table(const ModalStudyResult& r) {
   std::printf("mesh      %s (%d nodes, %d %s elements)\n", r.source.c_str(), static_cast<int>(r.nodes),
               static_cast<int>(r.elements), r.element_type.c_str());
   std::printf("material  %s, E = %s Pa, nu = %s, rho = %s kg/m^3; mass %s kg\n", fe::to_string(material.model),
-              num(material.youngs_modulus, 6).c_str(), num(material.poisson_ratio, 6).c_str(),
-              num(material.density, 6).c_str(), num(r.mass, 6).c_str());
+              num(material.small_strain_youngs_modulus(), 6).c_str(),
+              num(material.small_strain_poisson_ratio(), 6).c_str(), num(material.density, 6).c_str(),
+              num(r.mass, 6).c_str());
   std::printf("fixed     %ld nodes (%s), %ld free DOFs; long axis (%.3f, %.3f, %.3f)\n", r.fixed_nodes,
               r.fix.empty() ? "none" : r.fix.c_str(), static_cast<long>(m.free_dofs), m.axis.x(), m.axis.y(),
               m.axis.z());

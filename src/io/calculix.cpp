@@ -122,8 +122,9 @@ std::string write_calculix_frequency_deck(const fe::Model& model, const std::str
   const double density_factor = options.mass == CalculixMass::Lumped ? 1e-12 : 1.0;
   for (std::size_t b = 0; b < mesh.blocks.size(); ++b) {
     const fe::MaterialParameters& mat = model.block_settings()[b].material;
+    // *FREQUENCY is linear: the small-strain moduli of any law.
     out << "*MATERIAL, NAME=MAT" << b << "\n*ELASTIC\n"
-        << real(mat.youngs_modulus) << ", " << real(mat.poisson_ratio) << "\n*DENSITY\n"
+        << real(mat.small_strain_youngs_modulus()) << ", " << real(mat.small_strain_poisson_ratio()) << "\n*DENSITY\n"
         << real(mat.density * density_factor) << "\n";
     out << "*SOLID SECTION, ELSET=" << mesh.blocks[b].name << ", MATERIAL=MAT" << b << "\n";
   }

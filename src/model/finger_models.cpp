@@ -30,7 +30,7 @@ fe::Mesh make_finger(FingerModel model, const FingerGeometry& geometry) {
 fe::BlockSettings finger_block_settings(FingerModel model, const fe::MaterialParameters& material) {
   fe::BlockSettings settings;
   settings.material = material;
-  settings.tet_formulation = (model == FingerModel::SmC && material.model == fe::MaterialModel::NeoHookean)
+  settings.tet_formulation = (model == FingerModel::SmC && material.model != fe::MaterialModel::LinearElastic)
                                  ? fe::TetFormulation::NodalPressure
                                  : fe::TetFormulation::ConstantStrain;
   return settings;

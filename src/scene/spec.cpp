@@ -28,8 +28,8 @@ fe::TetFormulation effective_tet_formulation(const FeBodySpec& body) {
     case TetFormulationChoice::NodalPressure: return fe::TetFormulation::NodalPressure;
     case TetFormulationChoice::Auto: break;
   }
-  return body.material.model == fe::MaterialModel::NeoHookean ? fe::TetFormulation::NodalPressure
-                                                              : fe::TetFormulation::ConstantStrain;
+  return body.material.model != fe::MaterialModel::LinearElastic ? fe::TetFormulation::NodalPressure
+                                                                 : fe::TetFormulation::ConstantStrain;
 }
 
 std::optional<NodeSelector> ProbeSpec::effective_node_set() const {

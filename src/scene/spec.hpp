@@ -151,8 +151,10 @@ inline constexpr NameTable<fe::HourglassForm, 2> kHourglassFormNames{
      {fe::HourglassForm::FlanaganBelytschko, "flanagan-belytschko"}}};
 
 // The material laws by their scene names (fe::to_string gives the same names).
-inline constexpr NameTable<fe::MaterialModel, 2> kMaterialModelNames{
-    {{fe::MaterialModel::NeoHookean, "neo-hookean"}, {fe::MaterialModel::LinearElastic, "linear-elastic"}}};
+inline constexpr NameTable<fe::MaterialModel, 3> kMaterialModelNames{
+    {{fe::MaterialModel::NeoHookean, "neo-hookean"},
+     {fe::MaterialModel::LinearElastic, "linear-elastic"},
+     {fe::MaterialModel::MooneyRivlin, "mooney-rivlin"}}};
 
 // World / local axes by name: 0 = x, 1 = y, 2 = z.
 inline constexpr NameTable<int, 3> kAxisNames{{{0, "x"}, {1, "y"}, {2, "z"}}};

@@ -170,9 +170,27 @@ void visit(A& a, MeshSourceSpec& m) {
 
 template <class A>
 void visit(A& a, fe::MaterialParameters& s) {
-  a.enumeration("model", s.model, kMaterialModelNames, Meta("", "constitutive law"));
-  a.field("E", s.youngs_modulus, Meta("Pa", "Young's modulus").gt(0));
-  a.field("nu", s.poisson_ratio, Meta("-", "Poisson's ratio").gt(-1).lt(0.5));
+  a.enumeration("model", s.model, kMaterialModelNames,
+                Meta("",
+                     "constitutive law: neo-hookean and mooney-rivlin (decoupled, compressible; large deformation), "
+                     "linear-elastic (small strain, verification)"));
+  const bool mooney = s.model == fe::MaterialModel::MooneyRivlin;
+  const std::string model = fe::to_string(s.model), elastic_laws = "neo-hookean and linear-elastic materials",
+                    mooney_law = "mooney-rivlin materials";
+  a.field("E", s.youngs_modulus, Meta("Pa", "Young's modulus").gt(0).only_for(!mooney, elastic_laws, model));
+  a.field("nu", s.poisson_ratio, Meta("-", "Poisson's ratio").gt(-1).lt(0.5).only_for(!mooney, elastic_laws, model));
+  a.field("C10", s.mooney_c10,
+          Meta("Pa", "C10 of W = C10 (I1_bar - 3) + C01 (I2_bar - 3) + K/2 (J - 1)^2; small-strain mu = 2 (C10 + C01)")
+              .gt(0)
+              .only_for(mooney, mooney_law, model)
+              .required_for(mooney, mooney_law));
+  a.field("C01", s.mooney_c01,
+          Meta("Pa", "C01 (>= 0 keeps the law stable in every deformation)").ge(0).only_for(mooney, mooney_law, model));
+  a.field("K", s.mooney_kappa,
+          Meta("Pa", "bulk modulus (Abaqus D1 = 2 / K)")
+              .gt(0)
+              .only_for(mooney, mooney_law, model)
+              .required_for(mooney, mooney_law));
   a.field("rho", s.density, Meta("kg/m^3", "density").gt(0));
 }
 
@@ -264,13 +282,14 @@ void visit(A& a, FeBodySpec& b) {
   a.enumeration(
       "tet_formulation", b.tet_formulation, kTetFormulationChoiceNames,
       Meta("",
-           "tet kernel: auto (nodal-pressure for neo-hookean, else constant-strain), constant-strain, "
-           "nodal-pressure (neo-hookean only)")
+           "tet kernel: auto (nodal-pressure for the hyperelastic laws, else constant-strain), constant-strain, "
+           "nodal-pressure (neo-hookean and mooney-rivlin only)")
           .json_shows([&b] { return std::optional<Json>(Json(fe::to_string(effective_tet_formulation(b)))); }));
   a.map("material", b.material, Meta("", "material (paper Table 8 rubber by default)"));
   a.check([&](const Check& c) {
-    if (b.tet_formulation == TetFormulationChoice::NodalPressure && b.material.model != fe::MaterialModel::NeoHookean)
-      c.fail("tet_formulation", "nodal-pressure tets need material.model: neo-hookean");
+    if (b.tet_formulation == TetFormulationChoice::NodalPressure &&
+        b.material.model == fe::MaterialModel::LinearElastic)
+      c.fail("tet_formulation", "nodal-pressure tets need a hyperelastic material (neo-hookean or mooney-rivlin)");
   });
   a.map("hourglass", b.hourglass, Meta("", "hourglass control of the one-point hex"));
   a.map("damping", b.damping, Meta("", "Rayleigh damping C = alpha M + beta K (paper eq. 5)"));

@@ -51,7 +51,8 @@ MeshLengths mesh_lengths(const fe::Model& model, double dt_scale, const fe::Bulk
   for (std::size_t b = 0; b < mesh.blocks.size(); ++b) {
     const fe::ElementBlock& block = mesh.blocks[b];
     const fe::MaterialParameters& m = model.block_settings()[b].material;
-    const double c = fe::dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
+    const double c =
+        fe::dilatational_wave_speed(m.small_strain_youngs_modulus(), m.density, m.small_strain_poisson_ratio());
     const bool hex = block.type == fe::ElementType::Hex8;
     for (Index e = 0; e < block.num_elements(); ++e) {
       double p[8][3];

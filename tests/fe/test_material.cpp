@@ -9,6 +9,7 @@
 #include <functional>
 #include <random>
 
+#include "fe/error.hpp"
 #include "fe/material.hpp"
 
 using namespace cosim::fe;
@@ -37,6 +38,24 @@ Law neo_hookean_split_law(const MaterialParameters& m) {
   return [m](const Mat3& F) {
     const double J = F.determinant(), kappa = m.bulk_modulus();
     PointStress s = neo_hookean_deviatoric_stress(F, J, m.shear_modulus());
+    s.kirchhoff.diagonal().array() += J * neo_hookean_pressure(J, kappa);
+    return std::pair{Mat3(s.kirchhoff * F.inverse().transpose()),
+                     s.energy_density + neo_hookean_volumetric_energy(J, kappa)};
+  };
+}
+
+// Mooney-Rivlin with C10, C01 and kappa; the split form as the nodal-pressure tet uses it.
+Law mooney_rivlin_law(double c10, double c01, double kappa) {
+  return [=](const Mat3& F) {
+    const double J = F.determinant();
+    const PointStress s = mooney_rivlin_stress(F, J, c10, c01, kappa);
+    return std::pair{Mat3(s.kirchhoff * F.inverse().transpose()), s.energy_density};
+  };
+}
+Law mooney_rivlin_split_law(double c10, double c01, double kappa) {
+  return [=](const Mat3& F) {
+    const double J = F.determinant();
+    PointStress s = mooney_rivlin_deviatoric_stress(F, J, c10, c01);
     s.kirchhoff.diagonal().array() += J * neo_hookean_pressure(J, kappa);
     return std::pair{Mat3(s.kirchhoff * F.inverse().transpose()),
                      s.energy_density + neo_hookean_volumetric_energy(J, kappa)};
@@ -92,7 +111,9 @@ TEST(Material, StressIsEnergyDerivativeAndTangentIsSymmetricForEveryMaterial) {
   const MaterialParameters m = rubber(0.45);
   const std::pair<const char*, Law> laws[] = {{"linear-elastic", linear_elastic_law(m)},
                                               {"neo-hookean", neo_hookean_law(m)},
-                                              {"neo-hookean (split)", neo_hookean_split_law(m)}};
+                                              {"neo-hookean (split)", neo_hookean_split_law(m)},
+                                              {"mooney-rivlin", mooney_rivlin_law(0.3e6, 0.1e6, 4e7)},
+                                              {"mooney-rivlin (split)", mooney_rivlin_split_law(0.3e6, 0.1e6, 4e7)}};
   for (int sample = 0; sample < 5; ++sample) {
     Mat3 F = Mat3::Identity();
     for (int i = 0; i < 3; ++i)
@@ -146,4 +167,76 @@ TEST(Material, NeoHookeanUniaxialAt50PercentMatchesClosedForm) {
   EXPECT_NEAR(J, 1.0, 1e-3);
   EXPECT_NEAR(sigma(1, 1), 0.0, 1e-9 * mu);
   EXPECT_NEAR(sigma(0, 0) / lambda * J / (mu * (lambda - 1.0 / (lambda * lambda))), 1.0, 1e-3);
+}
+
+// Mooney-Rivlin simple shear at gamma = 0.5 (J = 1): Rivlin's universal relations for
+// an incompressible isotropic solid (Ogden 1984, sec. 5.2.2) with W1 = C10, W2 = C01:
+// sigma_xy = 2 (C10 + C01) gamma, sigma_xx - sigma_yy = 2 (C10 + C01) gamma^2,
+// sigma_yy - sigma_zz = -2 C01 gamma^2, W = (C10 + C01) gamma^2. Relative 1e-12.
+TEST(Material, MooneyRivlinSimpleShearAt50PercentMatchesRivlinsRelations) {
+  const double c10 = 0.4e6, c01 = 0.15e6, kappa = 1e8, gamma = 0.5, scale = c10 + c01;
+  Mat3 F = Mat3::Identity();
+  F(0, 1) = gamma;
+  const PointStress s = mooney_rivlin_stress(F, F.determinant(), c10, c01, kappa);
+  const Mat3 sigma = s.kirchhoff;  // J = 1
+  EXPECT_NEAR(sigma(0, 1), 2 * (c10 + c01) * gamma, 1e-12 * scale);
+  EXPECT_NEAR(sigma(0, 0) - sigma(1, 1), 2 * (c10 + c01) * gamma * gamma, 1e-12 * scale);
+  EXPECT_NEAR(sigma(1, 1) - sigma(2, 2), -2 * c01 * gamma * gamma, 1e-12 * scale);
+  EXPECT_NEAR(s.energy_density, (c10 + c01) * gamma * gamma, 1e-12 * scale);
+}
+
+// Mooney-Rivlin uniaxial tension at 50% stretch, lateral stress zero, nearly
+// incompressible (kappa / mu = 1e4): the incompressible closed form (Treloar 1975;
+// the Mooney plot) sigma_xx = 2 (lambda^2 - 1/lambda)(C10 + C01 / lambda) within 0.1%.
+TEST(Material, MooneyRivlinUniaxialAt50PercentMatchesClosedForm) {
+  const double c10 = 0.4e6, c01 = 0.15e6, kappa = 1e4 * 2 * (c10 + c01), lambda = 1.5;
+  auto stress = [&](double lateral) {
+    Mat3 F = Mat3::Identity();
+    F(0, 0) = lambda;
+    F(1, 1) = F(2, 2) = lateral;
+    const double J = F.determinant();
+    return std::pair{Mat3(mooney_rivlin_stress(F, J, c10, c01, kappa).kirchhoff / J), J};
+  };
+  double lo = 0.5, hi = 1.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (stress(mid).first(1, 1) > 0.0 ? hi : lo) = mid;
+  }
+  const auto [sigma, J] = stress(0.5 * (lo + hi));
+  const double closed = 2 * (lambda * lambda - 1 / lambda) * (c10 + c01 / lambda);
+  EXPECT_NEAR(sigma(0, 0) / closed, 1.0, 1e-3);
+  EXPECT_NEAR(J, 1.0, 1e-3);
+}
+
+// C01 = 0 is the Neo-Hookean law with mu = 2 C10 (to round-off), and the small-strain
+// moduli of a Mooney-Rivlin material are those of that Neo-Hookean material.
+TEST(Material, MooneyRivlinWithoutC01IsNeoHookean) {
+  const MaterialParameters nh = rubber(0.49);
+  MaterialParameters mr;
+  mr.model = MaterialModel::MooneyRivlin;
+  mr.mooney_c10 = nh.shear_modulus() / 2;
+  mr.mooney_kappa = nh.bulk_modulus();
+  EXPECT_NEAR(mr.small_strain_youngs_modulus() / nh.youngs_modulus, 1.0, 1e-14);
+  EXPECT_NEAR(mr.small_strain_poisson_ratio(), nh.poisson_ratio, 1e-14);
+  EXPECT_NEAR(mr.lame_lambda() / nh.lame_lambda(), 1.0, 1e-12);
+  Mat3 F;
+  F << 1.3, 0.2, -0.1, 0.05, 0.8, 0.15, -0.2, 0.1, 1.1;
+  const double J = F.determinant();
+  const Mat3 a = mooney_rivlin_stress(F, J, mr.mooney_c10, 0.0, mr.mooney_kappa).kirchhoff;
+  const Mat3 b = neo_hookean_stress(F, J, nh.shear_modulus(), nh.bulk_modulus()).kirchhoff;
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12 * b.cwiseAbs().maxCoeff());
+}
+
+TEST(Material, MooneyRivlinParametersAreValidated) {
+  MaterialParameters m;
+  m.model = MaterialModel::MooneyRivlin;
+  m.mooney_c10 = 0.3e6;
+  m.mooney_kappa = 1e8;
+  EXPECT_NO_THROW(m.validate());
+  m.mooney_c01 = -1.0;
+  EXPECT_THROW(m.validate(), InvalidParameter);
+  m.mooney_c01 = 0.0;
+  m.mooney_kappa = 0.0;
+  EXPECT_THROW(m.validate(), InvalidParameter);
+  EXPECT_EQ(parse_material_model("mooney-rivlin"), MaterialModel::MooneyRivlin);
 }

@@ -166,7 +166,7 @@ TEST(Tet4, RigidRotationGivesZeroForce) {
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.force[i][a], 0.0, 610 * 1e-10);
   // Nodal-pressure variant with J_n = 1 (p = 0) at the rotated state.
-  ASSERT_TRUE(tet4_nodal_pressure_force(ref, Cm4(x).v, Cm4(v).v, 0.0, k, r));
+  ASSERT_TRUE(tet4_nodal_pressure_force<MaterialModel::NeoHookean>(ref, Cm4(x).v, Cm4(v).v, 0.0, k, r));
   for (int a = 0; a < 4; ++a)
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.force[i][a], 0.0, 610 * 1e-10);
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "fe/mesh_generators.hpp"
 #include "fe/model.hpp"
@@ -48,12 +49,17 @@ struct StabilityRun {
   double dt = 0.0;                    // the model's stable step at t = 0
 };
 
-StabilityRun run_realbeam(double beta, double jitter, int steps) {
+MaterialParameters realbeam_rubber() {
   MaterialParameters m;
   m.model = MaterialModel::NeoHookean;
   m.youngs_modulus = 263824;
   m.poisson_ratio = 0.499;
   m.density = 1070;
+  return m;
+}
+
+StabilityRun run_realbeam(double beta, double jitter, int steps, const MaterialParameters& m = realbeam_rubber(),
+                          std::vector<double>* tip_y = nullptr) {
   ModelOptions options;
   options.gravity = Vec3(0, 0, -9.81);
   options.rayleigh.beta = beta;
@@ -66,6 +72,8 @@ StabilityRun run_realbeam(double beta, double jitter, int steps) {
     model.step(model.stable_time_step());
     r.worst_relative_error = std::max(r.worst_relative_error, std::abs(model.energies().balance_error()));
   }
+  if (tip_y)
+    for (Index i = 0; i < model.mesh().num_nodes(); ++i) tip_y->push_back(model.positions()[2][i]);
   r.worst_relative_error /= model.energies().peak;
   r.damping_share = model.energies().damping / model.energies().peak;
   return r;
@@ -102,4 +110,29 @@ TEST(StepStability, GlobalReestimateIsDeterministic) {
   const StabilityRun a = run_realbeam(1e-5, 0.1, 2500), b = run_realbeam(1e-5, 0.1, 2500);
   EXPECT_EQ(a.worst_relative_error, b.worst_relative_error);
   EXPECT_EQ(a.dt, b.dt);
+}
+
+// A Mooney-Rivlin beam (C01 = C10 / 3, same small-strain mu and kappa as the real
+// beam's rubber) under gravity with beta: the step chosen from its small-strain moduli
+// is stable (balance within 0.1% over 1e4 steps). With C01 = 0 it is the Neo-Hookean
+// beam: every node's position after 2000 steps agrees to 1e-9 m (round-off of the
+// two kernels' different operation order, amplified by 2000 steps).
+TEST(StepStability, MooneyRivlinBeamIsStableAndReducesToNeoHookean) {
+  const MaterialParameters nh = realbeam_rubber();
+  MaterialParameters mr = nh;
+  mr.model = MaterialModel::MooneyRivlin;
+  mr.mooney_kappa = nh.bulk_modulus();
+  mr.mooney_c10 = 0.75 * nh.shear_modulus() / 2;
+  mr.mooney_c01 = 0.25 * nh.shear_modulus() / 2;
+  const StabilityRun r = run_realbeam(1e-5, 0.1, 10000, mr);
+  EXPECT_LT(r.worst_relative_error, 1e-3);
+  mr.mooney_c10 = nh.shear_modulus() / 2;
+  mr.mooney_c01 = 0.0;
+  std::vector<double> a, b;
+  run_realbeam(0.0, 0.1, 2000, mr, &a);
+  run_realbeam(0.0, 0.1, 2000, nh, &b);
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  EXPECT_LT(worst, 1e-9);
 }

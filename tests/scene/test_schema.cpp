@@ -114,6 +114,8 @@ TEST(SceneSchema, EveryDefaultIsTheSpecsInitialiser) {
     if (e.default_value.empty() || e.type == SchemaType::Map || e.type == SchemaType::MapList) continue;
     if (not_printed.count(e.path) || effective.count(e.path)) continue;
     const YAML::Node printed = at(json, e.path);
+    // A key only some entries take (only_for) is printed only where it is taken.
+    if (!e.only_for.empty() && !printed.IsDefined()) continue;
     ASSERT_TRUE(printed.IsDefined()) << e.path << ": the JSON writer does not print it";
     EXPECT_TRUE(same_value(YAML::Load(e.default_value), printed))
         << e.path << ": schema default " << e.default_value << ", spec initialiser " << YAML::Dump(printed);

@@ -267,3 +267,21 @@ TEST(SceneParserErrors, NodeSelectors) {
   const SceneError name = parse_error(box_scene("    constraints: {fixed: [\"two words\"]}\n"));
   EXPECT_TRUE(contains(name.message(), "neither a node set name")) << name.what();
 }
+
+// A Mooney-Rivlin material takes C10, C01, K (C10 and K required) and refuses E and nu.
+TEST(SceneParserErrors, MooneyRivlinKeys) {
+  const std::string mr = "    material: {model: mooney-rivlin, C10: 3.0e5, C01: 1.0e5, K: 1.0e8}\n";
+  const SceneSpec ok = parse_scene(box_scene(mr), "scene.yaml");
+  EXPECT_EQ(ok.fe_bodies[0].material.model, cosim::fe::MaterialModel::MooneyRivlin);
+  EXPECT_DOUBLE_EQ(ok.fe_bodies[0].material.mooney_c10, 3e5);
+  EXPECT_DOUBLE_EQ(ok.fe_bodies[0].material.shear_modulus(), 8e5);
+  const SceneError e = parse_error(box_scene("    material: {model: mooney-rivlin, C10: 3.0e5, K: 1.0e8, E: 1e6}\n"));
+  EXPECT_TRUE(contains(e.message(),
+                       "applies to neo-hookean and linear-elastic materials only (this one is "
+                       "mooney-rivlin)"))
+      << e.what();
+  const SceneError k = parse_error(box_scene("    material: {model: mooney-rivlin, C10: 3.0e5}\n"));
+  EXPECT_TRUE(contains(k.message(), "missing required key 'K' for mooney-rivlin materials")) << k.what();
+  const SceneError c = parse_error(box_scene("    material: {C10: 3.0e5}\n"));
+  EXPECT_TRUE(contains(c.message(), "applies to mooney-rivlin materials only (this one is neo-hookean)")) << c.what();
+}
