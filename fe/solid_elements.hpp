@@ -282,9 +282,9 @@ template <MaterialModel Model>
 // velocities (v at t - dt/2), component-major. Returns false (out.jacobian <= 0) for
 // an inverted element without computing forces.
 template <MaterialModel Model>
-inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restrict x)[8],
-                                const double (*__restrict v)[8], const SolidElementConstants& k,
-                                SolidElementResult& out) {
+[[gnu::always_inline]] inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restrict x)[8],
+                                                       const double (*__restrict v)[8], const SolidElementConstants& k,
+                                                       SolidElementResult& out) {
   // F = sum_a x_a (x) b_a and Fdot likewise, with the node loop outermost: nine
   // independent accumulators the compiler keeps in registers. The force is built in
   // a local array (no aliasing with the inputs) and copied out once.
@@ -426,8 +426,9 @@ inline void tet4_nodal_forces(const Tet4Reference& ref, const Mat3& P, SolidElem
 
 // Constant-strain tet4. With `nodal_pressure` >= 0 ... see tet4_internal_force_anp.
 template <MaterialModel Model>
-inline bool tet4_internal_force(const Tet4Reference& ref, const double x[3][4], const double v[3][4],
-                                const SolidElementConstants& k, SolidElementResult& out) {
+[[gnu::always_inline]] inline bool tet4_internal_force(const Tet4Reference& ref, const double x[3][4],
+                                                       const double v[3][4], const SolidElementConstants& k,
+                                                       SolidElementResult& out) {
   Mat3 F, Fdot;
   detail::tet4_gradients(ref, x, v, F, Fdot);
   const double J = F.determinant();
