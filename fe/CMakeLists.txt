@@ -9,6 +9,7 @@ add_library(cosim_fe STATIC
   mesh_io_detail.cpp
   mesh_io_inp.cpp
   mesh_io_msh.cpp
+  mesh_quality.cpp
   modal.cpp
   model.cpp
   solid_elements.cpp

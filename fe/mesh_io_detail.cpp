@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 
 #include "fe/geometry.hpp"
 
@@ -90,6 +91,8 @@ void drop_unreferenced_nodes(Mesh& mesh) {
 }
 
 std::ifstream open_for_reading(const std::string& path) {
+  std::error_code ec;  // an ifstream opens a directory and reads it as an empty file
+  if (std::filesystem::is_directory(path, ec)) throw MeshFileError(path, 0, "is a directory, not a mesh file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MeshFileError(path, 0, std::string("cannot open: ") + std::strerror(errno));
   return in;

@@ -130,6 +130,9 @@ int gmsh_nodes_per_element(std::int64_t type) {
   return -1;
 }
 
+// Header counts reserve at most this many entries up front (the rest grow as read).
+constexpr std::size_t kReserveLimit = std::size_t{1} << 20;
+
 struct GmshReader {
   TokenReader tokens;
   Mesh mesh;
@@ -209,12 +212,17 @@ struct GmshReader {
     tokens.set_section("Nodes");
     const Index num_blocks = tokens.count("number of entity blocks");
     const Index num_nodes = tokens.count("number of nodes");
-    tokens.integer("minimum node tag");
-    tokens.integer("maximum node tag");
-    node_index.reserve(static_cast<std::size_t>(num_nodes));
-    mesh.x.reserve(mesh.x.size() + num_nodes);
-    mesh.y.reserve(mesh.y.size() + num_nodes);
-    mesh.z.reserve(mesh.z.size() + num_nodes);
+    const int header_line = tokens.line_number();
+    const std::int64_t min_tag = tokens.integer("minimum node tag");
+    const std::int64_t max_tag = tokens.integer("maximum node tag");
+    // The header's count sizes the arrays only up to a bound: a wrong header must end in
+    // the count check below, not in a huge allocation.
+    const std::size_t reserve = std::min<std::size_t>(static_cast<std::size_t>(num_nodes), kReserveLimit);
+    node_index.reserve(reserve);
+    mesh.x.reserve(mesh.x.size() + reserve);
+    mesh.y.reserve(mesh.y.size() + reserve);
+    mesh.z.reserve(mesh.z.size() + reserve);
+    std::int64_t read_nodes = 0;
     std::vector<std::int64_t> block_tags;
     std::vector<int> tag_lines;
     for (Index b = 0; b < num_blocks; ++b) {
@@ -222,12 +230,20 @@ struct GmshReader {
       tokens.integer("entity tag");
       const std::int64_t parametric = tokens.integer("parametric flag");
       const Index in_block = tokens.count("number of nodes in block");
+      read_nodes += in_block;
+      if (read_nodes > num_nodes)
+        throw tokens.error("the node blocks hold more nodes than the $Nodes header's " + std::to_string(num_nodes) +
+                           " (line " + std::to_string(header_line) + ")");
       // Tags come first, then the coordinates in the same order.
       block_tags.resize(in_block);
       tag_lines.resize(in_block);
       for (Index i = 0; i < in_block; ++i) {
         block_tags[i] = tokens.integer("node tag");
         tag_lines[i] = tokens.line_number();
+        if (block_tags[i] < min_tag || block_tags[i] > max_tag)
+          throw tokens.error("node tag " + std::to_string(block_tags[i]) + " outside the header's range " +
+                             std::to_string(min_tag) + ".." + std::to_string(max_tag) + " (line " +
+                             std::to_string(header_line) + ")");
       }
       for (Index i = 0; i < in_block; ++i) {
         const double px = tokens.real("node x");
@@ -241,6 +257,10 @@ struct GmshReader {
         mesh.add_node(px, py, pz);
       }
     }
+    if (read_nodes != num_nodes)
+      throw MeshFileError(tokens.name(), header_line,
+                          "the $Nodes header announces " + std::to_string(num_nodes) + " nodes, its " +
+                              std::to_string(num_blocks) + " blocks hold " + std::to_string(read_nodes));
     tokens.expect_end("Nodes");
     have_nodes = true;
   }
@@ -255,15 +275,30 @@ struct GmshReader {
     if (!have_nodes) throw tokens.error("$Elements before $Nodes");
     tokens.set_section("Elements");
     const Index num_blocks = tokens.count("number of entity blocks");
-    tokens.count("number of elements");
-    tokens.integer("minimum element tag");
-    tokens.integer("maximum element tag");
+    const Index num_elements = tokens.count("number of elements");
+    const int header_line = tokens.line_number();
+    const std::int64_t min_tag = tokens.integer("minimum element tag");
+    const std::int64_t max_tag = tokens.integer("maximum element tag");
+    std::int64_t read_elements = 0;
+    // An element tag within the header's range (Gmsh manual, MSH 4.1 $Elements).
+    auto element_tag = [&] {
+      const std::int64_t tag = tokens.integer("element tag");
+      if (tag < min_tag || tag > max_tag)
+        throw tokens.error("element tag " + std::to_string(tag) + " outside the header's range " +
+                           std::to_string(min_tag) + ".." + std::to_string(max_tag) + " (line " +
+                           std::to_string(header_line) + ")");
+      return tag;
+    };
     Index nodes[8];
     for (Index b = 0; b < num_blocks; ++b) {
       const int entity_dim = static_cast<int>(tokens.integer("entity dimension"));
       const int entity_tag = static_cast<int>(tokens.integer("entity tag"));
       const std::int64_t type = tokens.integer("element type");
       const Index in_block = tokens.count("number of elements in block");
+      read_elements += in_block;
+      if (read_elements > num_elements)
+        throw tokens.error("the element blocks hold more elements than the $Elements header's " +
+                           std::to_string(num_elements) + " (line " + std::to_string(header_line) + ")");
       const auto& physicals = physicals_of(entity_dim, entity_tag);
 
       if (entity_dim == 3) {
@@ -281,9 +316,10 @@ struct GmshReader {
           mesh.blocks.push_back(std::move(block));
         }
         ElementBlock& block = mesh.blocks[slot->second];
-        block.connectivity.reserve(block.connectivity.size() + static_cast<std::size_t>(in_block) * npe);
+        block.connectivity.reserve(block.connectivity.size() +
+                                   std::min<std::size_t>(static_cast<std::size_t>(in_block), kReserveLimit) * npe);
         for (Index e = 0; e < in_block; ++e) {
-          const std::int64_t tag = tokens.integer("element tag");
+          const std::int64_t tag = element_tag();
           for (int a = 0; a < npe; ++a) nodes[a] = node_of(tokens.integer("element node tag"));
           // Gmsh's hex and tet node orders equal C3D8 / C3D4 (Gmsh manual, "Node
           // ordering"), so a right-handed element has positive volume.
@@ -307,7 +343,7 @@ struct GmshReader {
       if (node_set_type)
         for (int p : physicals) sets.push_back(&mesh.node_sets[physical_name(entity_dim, p, prefix)]);
       for (Index e = 0; e < in_block; ++e) {
-        tokens.integer("element tag");
+        element_tag();
         for (int a = 0; a < npe; ++a) {
           const std::int64_t tag = tokens.integer("element node tag");
           if (!sets.empty()) {
@@ -317,6 +353,10 @@ struct GmshReader {
         }
       }
     }
+    if (read_elements != num_elements)
+      throw MeshFileError(tokens.name(), header_line,
+                          "the $Elements header announces " + std::to_string(num_elements) + " elements, its " +
+                              std::to_string(num_blocks) + " blocks hold " + std::to_string(read_elements));
     tokens.expect_end("Elements");
     have_elements = true;
   }

@@ -8,6 +8,7 @@
 
 #include "fe/error.hpp"
 #include "fe/geometry.hpp"
+#include "fe/mesh_quality.hpp"
 
 namespace cosim::fe {
 
@@ -301,6 +302,7 @@ void Model::initialize() {
     power_f_.assign(dofs, 0.0);
     saved_x_ = x_;
     saved_v_ = v_;
+    shortest_edge_ = shortest_element_edge(mesh_);
     update_global_estimate(false);
   }
   compute_internal_forces();
@@ -314,6 +316,7 @@ void Model::initialize() {
   energies_.hourglass = hourglass_stored_;
   energies_.initial_total = kinetic + energies_.internal + energies_.hourglass;
   energies_.peak = std::max({std::abs(kinetic), std::abs(energies_.internal), std::abs(energies_.hourglass)});
+  require_usable_step();
 }
 
 void Model::apply_prescribed(double time) {
@@ -407,7 +410,7 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
     }
   }
   if (failed != std::numeric_limits<Index>::max())
-    throw InvertedElementError(block.first_element + failed, step_count_, time_, failed_jacobian);
+    throw InvertedElementError(block.first_element + failed, step_count_, time_, failed_jacobian, options_.name);
   element_min_step_ = std::min(element_min_step_, min_step);
 }
 
@@ -442,7 +445,7 @@ void Model::compute_internal_forces() {
         for (int a = 0; a < 4; ++a)
           for (int c = 0; c < 3; ++c) x[c][a] = x_[c][nodes[a]];
         const double J = tet4_jacobian(block.tet[e], x);
-        if (!(J > 0.0)) throw InvertedElementError(block.first_element + e, step_count_, time_, J);
+        if (!(J > 0.0)) throw InvertedElementError(block.first_element + e, step_count_, time_, J, options_.name);
         for (int a = 0; a < 4; ++a) {
           nodal_volume_[nodes[a]] += 0.25 * J * block.tet[e].volume;
           nodal_volume0_[nodes[a]] += 0.25 * block.tet[e].volume;
@@ -538,9 +541,11 @@ double Model::estimate_max_frequency(bool warm) {
     std::copy(v_[c].begin(), v_[c].end(), v0[c].begin());
     std::fill(v_[c].begin(), v_[c].end(), 0.0);
   }
-  const auto box = mesh_.bounding_box();
-  const double size = std::max({box[3] - box[0], box[4] - box[1], box[5] - box[2]});
-  const double eps = 1e-7 * size;
+  // The probe displacement is h u / max|u|: its largest nodal component is h, a
+  // millionth of the shortest reference edge, whatever the mass normalisation makes of
+  // |u| (u^T M u = 1 gives |u| ~ 1/sqrt(M): a 1 um box or rho = 1e-6 has |u| ~ 1e12,
+  // and a fixed step of 1e-7 of the body's size inverted its elements).
+  const double h = 1e-6 * shortest_edge_;
   auto free_component = [&](Index i, int c) { return prescribed_index_[i] < 0 && !(fixed_mask_[i] >> c & 1u); };
 
   std::vector<double>& u = power_u_;
@@ -562,7 +567,12 @@ double Model::estimate_max_frequency(bool warm) {
       for (int c = 0; c < 3; ++c) norm += mass_[i] * u[3 * i + c] * u[3 * i + c];
     norm = std::sqrt(norm);
     if (!(norm > 0.0)) break;
-    for (double& ui : u) ui /= norm;
+    double largest = 0.0;
+    for (double& ui : u) {
+      ui /= norm;
+      largest = std::max(largest, std::abs(ui));
+    }
+    const double eps = h / largest;  // u scaled by eps moves no node more than h
     for (int sign : {1, -1}) {
       for (Index i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c) x_[c][i] = x0[c][i] + sign * eps * u[3 * i + c];
@@ -675,14 +685,20 @@ void Model::step(double dt) {
   // forces at the actual state (the estimate's evaluations overwrote them).
   if (options_.global_step_estimate && step_count_ % options_.global_step_interval == 0) update_global_estimate(true);
   compute_internal_forces();
+  require_usable_step();
+}
+
+void Model::require_usable_step() const {
+  if (!(stable_step_ > 0.0 && std::isfinite(stable_step_)))
+    throw StableStepError(stable_step_, step_count_, time_, options_.name);
 }
 
 void Model::check_finite() const {
   for (Index i = 0; i < num_nodes(); ++i)
     for (int c = 0; c < 3; ++c)
       if (!std::isfinite(v_[c][i]) || !std::isfinite(x_[c][i]))
-        throw NonFiniteStateError(i, step_count_, time_ + previous_dt_, "velocity or position");
-  throw NonFiniteStateError(-1, step_count_, time_, "state");
+        throw NonFiniteStateError(i, step_count_, time_ + previous_dt_, "velocity or position", options_.name);
+  throw NonFiniteStateError(-1, step_count_, time_, "state", options_.name);
 }
 
 void Model::run_until(double end_time) {
@@ -690,6 +706,21 @@ void Model::run_until(double end_time) {
     const double dt = std::min(stable_step_, end_time - time_);
     step(dt);
   }
+}
+
+double estimated_model_bytes(ElementType type, double elements, double nodes) {
+  const double npe = nodes_per_element(type);
+  const double reference = type == ElementType::Hex8 ? sizeof(Hex8Reference) : sizeof(Tet4Reference);
+  // Per element: connectivity, reference data, constants, von Mises and stable step,
+  // the per-corner force scratch (3 doubles a corner), four scalars, the corner index.
+  const double per_element = npe * sizeof(Index) + reference + sizeof(SolidElementConstants) + 2 * sizeof(double) +
+                             npe * 3 * sizeof(double) + 4 * sizeof(double) + npe * sizeof(Index);
+  // Per node: reference coordinates (3), x, v, f_int, f_applied, f_coupling (15), mass,
+  // inverse and point mass (3), nodal-pressure volumes (3), the power iteration's
+  // vectors and saved state (9 + 6) as doubles; masks, indices and corner offsets.
+  const double per_node =
+      (3 + 15 + 3 + 3 + 9 + 6) * sizeof(double) + sizeof(unsigned char) + sizeof(int) + sizeof(Index);
+  return elements * per_element + nodes * per_node;
 }
 
 }  // namespace cosim::fe

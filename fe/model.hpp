@@ -96,6 +96,7 @@ struct ModelOptions {
   int global_step_interval = 1000;  // steps between re-estimates, >= 1
   int global_step_iterations = 20;  // warm-started power iterations per re-estimate, >= 1
   int threads = 1;                  // OpenMP threads for element loops
+  std::string name;                 // the body's name in errors ("" = unnamed)
 };
 
 // Energy bookkeeping at time t_n, like an explicit code's global statistics.
@@ -131,6 +132,13 @@ struct RigidVelocity {
   Vec3 at(const Vec3& x) const { return linear + angular.cross(x - centre); }
 };
 using RigidVelocityFunction = std::function<RigidVelocity(double time)>;
+
+// Bytes a Model of `elements` elements of `type` on `nodes` nodes holds once built:
+// the mesh, the per-element reference data and constants, the nodal state and
+// scratch, and the global-estimate vectors (the members below, counted by their
+// sizeof). For a budget check before a mesh is built; it leaves out what other
+// modules (contact surfaces, outputs) add.
+double estimated_model_bytes(ElementType type, double elements, double nodes);
 
 class Model {
  public:
@@ -234,6 +242,8 @@ class Model {
   void element_loop(BlockData& block, const Kernel& kernel);
   void apply_prescribed(double time);  // sets prescribed nodes to their pose
   void check_finite() const;
+  // Throws StableStepError unless stable_step_ is finite and > 0.
+  void require_usable_step() const;
   // Power iteration for the highest frequency of M^-1 K at the current positions;
   // `warm` starts from the last eigenvector for global_step_iterations iterations.
   // Leaves positions and velocities as they were; the caller re-evaluates forces.
@@ -270,6 +280,7 @@ class Model {
   // Power iteration: eigenvector estimate and scratch (allocated in initialize()).
   std::vector<double> power_u_, power_w_, power_f_;
   std::array<std::vector<double>, 3> saved_x_, saved_v_;
+  double shortest_edge_ = 0.0;     // shortest reference element edge (m): sizes the power-iteration probe
   double element_min_step_ = 0.0;  // min over elements of the kernels' (damped) steps
 
   double stable_step_ = 0.0;

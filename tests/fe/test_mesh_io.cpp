@@ -185,6 +185,29 @@ TEST(MeshIo, MalformedMshReportsFileAndLine) {
   EXPECT_NE(msh_error("").find("empty"), std::string::npos);
 }
 
+// The header counts and tag ranges are checked against what the blocks hold: a wrong
+// count names the header's line, not a later symptom (or nothing at all).
+TEST(MeshIo, MshHeaderCountsMustMatchTheBlocks) {
+  const std::string more_nodes = msh_error(replace_once(kOneHexMsh, "1 8 1 8\n", "1 9 1 8\n"));
+  EXPECT_NE(more_nodes.find("bad.msh:5:"), std::string::npos) << more_nodes;
+  EXPECT_NE(more_nodes.find("announces 9 nodes"), std::string::npos) << more_nodes;
+  const std::string fewer_nodes = msh_error(replace_once(kOneHexMsh, "1 8 1 8\n", "1 7 1 8\n"));
+  EXPECT_NE(fewer_nodes.find("bad.msh:6:"), std::string::npos) << fewer_nodes;
+  EXPECT_NE(fewer_nodes.find("more nodes than the $Nodes header's 7"), std::string::npos) << fewer_nodes;
+  const std::string tag_range = msh_error(replace_once(kOneHexMsh, "1 8 1 8\n", "1 8 1 7\n"));
+  EXPECT_NE(tag_range.find("bad.msh:14:"), std::string::npos) << tag_range;
+  EXPECT_NE(tag_range.find("node tag 8 outside the header's range 1..7"), std::string::npos) << tag_range;
+  const std::string more_elements = msh_error(replace_once(kOneHexMsh, "1 1 1 1\n", "1 2 1 1\n"));
+  EXPECT_NE(more_elements.find("bad.msh:25:"), std::string::npos) << more_elements;
+  EXPECT_NE(more_elements.find("announces 2 elements"), std::string::npos) << more_elements;
+  const std::string element_tag = msh_error(replace_once(kOneHexMsh, "1 1 1 1\n", "1 1 2 2\n"));
+  EXPECT_NE(element_tag.find("bad.msh:27:"), std::string::npos) << element_tag;
+  EXPECT_NE(element_tag.find("element tag 1 outside"), std::string::npos) << element_tag;
+  // A huge announced count is a count mismatch, not a huge allocation.
+  const std::string huge = msh_error(replace_once(kOneHexMsh, "1 8 1 8\n", "1 2000000000 1 8\n"));
+  EXPECT_NE(huge.find("announces 2000000000 nodes"), std::string::npos) << huge;
+}
+
 TEST(MeshIo, GmshGeneratedMeshes) {
   if (std::system("gmsh --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "gmsh not on PATH";
   ScratchDir dir;
