@@ -69,6 +69,10 @@ cosim_app_test_suite(scene cosim_scene
 )
 # test_schema reads the JSON writer's output back as YAML.
 target_link_libraries(test_scene PRIVATE yaml-cpp)
+cosim_app_test_suite(model cosim_model
+  model/test_fe_mesh_builder.cpp
+  model/test_scene_model.cpp
+)
 cosim_app_test_suite(run cosim_run
   run/test_progress.cpp
   run/test_run_loop.cpp

@@ -6,7 +6,9 @@
 #include <optional>
 
 #include "fe/error.hpp"
+#include "fe/stable_time_step.hpp"
 #include "rigid/error.hpp"
+#include "src/common/text.hpp"
 #include "src/model/fe_mesh_builder.hpp"
 #include "src/model/model_error.hpp"
 #include "src/model/node_selection.hpp"
@@ -150,6 +152,7 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     options.global_step_interval = sim_spec.global_step_interval;
     options.global_step_iterations = sim_spec.global_step_iterations;
     options.threads = sim_spec.threads;
+    options.name = b.name;
     fe::BlockSettings block{b.material, effective_tet_formulation(b), b.hourglass};
     const fe::Index n = mesh.num_nodes();
     try {
@@ -173,6 +176,17 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
       for (fe::Index i : nodes) model.add_point_mass(i, m / static_cast<double>(nodes.size()));
     // Initial velocity on the free components only (fixed and attached nodes start at rest).
     const Vector3d v0 = to_vector(b.initial_velocity_m_s);
+    // A body at or above its dilatational wave speed c (Table 1) cannot be resolved by
+    // the explicit step and its contacts (the impact outruns the elements' signal
+    // speed), and a huge velocity (1e300 m/s) sends positions past their precision in
+    // one step, which surfaced as "dt must be > 0": refuse it here, naming the key.
+    const double c =
+        fe::dilatational_wave_speed(b.material.youngs_modulus, b.material.density, b.material.poisson_ratio);
+    if (!(v0.stableNorm() < c))
+      throw SceneRuntimeError(k + ".initial_velocity_m_s",
+                              "|v| = " + format_number(v0.stableNorm(), 6) +
+                                  " m/s is out of range: it must be below the body's dilatational wave speed c = " +
+                                  format_number(c, 6) + " m/s (E, nu, rho of its material)");
     if (v0.squaredNorm() > 0.0)
       for (fe::Index i = 0; i < n; ++i) {
         Vector3d v = v0;
@@ -318,6 +332,12 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
 
   try {
     sim_->initialize();
+  } catch (const fe::InvertedElementError& e) {
+    throw fe_state_error(e);
+  } catch (const fe::NonFiniteStateError& e) {
+    throw fe_state_error(e);
+  } catch (const fe::StableStepError& e) {
+    throw fe_state_error(e);
   } catch (const fe::Error& e) {
     throw SceneRuntimeError("fe_bodies", e.what());
   } catch (const coupling::ContactError& e) {
@@ -341,7 +361,22 @@ int SceneModel::rigid_index(const std::string& name) const {
 
 void SceneModel::advance(double end_time) {
   apply_loads(sim_->time());
-  sim_->step(std::min(sim_->next_time_step(), end_time - sim_->time()));
+  try {
+    sim_->step(std::min(sim_->next_time_step(), end_time - sim_->time()));
+  } catch (const fe::InvertedElementError& e) {
+    throw fe_state_error(e);
+  } catch (const fe::NonFiniteStateError& e) {
+    throw fe_state_error(e);
+  } catch (const fe::StableStepError& e) {
+    throw fe_state_error(e);
+  }
+}
+
+template <class EngineError>
+FeStateError SceneModel::fe_state_error(const EngineError& e) const {
+  const int f = fe_index(e.body());
+  return FeStateError(f >= 0 ? list_key("fe_bodies", static_cast<std::size_t>(f)) : std::string(), e.body(), e.step(),
+                      e.time(), e.reason());
 }
 
 Vector3d SceneModel::body_center(int fe_body, int rigid_body) const {

@@ -65,6 +65,10 @@ class SceneModel {
   std::vector<double> probe_values(std::size_t probe) const;
 
  private:
+  // An engine's InvertedElementError / NonFiniteStateError as FeStateError naming the
+  // body's setting, the body, the step and the time.
+  template <class EngineError>
+  FeStateError fe_state_error(const EngineError& e) const;
   struct AppliedLoad {
     int body;                      // FE body index
     std::vector<fe::Index> nodes;  // the load is split equally over them
