@@ -5,9 +5,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 
 #include "src/common/error.hpp"
+#include "src/scene/yaml_tree.hpp"
 
 namespace cosim::app {
 
@@ -88,6 +90,8 @@ const MarkerColumns* ChannelMap::find_marker(const std::string& name) const {
 ChannelMap load_channel_map(const std::string& path) {
   MapReader r{path};
   YAML::Node root;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw map_error(path, 0, 0, "", "is a directory, not a channel map");
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
@@ -95,6 +99,7 @@ ChannelMap load_channel_map(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw map_error(path, e.mark.line + 1, e.mark.column + 1, "", e.msg);
   }
+  scene_detail::check_tree_limits(root, path, "the channel map");  // the scene's alias and depth limits
   ChannelMap m;
   m.file = path;
   r.only_keys(root, "", {"time_column", "markers", "channel", "frame", "release"});
@@ -163,8 +168,9 @@ ChannelMap load_channel_map(const std::string& path) {
   }
   if (const YAML::Node n = frame["frames"]) {
     const double v = r.number(n, "frame.frames");
-    if (v < 1 || v != std::floor(v)) r.fail(n, "frame.frames", "must be an integer >= 1");
+    if (v < 1 || v != std::floor(v) || v > 1e9) r.fail(n, "frame.frames", "must be an integer in [1, 1e9]");
     m.frame_fit_frames = static_cast<int>(v);
+    m.frame_fit_frames_where = r.where(n);
   }
   if (const YAML::Node n = frame["capture_gravity"]) {
     const std::array<double, 3> g = r.vec3(n, "frame.capture_gravity");

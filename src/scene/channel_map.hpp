@@ -54,6 +54,7 @@ struct ChannelMap {
   std::vector<std::string> frame_markers;
   std::vector<std::array<double, 3>> nominal_m;  // per frame marker, scene frame (m)
   int frame_fit_frames = 1;
+  std::string frame_fit_frames_where;                    // file:line:col of frame.frames ("" = the default)
   std::optional<std::array<double, 3>> capture_gravity;  // unit vector, CSV frame
   enum class Release { Displacement, Time } release = Release::Displacement;
   double release_threshold_m = 5e-4;

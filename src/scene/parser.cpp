@@ -26,6 +26,7 @@ SceneSpec parse_scene(const std::string& text, const std::string& name, const st
     const Location l = location_of(ex.mark);
     throw SceneError(name, l.line, l.column, "", "YAML error: " + ex.msg);
   }
+  check_tree_limits(root, name, "the scene");  // before any walk: an alias bomb stops here
   std::map<std::string, Location> parameter_at;
   SceneParameters params = take_parameters(root, name, parameter_at);
   const std::vector<std::string> tree_overrides = set_parameters(params, overrides, name);
@@ -49,6 +50,7 @@ SceneSpec parse_scene(const std::string& text, const std::string& name, const st
   std::vector<OverrideRecord> records;
   for (const std::string& arg : tree_overrides)
     for (OverrideRecord& record : apply_override(root, arg, name)) records.push_back(std::move(record));
+  if (!tree_overrides.empty()) check_tree_limits(root, name, "the scene with its --set values");
   substitute_parameters(root, params, name, "");
 
   Context ctx(name, records);
@@ -65,6 +67,11 @@ SceneSpec parse_scene(const std::string& text, const std::string& name, const st
 }
 
 SceneSpec load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  // An ifstream opens a directory and reads it as empty: "missing key simulation".
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError(path, 0, 0, "", "is a directory, not a scene file (give the .yaml file)");
+  if (!std::filesystem::exists(path, ec)) throw SceneError(path, 0, 0, "", "cannot read the scene file: no such file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path, 0, 0, "", "cannot read the scene file");
   std::ostringstream text;

@@ -88,4 +88,41 @@ void Context::fail(const std::string& path, const std::string& message) const {
   fail_at(path, {1, 1}, message);
 }
 
+namespace {
+
+// Counts `node` and what it holds, aliases expanded; returns false (with `at` the mark
+// of the node where it stopped) once a limit is crossed.
+bool count_within_limits(const YAML::Node& node, int depth, long& count, YAML::Mark& at, bool& too_deep) {
+  if (++count > kMaxSceneNodes || depth > kMaxSceneDepth) {
+    too_deep = depth > kMaxSceneDepth;
+    at = node.Mark();
+    return false;
+  }
+  if (node.IsSequence()) {
+    for (const YAML::Node& child : node)
+      if (!count_within_limits(child, depth + 1, count, at, too_deep)) return false;
+  } else if (node.IsMap()) {
+    for (const auto& entry : node) {
+      ++count;  // the key
+      if (!count_within_limits(entry.second, depth + 1, count, at, too_deep)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void check_tree_limits(const YAML::Node& root, const std::string& file, const std::string& what) {
+  long count = 0;
+  YAML::Mark at = YAML::Mark::null_mark();
+  bool too_deep = false;
+  if (count_within_limits(root, 0, count, at, too_deep)) return;
+  const Location l = location_of(at);
+  const std::string reason =
+      too_deep ? "nests deeper than " + std::to_string(kMaxSceneDepth) + " levels"
+               : "expands to more than " + std::to_string(kMaxSceneNodes) +
+                     " YAML nodes with its aliases expanded (nested *aliases multiply; a scene needs a few thousand)";
+  throw SceneError(file, l.line, l.column, "", what + " " + reason);
+}
+
 }  // namespace cosim::app::scene_detail

@@ -58,6 +58,18 @@ class Context {
   std::map<std::string, Location> locations_;
 };
 
+// ---- resource limits -------------------------------------------------------------------
+// A scene tree is walked several times (parameters, validation, reading); YAML aliases
+// share nodes, so a few lines of nested aliases ("billion laughs") expand to an
+// exponential number of nodes in those walks. The tree is counted once with its
+// aliases expanded, stopping at the limit: more than kMaxSceneNodes nodes or nesting
+// deeper than kMaxSceneDepth is a SceneError at the node where the limit was crossed.
+// A real scene has a few thousand nodes and a depth below 10.
+inline constexpr long kMaxSceneNodes = 100'000;
+inline constexpr int kMaxSceneDepth = 64;
+// `what` names where the tree came from in the message ("the scene", "--set ...").
+void check_tree_limits(const YAML::Node& root, const std::string& file, const std::string& what);
+
 // ---- the steps of parse_scene() ------------------------------------------------------
 // Parameters (src/scene/scene_parameters.cpp): takes the `parameters` map out of the
 // tree and declares its entries (`where` receives each one's location); applies the

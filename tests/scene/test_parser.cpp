@@ -254,6 +254,45 @@ TEST(SceneParser, LoadSceneUnreadableFile) {
   }
 }
 
+// A directory given as the scene is named as such (an ifstream reads it as an empty
+// file, which reported "missing key simulation").
+TEST(SceneParser, LoadSceneDirectory) {
+  cosim::test::TempDir dir("scene-dir");
+  try {
+    load_scene(dir.path().string());
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_TRUE(contains(e.what(), "is a directory, not a scene file")) << e.what();
+  }
+}
+
+// Nested aliases ("billion laughs") expand exponentially in the tree's walks; the count
+// stops at kMaxSceneNodes, so the refusal is immediate and names where it stopped.
+TEST(SceneParser, AliasBombAndDeepNestingAreRefused) {
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int k = 1; k <= 9; ++k) {  // a9 expands to 10^10 nodes
+    // Built with append(): GCC 12 warns falsely (-Wrestrict) on "x" + std::string.
+    const std::string previous = std::to_string(k - 1), name = std::to_string(k);
+    bomb.append("a").append(name).append(": &a").append(name).append(" [");
+    for (int i = 0; i < 10; ++i) bomb.append(i ? ", *a" : "*a").append(previous);
+    bomb.append("]\n");
+  }
+  const SceneError e = parse_error(std::string(kMinimal) + bomb);
+  EXPECT_TRUE(contains(e.message(), "expands to more than 100000 YAML nodes")) << e.what();
+  EXPECT_GT(e.line(), 2);  // at the node where the count crossed the limit
+
+  std::string deep = "x: ";
+  for (int k = 0; k < 80; ++k) deep += "[";
+  for (int k = 0; k < 80; ++k) deep += "]";
+  const SceneError d = parse_error(std::string(kMinimal) + deep + "\n");
+  EXPECT_TRUE(contains(d.message(), "nests deeper than 64 levels")) << d.what();
+  EXPECT_EQ(d.line(), 3);
+  // A --set value is counted too.
+  const SceneError o = parse_error(kMinimal, {"description=" + deep.substr(3)});
+  EXPECT_TRUE(contains(o.message(), "nests deeper than 64 levels")) << o.what();
+}
+
 // ---- helpers ----------------------------------------------------------------------------
 
 TEST(SceneHelpers, EditDistanceAndSuggestions) {
@@ -304,6 +343,32 @@ TEST(SceneCommands, CheckSceneJsonAndErrors) {
   r = cosim::test::run_command({COSIM_BINARY, "check-scene", (dir.path() / "bad.yaml").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(contains(r.err, "bad.yaml:1:1: simulaton: unknown key")) << r.err;
+}
+
+// check-scene builds the meshes: it prints their quality and refuses an inverted one.
+TEST(SceneCommands, CheckSceneReportsMeshQuality) {
+  if (!scene_commands_registered()) GTEST_SKIP() << "check-scene is not registered in main.cpp yet";
+  cosim::test::TempDir dir("check-scene-mesh");
+  const fs::path scene = dir.path() / "box.yaml";
+  std::ofstream(scene) << box_scene("");
+  auto r = cosim::test::run_command({COSIM_BINARY, "check-scene", scene.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "mesh a: 1 hex8 elements, 8 nodes; scaled Jacobian 1..1, edges 1..1 m, max aspect 1"))
+      << r.out;
+  // A unit hex with its corner (1, 1, 1) pushed in to (0.3, 0.3, 0.3): positive volume,
+  // a negative corner Jacobian.
+  std::ofstream(dir.path() / "folded.inp") << "*NODE\n1, 0, 0, 0\n2, 1, 0, 0\n3, 1, 1, 0\n4, 0, 1, 0\n"
+                                              "5, 0, 0, 1\n6, 1, 0, 1\n7, 0.3, 0.3, 0.3\n8, 0, 1, 1\n"
+                                              "*ELEMENT, TYPE=C3D8R, ELSET=all\n1, 1, 2, 3, 4, 5, 6, 7, 8\n";
+  std::ofstream(dir.path() / "folded.yaml")
+      << "simulation: {end_time_s: 1}\nfe_bodies:\n  - name: f\n    mesh: {file: folded.inp}\n";
+  r = cosim::test::run_command({COSIM_BINARY, "check-scene", (dir.path() / "folded.yaml").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_TRUE(contains(r.err, "fe_bodies.0.mesh: 1 of 1 elements are inverted or degenerate")) << r.err;
+  r = cosim::test::run_command({COSIM_BINARY, "check-scene", dir.path().string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.err, "is a directory")) << r.err;
 }
 
 TEST(SceneCommands, SceneSchemaPrintsMarkdown) {
