@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "fe/modal.hpp"
+#include "src/common/text.hpp"
 #include "src/run/probe_sampler.hpp"
 #include "src/run/scene_runtime.hpp"
 #include "src/run/stop_token.hpp"
@@ -133,7 +134,9 @@ double first_bending_omega(const SceneSpec& spec, int body) {
   const fe::ModalResult modes = fe::compute_modes(runtime.fe_model(body), 6);
   for (std::size_t m = 0; m < modes.kinds.size(); ++m)
     if (modes.kinds[m] == fe::ModeKind::Bending) return modes.angular_frequencies[m];
-  throw std::invalid_argument("fe_bodies." + std::to_string(body) + ": none of the 6 lowest modes is a bending mode");
+  ErrorContext where;
+  where.key = "fe_bodies." + std::to_string(body);
+  throw StudyError(where, "none of the 6 lowest modes is a bending mode");
 }
 
 double sdof_detectable_zeta(double threshold, double periods) {
@@ -154,9 +157,9 @@ CriticalResult critical_alpha(const SceneSpec& spec, const CriticalOptions& o,
   const ProbeChoice choice = choose_probe(spec, o.body, o.probe);
   const auto& g = spec.simulation.gravity;
   if (g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0)
-    throw std::invalid_argument(
-        "simulation.gravity: the criterion needs a free vibration about the initial state (rest position u = 0), "
-        "but gravity is on; use an impulse scene or set simulation.gravity to [0, 0, 0]");
+    throw InvalidStudyInput("simulation.gravity",
+                            "the criterion needs a free vibration about the initial state (rest position u = 0), "
+                            "but gravity is on; use an impulse scene or set simulation.gravity to [0, 0, 0]");
 
   CriticalResult result;
   result.omega1 = first_bending_omega(spec, choice.body);
@@ -188,12 +191,12 @@ CriticalResult critical_alpha(const SceneSpec& spec, const CriticalOptions& o,
     r.end_time_s = h.time_s.back();
     r.steps = h.steps;
     if (r.peak_m <= 0.0)
-      throw std::invalid_argument("the probe " + spec.probes[choice.probe].name +
-                                  " does not move: the scene needs an initial velocity or a load");
+      throw StudyError("the probe " + spec.probes[choice.probe].name +
+                       " does not move: the scene needs an initial velocity or a load");
     result.runs.push_back(r);
     if (on_run) on_run(r);
     if (static_cast<int>(result.runs.size()) > o.max_runs)
-      throw std::runtime_error("damping critical: no bracket within " + std::to_string(o.max_runs) + " runs");
+      throw StudyError("damping critical: no bracket within " + std::to_string(o.max_runs) + " runs");
     return r.oscillatory;
   };
 
@@ -377,7 +380,9 @@ FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredCh
                       const SceneSpec* validation_spec, const MeasuredChannel* validation_record,
                       const std::function<void(const FitProgress&)>& on_evaluation) {
   if (o.parameters.empty()) throw InvalidStudyInput("parameters", "nothing to fit");
-  if (!(o.sample_every_s > 0.0)) throw InvalidStudyInput("sample_every_s", "sample interval must be > 0 s");
+  if (!(o.sample_every_s > 0.0 && std::isfinite(o.sample_every_s)))
+    throw InvalidStudyInput("sample_every_s",
+                            "sample interval must be finite and > 0 s, got " + format_number(o.sample_every_s));
   if (!(o.confidence > 0.0 && o.confidence < 1.0)) throw InvalidStudyInput("confidence", "must be in (0, 1)");
   const ProbeChoice choice = choose_probe(spec, o.body, spec.probes.at(probe).name);
   const int body = choice.body;
@@ -385,6 +390,11 @@ FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredCh
     return std::find(o.parameters.begin(), o.parameters.end(), p) != o.parameters.end();
   };
   const bool fit_t0 = fitted(FitParameter::TimeOffset);
+  // A negative or zero bound would fix t0 at 0 while the report says it was fitted.
+  if (!(std::isfinite(o.bounds.t0_max_s) && o.bounds.t0_max_s >= 0.0) || (fit_t0 && o.bounds.t0_max_s == 0.0))
+    throw InvalidStudyInput("t0_max_s", std::string("the bound on |t0| must be finite and ") +
+                                            (fit_t0 ? "> 0 s when t0 is fitted" : ">= 0 s") + ", got " +
+                                            format_number(o.bounds.t0_max_s));
   const double t0_max = fit_t0 ? o.bounds.t0_max_s : 0.0;
 
   const FeBodySpec& b0 = spec.fe_bodies[static_cast<std::size_t>(body)];
@@ -401,9 +411,20 @@ FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredCh
     if (p == FitParameter::E) axes.push_back({p, std::log(E0 / o.bounds.E_factor), std::log(E0 * o.bounds.E_factor)});
   }
 
+  // Nelder-Mead's first simplex is n + 1 runs: a smaller budget would still spend them.
+  const int simplex_runs = static_cast<int>(axes.size()) + 1;
+  if (o.max_evaluations < simplex_runs)
+    throw InvalidStudyInput("max_evaluations", "must be >= " + std::to_string(simplex_runs) +
+                                                   " (the first simplex of " + std::to_string(axes.size()) +
+                                                   " fitted parameter" + (axes.size() == 1 ? "" : "s") + " takes " +
+                                                   std::to_string(simplex_runs) + " runs), got " +
+                                                   std::to_string(o.max_evaluations));
   const Misfit misfit(record, o.before_release_s);
-  if (misfit.samples() < 8)
-    throw std::invalid_argument(record.file + ": fewer than 8 samples to fit after the release");
+  if (misfit.samples() < 8) {
+    ErrorContext where;
+    where.file = record.file;
+    throw StudyError(where, "fewer than 8 samples to fit after the release");
+  }
   const double end_time = misfit.end_time() + t0_max + o.sample_every_s;
 
   FitResult result;

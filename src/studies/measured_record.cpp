@@ -5,9 +5,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "src/common/text.hpp"
+#include "src/studies/study_input.hpp"
 
 namespace cosim::app {
 
@@ -35,6 +37,8 @@ std::size_t CsvTable::column(const std::string& name, const std::string& where) 
 }
 
 CsvTable read_csv_table(const std::string& path) {
+  std::error_code ec;  // an ifstream opens a directory and reads it as an empty file
+  if (std::filesystem::is_directory(path, ec)) throw DataError(path, 0, 0, "is a directory, not a record file");
   std::ifstream in(path);
   if (!in) throw DataError(path, 0, 0, "cannot read the file");
   CsvTable t;
@@ -76,8 +80,7 @@ CsvTable read_csv_table(const std::string& path) {
 }
 
 RigidTransform fit_rigid_transform(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to) {
-  if (from.size() != to.size() || from.size() < 3)
-    throw std::invalid_argument("rigid fit: needs at least 3 point pairs");
+  if (from.size() != to.size() || from.size() < 3) throw StudyError("rigid fit: needs at least 3 point pairs");
   const double n = static_cast<double>(from.size());
   Eigen::Vector3d cf = Eigen::Vector3d::Zero(), ct = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < from.size(); ++i) {
@@ -90,7 +93,7 @@ RigidTransform fit_rigid_transform(const std::vector<Eigen::Vector3d>& from, con
   for (std::size_t i = 0; i < from.size(); ++i) H += (from[i] - cf) * (to[i] - ct).transpose();
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Vector3d s = svd.singularValues();
-  if (s[1] <= 1e-12 * std::max(s[0], 1e-300)) throw std::invalid_argument("rigid fit: the points are collinear");
+  if (s[1] <= 1e-12 * std::max(s[0], 1e-300)) throw StudyError("rigid fit: the points are collinear");
   Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
   D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
   RigidTransform t;
@@ -123,10 +126,17 @@ MeasuredChannel read_measured_channel(const std::string& csv_path, const Channel
   MeasuredChannel out;
   out.file = csv_path;
   if (map.frame == ChannelMap::Frame::Rigid) {
-    const std::size_t frames = std::min<std::size_t>(static_cast<std::size_t>(map.frame_fit_frames), rows);
+    const std::size_t frames = static_cast<std::size_t>(map.frame_fit_frames);
     std::vector<Eigen::Vector3d> measured;
     for (const auto& name : map.frame_markers) {
-      const auto cols = marker_series(*map.find_marker(name));
+      const auto cols = marker_series(*map.find_marker(name));  // a missing column is named first
+      // Averaging fewer frames than asked would change the fitted frame (and the fit)
+      // without a word: refuse.
+      if (frames > rows) {
+        const std::string& where = map.frame_fit_frames_where.empty() ? map.file : map.frame_fit_frames_where;
+        throw Error({}, where + ": frame.frames: " + std::to_string(frames) + " frames asked for the frame fit, but " +
+                            csv_path + " has " + std::to_string(rows) + " rows; give at most " + std::to_string(rows));
+      }
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       for (std::size_t k = 0; k < frames; ++k) mean += position(cols, k) / static_cast<double>(frames);
       measured.push_back(mean);
@@ -137,7 +147,7 @@ MeasuredChannel read_measured_channel(const std::string& csv_path, const Channel
       const RigidTransform t = fit_rigid_transform(measured, nominal);
       out.rotation = t.rotation;
       out.frame_fit_rms_m = t.rms_m;
-    } catch (const std::invalid_argument& e) {
+    } catch (const StudyError& e) {
       throw DataError(map.file, 0, 0, std::string("frame: ") + e.what());
     }
     if (const auto& g = map.capture_gravity)

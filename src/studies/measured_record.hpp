@@ -63,7 +63,7 @@ MeasuredChannel read_measured_channel(const std::string& csv_path, const Channel
 
 // Rotation R and translation t minimising sum |R p_i + t - q_i|^2 (Kabsch 1976, with
 // the reflection guard det R = +1; Umeyama 1991 without scale). At least 3 points,
-// not collinear (std::invalid_argument otherwise).
+// not collinear (StudyError, src/studies/study_input.hpp, otherwise).
 struct RigidTransform {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();

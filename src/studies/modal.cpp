@@ -267,6 +267,12 @@ ModalStudyResult run_modal_study(const ModalStudyOptions& o) {
     if (e.parameter() != "count") throw;
     throw_as_input(e, "modes");
   }
+  // A frequency out of double range (a material or mesh size near its limits) is
+  // refused, not printed as inf or nan.
+  for (std::size_t m = 0; m < r.modes.frequencies_hz.size(); ++m)
+    if (!std::isfinite(r.modes.frequencies_hz[m]) || !std::isfinite(r.modes.angular_frequencies[m]))
+      throw StudyError("mode " + std::to_string(m + 1) + " has frequency " + num(r.modes.frequencies_hz[m]) +
+                       " Hz, outside double precision (check the material's E and rho and the mesh size)");
   if (!o.export_inp.empty()) {
     try {
       r.exported_mesh = write_calculix_frequency_deck(model, o.export_inp, deck);

@@ -5,23 +5,25 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "src/studies/study_input.hpp"
+
 namespace cosim::app {
 
 RingDown analyse_ring_down(std::span<const double> time_s, std::span<const std::array<double, 3>> displacement_m,
                            const RingDownOptions& options) {
   if (time_s.size() != displacement_m.size())
-    throw std::invalid_argument("ring-down analysis: " + std::to_string(time_s.size()) + " times but " +
-                                std::to_string(displacement_m.size()) + " displacements");
+    throw StudyError("ring-down analysis: " + std::to_string(time_s.size()) + " times but " +
+                     std::to_string(displacement_m.size()) + " displacements");
   if (!(options.settle_fraction > 0.0 && options.settle_fraction < 1.0))
-    throw std::invalid_argument("ring-down analysis: settle_fraction must be in (0, 1)");
+    throw StudyError("ring-down analysis: settle_fraction must be in (0, 1)");
   if (!(options.threshold_fraction >= 0.0 && options.threshold_fraction < 1.0))
-    throw std::invalid_argument("ring-down analysis: threshold_fraction must be in [0, 1)");
+    throw StudyError("ring-down analysis: threshold_fraction must be in [0, 1)");
   std::size_t first = 0;
   while (first < time_s.size() && time_s[first] < 0.0) ++first;
   const std::size_t n = time_s.size() - first;
-  if (n < 4) throw std::invalid_argument("ring-down analysis: fewer than 4 samples after the release");
+  if (n < 4) throw StudyError("ring-down analysis: fewer than 4 samples after the release");
   for (std::size_t k = 1; k < time_s.size(); ++k)
-    if (!(time_s[k] > time_s[k - 1])) throw std::invalid_argument("ring-down analysis: times must increase");
+    if (!(time_s[k] > time_s[k - 1])) throw StudyError("ring-down analysis: times must increase");
   const auto t = time_s.subspan(first);
   const auto d = displacement_m.subspan(first);
 

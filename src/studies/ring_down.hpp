@@ -49,7 +49,7 @@ struct RingDown {
   std::string zeta_not_applicable;
 };
 
-// Throws std::invalid_argument for mismatched sizes, fewer than 4 samples after t = 0,
+// Throws StudyError (src/studies/study_input.hpp) for mismatched sizes, fewer than 4 samples after t = 0,
 // non-increasing times or options out of range.
 RingDown analyse_ring_down(std::span<const double> time_s, std::span<const std::array<double, 3>> displacement_m,
                            const RingDownOptions& options = {});

@@ -175,6 +175,20 @@ ElementStepResult compute_element_step(const ElementStepOptions& o) {
   r.lengths = o.lengths;
   r.step = fe::reference_element_stable_step(element, L[0], L[1], L[2], o.E, o.rho, o.nu);
   r.steps_per_ms = 1e-3 / r.step.critical_step;  // number of steps to cover 1 ms (Table 2)
+  // Inputs in range can still give results outside double precision (1e-320 m has
+  // Le = A / Lmax underflow to 0, E = 1e308 a wave speed of inf): refuse them rather than
+  // print Le = 0 or dt = inf. A result must be a normal (not denormal) number > 0.
+  auto require_usable = [](double value, const char* input, const char* what, const char* unit) {
+    if (!(std::isnormal(value) && value > 0.0))
+      throw InvalidStudyInput(input, std::string("the inputs give ") + what + " = " +
+                                         (std::isnan(value) ? std::string("nan") : num(value)) + " " + unit +
+                                         ", outside double precision (normal numbers > 0); use values nearer 1 in "
+                                         "SI units");
+  };
+  require_usable(r.step.characteristic_length, "lengths", "Le", "m");
+  require_usable(r.step.wave_speed, "E", "c", "m/s");
+  require_usable(r.step.critical_step, "lengths", "dt_c", "s");
+  require_usable(r.steps_per_ms, "lengths", "steps per ms", "");
   return r;
 }
 

@@ -12,10 +12,12 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "src/scene/parser.hpp"
 #include "src/studies/damping.hpp"
 #include "src/studies/measured_record.hpp"
+#include "src/studies/study_input.hpp"
 #include "tests/support/run_command.hpp"
 
 namespace cosim::app {
@@ -74,7 +76,8 @@ TEST(DampingCritical, RejectsASceneWithGravity) {
   try {
     critical_alpha(spec, {});
     FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidStudyInput& e) {  // an app::Error naming the scene key
+    EXPECT_EQ(e.input(), "simulation.gravity");
     EXPECT_NE(std::string(e.what()).find("simulation.gravity"), std::string::npos) << e.what();
   }
 }
@@ -96,8 +99,7 @@ TEST(RigidFrameFit, RecoversARotationAndTranslation) {
   EXPECT_LT((fit.rotation - R).norm(), 1e-12);
   EXPECT_LT((fit.translation - t).norm(), 1e-12);
   EXPECT_LT(fit.rms_m, 1e-12);
-  EXPECT_THROW(fit_rigid_transform({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}),
-               std::invalid_argument);
+  EXPECT_THROW(fit_rigid_transform({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}), StudyError);
 }
 
 // A synthetic motion-capture record of the beam released under gravity: the solver's
@@ -187,9 +189,11 @@ TEST(DampingFit, RecoversAlphaAndELong) {
 
 TEST(DampingFit, ParsesTheParameterList) {
   EXPECT_EQ(parse_fit_parameters("alpha,E,beta,t0").size(), 4u);
-  EXPECT_THROW(parse_fit_parameters("alpha,gamma"), std::invalid_argument);
-  EXPECT_THROW(parse_fit_parameters("alpha,alpha"), std::invalid_argument);
-  EXPECT_THROW(parse_fit_parameters("E,t0"), std::invalid_argument);  // no damping parameter
+  // InvalidStudyInput is an app::Error (one root type with context for every error).
+  static_assert(std::is_base_of_v<Error, InvalidStudyInput> && std::is_base_of_v<Error, StudyError>);
+  EXPECT_THROW(parse_fit_parameters("alpha,gamma"), Error);
+  EXPECT_THROW(parse_fit_parameters("alpha,alpha"), Error);
+  EXPECT_THROW(parse_fit_parameters("E,t0"), Error);  // no damping parameter
 }
 
 // ---- bad inputs: one line on stderr naming the place, exit 1, nothing on stdout --------
@@ -265,6 +269,41 @@ TEST(DampingFitErrors, UnknownMapKeyNamesLineAndColumn) {
   std::ofstream(dir.path() / "map.yaml") << "time_column: t_s\nmarkerz: {}\n";
   expect_one_line_error(run_fit(source_dir + "/data/realbeam/gravity_a.csv", dir.path() / "map.yaml"),
                         "map.yaml:2:1: markerz: unknown key");
+}
+
+// frame.frames beyond the record's rows was clamped to the rows (which changed the
+// frame fit and so the fit) without a word; it is refused with both figures.
+TEST(DampingFitErrors, MoreFramesThanRowsIsRefused) {
+  TempDir dir("cosim-damping");
+  std::ifstream in(source_dir + "/data/realbeam/map.yaml");
+  std::stringstream map;
+  map << in.rdbuf();
+  std::string text = map.str();
+  text.replace(text.find("frames: 10"), 10, "frames: 100000");
+  std::ofstream(dir.path() / "map.yaml") << text;
+  const auto r = run_fit(source_dir + "/data/realbeam/gravity_a.csv", dir.path() / "map.yaml");
+  expect_one_line_error(r, "frame.frames: 100000 frames asked for the frame fit, but ");
+  EXPECT_NE(r.err.find("has 500 rows; give at most 500"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("map.yaml:"), std::string::npos) << r.err;
+}
+
+// Flags the fit would have bent silently: --t0-max < 0 fixed t0 at 0 while fitting
+// it, --max-evals below the first simplex still ran the simplex.
+TEST(DampingFitErrors, BoundsAndBudgetOutOfRangeAreRefused) {
+  auto fit = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"damping",    "fit",
+                                  "--scene",    source_dir + "/scenes/realbeam.yaml",
+                                  "--measured", source_dir + "/data/realbeam/gravity_a.csv",
+                                  "--map",      source_dir + "/data/realbeam/map.yaml"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_cosim(args);
+  };
+  expect_one_line_error(fit({"--fit", "alpha,t0", "--t0-max", "-1"}),
+                        "--t0-max: the bound on |t0| must be finite and > 0 s when t0 is fitted, got -1");
+  expect_one_line_error(fit({"--t0-max", "-1"}), "--t0-max: the bound on |t0| must be finite and >= 0 s, got -1");
+  expect_one_line_error(fit({"--max-evals", "0"}), "--max-evals: must be >= 2 (the first simplex of 1 fitted");
+  expect_one_line_error(fit({"--fit", "alpha,E", "--max-evals", "2"}), "--max-evals: must be >= 3");
+  expect_one_line_error(fit({"--sample-every", "inf"}), "--sample-every: sample interval must be finite");
 }
 
 }  // namespace

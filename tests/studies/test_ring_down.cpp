@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "src/studies/ring_down.hpp"
+#include "src/studies/study_input.hpp"
 
 namespace cosim::app {
 namespace {
@@ -79,12 +80,12 @@ TEST(RingDown, SaysWhyAnOverdampedResponseHasNoDecrement) {
 TEST(RingDown, RejectsBadInput) {
   std::vector<double> t{0.0, 0.1, 0.1, 0.3, 0.4};
   std::vector<std::array<double, 3>> d(5, {0.0, 0.0, 0.0});
-  EXPECT_THROW(analyse_ring_down(t, d), std::invalid_argument);  // times do not increase
+  EXPECT_THROW(analyse_ring_down(t, d), StudyError);  // times do not increase
   t = {0.0, 0.1, 0.2};
   d.resize(3);
-  EXPECT_THROW(analyse_ring_down(t, d), std::invalid_argument);  // too short
+  EXPECT_THROW(analyse_ring_down(t, d), StudyError);  // too short
   d.resize(2);
-  EXPECT_THROW(analyse_ring_down(t, d), std::invalid_argument);  // sizes differ
+  EXPECT_THROW(analyse_ring_down(t, d), StudyError);  // sizes differ
 }
 
 }  // namespace
