@@ -302,9 +302,10 @@ void register_damping_command(CLI::App& app) {
   fit->add_option("--out", fc->out, "write fit.csv, validation.csv, fit.json and fit.png here");
   fit->add_flag("--json", fc->json, "print only JSON on stdout");
   fit->callback([fc]() {
-    with_flag_names(
-        [&] { run_fit(*fc); },
-        {{"parameters", "--fit"}, {"sample_every_s", "--sample-every"}, {"max_evaluations", "--max-evals"}});
+    with_flag_names([&] { run_fit(*fc); }, {{"parameters", "--fit"},
+                                            {"sample_every_s", "--sample-every"},
+                                            {"max_evaluations", "--max-evals"},
+                                            {"t0_max_s", "--t0-max"}});
   });
 }
 

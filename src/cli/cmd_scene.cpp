@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "src/common/json.hpp"
+#include "src/common/text.hpp"
+#include "src/model/fe_mesh_builder.hpp"
 #include "src/scene/parser.hpp"
 
 namespace cosim::app {
@@ -21,6 +23,9 @@ struct CheckSceneOptions {
 
 void run_check_scene(const CheckSceneOptions& o) {
   const SceneSpec spec = load_scene(o.scene, o.overrides);
+  // The meshes as a run builds them: a mesh file that fails to read, an inverted
+  // element or a mesh over the memory limit fails here, not at the start of the run.
+  const std::vector<FeMeshReport> meshes = check_fe_meshes(spec);
   if (o.json) {
     std::printf("%s\n", scene_to_json(spec).dump().c_str());
     return;
@@ -34,6 +39,14 @@ void run_check_scene(const CheckSceneOptions& o) {
               o.scene.c_str(), spec.fe_bodies.size(), names(spec.fe_bodies).c_str(), spec.rigid_bodies.size(),
               names(spec.rigid_bodies).c_str(), spec.contacts.size(), spec.probes.size(), spec.simulation.end_time_s,
               o.overrides.empty() ? "" : (", " + std::to_string(o.overrides.size()) + " overrides").c_str());
+  for (const FeMeshReport& m : meshes) {
+    const fe::MeshQuality& q = m.quality;
+    std::printf("  mesh %s: %d %s elements, %d nodes; scaled Jacobian %s..%s, edges %s..%s m, max aspect %s\n",
+                m.body.c_str(), q.elements, m.element_types.c_str(), q.nodes,
+                format_number(q.min_scaled_jacobian, 3).c_str(), format_number(q.max_scaled_jacobian, 3).c_str(),
+                format_number(q.min_edge_m, 3).c_str(), format_number(q.max_edge_m, 3).c_str(),
+                format_number(q.max_aspect_ratio, 3).c_str());
+  }
 }
 
 void run_scene_schema(bool json) {

@@ -102,7 +102,14 @@ Json model_json(const ModelTiming& t) {
   return j;
 }
 
+// --out is checked (and created) before the timing runs: a bad directory fails in a
+// second, not after minutes of measurement.
+void check_out_first(const Options& o) {
+  if (o.out_opt->count()) prepare_out_dir(o.out, "--out");
+}
+
 void run_models(const Options& o) {
+  check_out_first(o);
   const ModelTimingResult r = with_flag_names([&] {
     return time_finger_models(o.study, split(o.models, ','), [&](const std::string& model) {
       if (!o.json) std::fprintf(stderr, "timing %s ...\n", model.c_str());
@@ -140,6 +147,7 @@ TimingSweep parse_sweep(const std::string& text) {
 
 void run_sweep(const Options& o) {
   const TimingSweep sweep = parse_sweep(o.sweep);
+  check_out_first(o);
   const SweepResult r = with_flag_names([&] { return run_timing_sweep(o.study, sweep); });
   Json::Array list;
   for (const SweepRow& row : r.rows) {

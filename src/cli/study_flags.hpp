@@ -27,14 +27,14 @@ inline std::string flag_of(const std::string& field, const FlagNames& renamed = 
   return flag;
 }
 
-// Calls `study()`; an InvalidStudyInput is rethrown as fe::InvalidParameter named by
-// the field's flag ("--lengths: lengths must be ...").
+// Calls `study()`; an InvalidStudyInput is rethrown named by the field's flag
+// ("--lengths: lengths must be ..."), still an app::Error.
 template <class Study>
 decltype(auto) with_flag_names(Study&& study, const FlagNames& renamed = {}) {
   try {
     return std::forward<Study>(study)();
   } catch (const InvalidStudyInput& e) {
-    throw fe::InvalidParameter(flag_of(e.input(), renamed), e.reason());
+    throw InvalidStudyInput(flag_of(e.input(), renamed), e.reason());
   }
 }
 

@@ -335,6 +335,10 @@ TEST(TimestepCommand, BadInputFailsWithOneLineNamingTheFlag) {
       {with({"--study", "table2", "--out", file}, false), "--out"},
       {with({"--study", "table2", "--out", file + "/sub"}, false), "--out"},
       {with({}, false), "--element"},
+      // In range, but the results are not (Le = A / Lmax underflows; E / rho overflows).
+      {with({"--element", "shell-quad", "--lengths", "1e-320"}), "--lengths"},
+      {with({"--element", "solid-hex", "--lengths", "1e-200"}), "--lengths"},
+      {{"timestep", "--element", "beam", "--lengths", "0.01", "--E", "1e308", "--rho", "1e-300", "--nu", "0.3"}, "--E"},
   };
   for (const Case& c : cases) {
     std::string line;
@@ -348,6 +352,9 @@ TEST(TimestepCommand, BadInputFailsWithOneLineNamingTheFlag) {
     EXPECT_EQ(r.err.rfind("cosim: error: ", 0), 0u) << r.err;
     EXPECT_NE(r.err.find(c.flag), std::string::npos) << r.err;
   }
+  // A result outside double precision is refused, not printed as "Le -nan m".
+  const auto tiny = run_cosim(with({"--element", "shell-quad", "--lengths", "1e-320"}));
+  EXPECT_NE(tiny.err.find("the inputs give Le = nan m, outside double precision"), std::string::npos) << tiny.err;
   // The exclusive pair is named in full.
   const auto both = run_cosim(with({"--element", "beam", "--lengths", "0.01", "--study", "table2"}));
   EXPECT_NE(both.err.find("--study"), std::string::npos) << both.err;

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -170,4 +171,11 @@ TEST(CmdTiming, BadInputIsAOneLineError) {
   const std::string block = std::string(COSIM_SOURCE_DIR) + "/scenes/block_drop.yaml";
   expect_one_line_error(run_cosim({"timing", "--scene", block, "--models", "SM-A", "--body", "box"}),
                         "not a generated finger");
+  // --out is checked before the timing runs: no "timing SM-A ..." progress line first,
+  // and nothing is measured.
+  TempDir dir("cosim-timing-out");
+  const std::string file = (dir.path() / "a-file").string();
+  std::ofstream(file) << "x\n";
+  expect_one_line_error(run_cosim({"timing", "--scene", kScene, "--models", "SM-A", "--out", file}),
+                        "--out: '" + file + "' exists and is not a directory");
 }
