@@ -1,11 +1,13 @@
 #pragma once
 // The application's root error type: the errors of the src/ layers (scene, model,
-// io, records) derive from cosim::app::Error and carry the context a user needs to
+// io, records, studies) derive from cosim::app::Error and carry the context a user needs to
 // find the cause: the file and 1-based line (0 = unknown), the setting in --set syntax
 // ("fe_bodies.0.damping.alpha"), the body, and the step and time of a run. The engine
 // libraries (fe/, rigid/, coupling/) keep their own typed errors (fe depends on Eigen
 // only); the model layer converts those raised while building a scene into
-// SceneRuntimeError naming the setting. The command line prints what() as one line.
+// SceneRuntimeError naming the setting, and an FE body's state errors (inverted
+// element, non-finite state, zero stable step) into FeStateError naming the body, step
+// and time. The command line prints what() as one line.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
