@@ -250,6 +250,18 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
       d.b = coupling::BodyRef::fe(fb);
     } else if (const int rb = rigid_index(other); rb >= 0) {
       d.b = coupling::BodyRef::rigid(rb);
+      // A dynamic body striking the FE body at or above its wave speed: the same limit
+      // as an FE body's own initial velocity (below).
+      const RigidBodySpec& r = spec_.rigid_bodies[static_cast<std::size_t>(rb)];
+      const fe::MaterialParameters& m = spec_.fe_bodies[static_cast<std::size_t>(a)].material;
+      const double c = fe::dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
+      const double v = to_vector(r.initial_velocity_m_s).stableNorm();
+      if (r.type == RigidBodyType::Dynamic && !(v < c))
+        throw SceneRuntimeError(list_key("rigid_bodies", static_cast<std::size_t>(rb), "initial_velocity_m_s"),
+                                "|v| = " + format_number(v, 6) +
+                                    " m/s is out of range: it must be below the dilatational wave speed c = " +
+                                    format_number(c, 6) + " m/s of the FE body \"" +
+                                    spec_.fe_bodies[static_cast<std::size_t>(a)].name + "\" it contacts (" + k + ")");
     } else {
       throw SceneRuntimeError(k, "no body \"" + other + "\"");
     }

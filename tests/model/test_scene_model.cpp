@@ -83,6 +83,25 @@ TEST(SceneModelErrors, VelocityOutOfRangeNamesTheKey) {
     }
   }
   EXPECT_NO_THROW(SceneModel(parse_scene(box_scene(0.01, 1000, "    initial_velocity_m_s: [0, 300, 0]\n"), "v.yaml")));
+  // Its kin: a dynamic rigid body thrown at the FE body (it flew at 1e300 m/s without a
+  // word).
+  const std::string thrown = box_scene(0.01, 1000) +
+                             "rigid_bodies:\n"
+                             "  - name: brick\n"
+                             "    type: dynamic\n"
+                             "    mass_kg: 0.1\n"
+                             "    shape: {box: {half_extents_m: [0.01, 0.01, 0.01]}}\n"
+                             "    pose: {translation_m: [0, 0.05, 0]}\n"
+                             "    initial_velocity_m_s: [0, -1e300, 0]\n"
+                             "contacts:\n"
+                             "  - pair: [block, brick]\n";
+  try {
+    SceneModel model(parse_scene(thrown, "thrown.yaml"));
+    FAIL() << "1e300 m/s into an FE body should be refused";
+  } catch (const SceneRuntimeError& e) {
+    EXPECT_EQ(e.key(), "rigid_bodies.0.initial_velocity_m_s");
+    EXPECT_TRUE(contains(e.what(), "FE body \"block\" it contacts (contacts.0.pair)")) << e.what();
+  }
 }
 
 }  // namespace
