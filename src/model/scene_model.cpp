@@ -7,7 +7,9 @@
 #include <optional>
 
 #include "fe/error.hpp"
+#include "fe/stable_time_step.hpp"
 #include "rigid/error.hpp"
+#include "src/common/text.hpp"
 #include "src/model/fe_mesh_builder.hpp"
 #include "src/model/model_error.hpp"
 #include "src/model/node_selection.hpp"
@@ -151,6 +153,7 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     options.global_step_interval = sim_spec.global_step_interval;
     options.global_step_iterations = sim_spec.global_step_iterations;
     options.threads = sim_spec.threads;
+    options.name = b.name;
     fe::BlockSettings block{b.material, effective_tet_formulation(b), b.hourglass};
     const fe::Index n = mesh.num_nodes();
     try {
@@ -174,6 +177,17 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
       for (fe::Index i : nodes) model.add_point_mass(i, m / static_cast<double>(nodes.size()));
     // Initial velocity on the free components only (fixed and attached nodes start at rest).
     const Vector3d v0 = to_vector(b.initial_velocity_m_s);
+    // A body at or above its dilatational wave speed c (Table 1) cannot be resolved by
+    // the explicit step and its contacts (the impact outruns the elements' signal
+    // speed), and a huge velocity (1e300 m/s) sends positions past their precision in
+    // one step, which surfaced as "dt must be > 0": refuse it here, naming the key.
+    const double c =
+        fe::dilatational_wave_speed(b.material.youngs_modulus, b.material.density, b.material.poisson_ratio);
+    if (!(v0.stableNorm() < c))
+      throw SceneRuntimeError(k + ".initial_velocity_m_s",
+                              "|v| = " + format_number(v0.stableNorm(), 6) +
+                                  " m/s is out of range: it must be below the body's dilatational wave speed c = " +
+                                  format_number(c, 6) + " m/s (E, nu, rho of its material)");
     if (v0.squaredNorm() > 0.0)
       for (fe::Index i = 0; i < n; ++i) {
         Vector3d v = v0;
@@ -237,6 +251,18 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
       d.b = coupling::BodyRef::fe(fb);
     } else if (const int rb = rigid_index(other); rb >= 0) {
       d.b = coupling::BodyRef::rigid(rb);
+      // A dynamic body striking the FE body at or above its wave speed: the same limit
+      // as an FE body's own initial velocity (below).
+      const RigidBodySpec& r = spec_.rigid_bodies[static_cast<std::size_t>(rb)];
+      const fe::MaterialParameters& m = spec_.fe_bodies[static_cast<std::size_t>(a)].material;
+      const double c = fe::dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio);
+      const double v = to_vector(r.initial_velocity_m_s).stableNorm();
+      if (r.type == RigidBodyType::Dynamic && !(v < c))
+        throw SceneRuntimeError(list_key("rigid_bodies", static_cast<std::size_t>(rb), "initial_velocity_m_s"),
+                                "|v| = " + format_number(v, 6) +
+                                    " m/s is out of range: it must be below the dilatational wave speed c = " +
+                                    format_number(c, 6) + " m/s of the FE body \"" +
+                                    spec_.fe_bodies[static_cast<std::size_t>(a)].name + "\" it contacts (" + k + ")");
     } else {
       throw SceneRuntimeError(k, "no body \"" + other + "\"");
     }
@@ -319,6 +345,12 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
 
   try {
     sim_->initialize();
+  } catch (const fe::InvertedElementError& e) {
+    throw fe_state_error(e);
+  } catch (const fe::NonFiniteStateError& e) {
+    throw fe_state_error(e);
+  } catch (const fe::StableStepError& e) {
+    throw fe_state_error(e);
   } catch (const fe::Error& e) {
     throw SceneRuntimeError("fe_bodies", e.what());
   } catch (const coupling::ContactError& e) {
@@ -342,7 +374,22 @@ int SceneModel::rigid_index(const std::string& name) const {
 
 void SceneModel::advance(double end_time) {
   apply_loads(sim_->time());
-  sim_->step(std::min(sim_->next_time_step(), end_time - sim_->time()));
+  try {
+    sim_->step(std::min(sim_->next_time_step(), end_time - sim_->time()));
+  } catch (const fe::InvertedElementError& e) {
+    throw fe_state_error(e);
+  } catch (const fe::NonFiniteStateError& e) {
+    throw fe_state_error(e);
+  } catch (const fe::StableStepError& e) {
+    throw fe_state_error(e);
+  }
+}
+
+template <class EngineError>
+FeStateError SceneModel::fe_state_error(const EngineError& e) const {
+  const int f = fe_index(e.body());
+  return FeStateError(f >= 0 ? list_key("fe_bodies", static_cast<std::size_t>(f)) : std::string(), e.body(), e.step(),
+                      e.time(), e.reason());
 }
 
 Vector3d SceneModel::body_center(int fe_body, int rigid_body) const {
