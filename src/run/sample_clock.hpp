@@ -6,6 +6,15 @@
 // absolute (1e-15 s) slack keep a step end that lands on t_k up to rounding from
 // being deferred by a whole step. The one clock of every sampled output: time
 // histories, field snapshots and the studies' probe records.
+//
+// The next due time is computed from the sample count, next = k * every with
+// k = floor(t / every) + 1 after a sample at t, never by adding `every` to the last
+// due time: an interval far below the step (1e-20 s against 1e-6 s steps) would take
+// 1e14 additions per step, and below the rounding of t (next + every == next) the
+// addition never advances at all. k is a double: it only has to exceed t / every,
+// which it does by at least one unit of rounding even above 2^53.
+#include <cmath>
+
 namespace cosim::app {
 
 class SampleClock {
@@ -16,7 +25,11 @@ class SampleClock {
   // Records a sample taken at t and advances the due time past it.
   void taken(double t) {
     last_ = t;
-    while (next_ <= t * (1.0 + 1e-9) + 1e-15) next_ += every_;
+    const double passed = std::floor((t * (1.0 + 1e-9) + 1e-15) / every_);
+    count_ = std::fmax(count_ + 1.0, passed + 1.0);
+    // Past t by more than the slack of due(): an interval below the rounding of t
+    // would otherwise be due again at the same step end.
+    next_ = std::fmax(count_ * every_, t * (1.0 + 2e-9) + 2e-15);
   }
   // The time of the last sample taken (< 0: none yet).
   double last() const { return last_; }
@@ -24,6 +37,7 @@ class SampleClock {
 
  private:
   double every_;
+  double count_ = 0.0;  // k of the next due time t_k
   double next_ = 0.0;
   double last_ = -1.0;
 };
