@@ -71,6 +71,7 @@ cosim_app_test_suite(scene cosim_scene
 target_link_libraries(test_scene PRIVATE yaml-cpp)
 cosim_app_test_suite(run cosim_run
   run/test_progress.cpp
+  run/test_run_guards.cpp
   run/test_run_loop.cpp
   run/test_scene_runtime.cpp
 )
@@ -90,6 +91,7 @@ cosim_app_test_suite(studies cosim_studies
 cosim_app_test_suite(cli cosim_cli
   cli/test_cmd_modal.cpp
   cli/test_cmd_run.cpp
+  cli/test_cmd_run_stops.cpp
   cli/test_cmd_timestep.cpp
   cli/test_cmd_timing.cpp
 )

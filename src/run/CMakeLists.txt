@@ -4,8 +4,10 @@ add_library(cosim_run STATIC
   probe_recorder.cpp
   probe_sampler.cpp
   progress.cpp
+  run_guards.cpp
   run_loop.cpp
   scene_runtime.cpp
+  signal_stop.cpp
   statistics.cpp
 )
 target_include_directories(cosim_run PUBLIC ${PROJECT_SOURCE_DIR})

@@ -39,6 +39,19 @@ namespace cosim::app {
 using Vec3d = std::array<double, 3>;
 
 // ---- simulation -------------------------------------------------------------------
+// The run guards (src/run/run_guards.hpp): limits past which a run is stopped with
+// an error instead of running on into nonsense or forever. 0 turns a limit off.
+struct RunGuardsSpec {
+  double energy_error_limit = 0.05;                // |balance error| / peak energy (-), >= 0
+  double penetration_element_fraction = 0.5;       // penetration / local element (or rigid body) size (-), >= 0
+  double travel_element_fraction = 0.5;            // distance moved in one step / element (or body) size (-), >= 0
+  double step_collapse_fraction = 0.01;            // dt / first step's dt (-), [0, 1)
+  double added_mass_limit = 0.05;                  // mass added by mass scaling / physical mass (-), >= 0
+  double initial_overlap_element_fraction = 0.01;  // penetration at t = 0 / element size (-), >= 0
+  bool allow_initial_overlap = false;              // let bodies start inside each other
+  double start_time_s = 0.0;                       // s, >= 0: guards (but non-finite state) count from here
+};
+
 struct SimulationSpec {
   double end_time_s = 0.0;                // s, required, > 0
   double dt_scale = 0.9;                  // a in dt = a min dt_i (-), (0, 1]
@@ -49,6 +62,7 @@ struct SimulationSpec {
   int global_step_iterations = 20;        // warm-started iterations per re-estimate (-), >= 1
   Vec3d gravity{0.0, -9.81, 0.0};         // m/s^2
   fe::BulkViscosity bulk_viscosity;       // linear C1 = 0.06, quadratic C0 = 1.5 (-)
+  RunGuardsSpec guards;
 };
 
 // ---- placement (FE bodies) and pose (rigid bodies) --------------------------------
@@ -359,6 +373,7 @@ struct FieldOutputSpec {
   double every_s = 0.0;                    // s, >= 0; 0 = no field snapshots
   std::vector<std::string> bodies;         // FE body names; empty = all FE bodies
   FieldFormat format = FieldFormat::Xdmf;  // xdmf (HDF5 + XDMF 3) | vtu (VTU + PVD)
+  int max_snapshots = 10000;               // (-), >= 1: a run that would write more is refused
 };
 
 struct OutputSpec {
@@ -367,6 +382,8 @@ struct OutputSpec {
   FieldOutputSpec fields;
   bool plots = true;          // run the plot scripts after the run
   bool keep_partial = false;  // keep the temporary .h5 of a run that failed
+
+  int max_samples = 1000000;  // (-), >= 1: a run whose time history would hold more is refused
 };
 
 // ---- the whole run -----------------------------------------------------------------

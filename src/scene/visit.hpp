@@ -26,6 +26,36 @@ void visit(A& a, fe::BulkViscosity& s) {
   a.field("quadratic", s.quadratic, Meta("-", "quadratic coefficient C0").ge(0));
 }
 
+// The run guards (src/run/run_guards.hpp), one block.
+template <class A>
+void visit(A& a, RunGuardsSpec& s) {
+  a.field("energy_error_limit", s.energy_error_limit,
+          Meta("-", "stop when |energy balance error| / peak energy passes this; 0 = off").ge(0));
+  a.field("penetration_element_fraction", s.penetration_element_fraction,
+          Meta("-",
+               "stop when a node penetrates deeper than this fraction of its element size (a rigid body: of the "
+               "smaller body's size); 0 = off")
+              .ge(0));
+  a.field("travel_element_fraction", s.travel_element_fraction,
+          Meta("-",
+               "stop when a node (a dynamic rigid body) moves farther in one step than this fraction of its element "
+               "(body) size: it would tunnel through what it meets; 0 = off")
+              .ge(0));
+  a.field("step_collapse_fraction", s.step_collapse_fraction,
+          Meta("-", "stop when the stable step falls below this fraction of the first step; 0 = off").ge(0).lt(1));
+  a.field("added_mass_limit", s.added_mass_limit,
+          Meta("-", "refuse a run whose mass scaling adds more than this fraction of a body's mass; 0 = off").ge(0));
+  a.field("initial_overlap_element_fraction", s.initial_overlap_element_fraction,
+          Meta("-", "bodies penetrating deeper than this fraction of the element size at t = 0 overlap").ge(0));
+  a.field("allow_initial_overlap", s.allow_initial_overlap,
+          Meta("", "run even when contact pairs overlap at t = 0 (they are pushed apart)"));
+  a.field("start_time_s", s.start_time_s,
+          Meta("s",
+               "the guards count from this time (the end of an initial equilibrium stage); non-finite state "
+               "always stops")
+              .ge(0));
+}
+
 template <class A>
 void visit(A& a, SimulationSpec& s) {
   a.field("end_time_s", s.end_time_s, Meta("s", "simulated time").required().gt(0));
@@ -41,6 +71,7 @@ void visit(A& a, SimulationSpec& s) {
           Meta("-", "warm-started power iterations per re-estimate").ge(1).le(100000));
   a.field("gravity", s.gravity, Meta("m/s^2", "gravitational acceleration (y is up)"));
   a.map("bulk_viscosity", s.bulk_viscosity, Meta("", "bulk viscosity of the solid elements (Table 1 Q)"));
+  a.map("guards", s.guards, Meta("", "limits that stop a run going wrong (README: Failure modes)"));
 }
 
 // ---- placement and pose ---------------------------------------------------------------
@@ -601,6 +632,8 @@ void visit(A& a, FieldOutputSpec& s) {
   a.field("bodies", s.bodies, Meta("", "FE bodies to write; empty = all"));
   a.enumeration("format", s.format, kFieldFormatNames,
                 Meta("", "xdmf (one HDF5 + XDMF 3 file) or vtu (VTU files + PVD)"));
+  a.field("max_snapshots", s.max_snapshots,
+          Meta("-", "refuse a run that would write more snapshots than this").ge(1).le(1000000000));
 }
 
 template <class A>
@@ -611,6 +644,8 @@ void visit(A& a, OutputSpec& s) {
                "relative = to OUT")
               .path({".h5"}));
   a.field("every_s", s.every_s, Meta("s", "time-history (probe) sampling interval").gt(0));
+  a.field("max_samples", s.max_samples,
+          Meta("-", "refuse a run whose time history would hold more samples than this").ge(1).le(1000000000));
   a.map("fields", s.fields, Meta("", "field snapshots for ParaView"));
   a.field("plots", s.plots, Meta("", "run the plot scripts after the run"));
   a.field("keep_partial", s.keep_partial, Meta("", "keep the temporary HDF5 file of a run that fails"));

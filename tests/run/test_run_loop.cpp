@@ -4,6 +4,7 @@
 // probe sampler records the regular grid only.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -80,6 +81,33 @@ TEST(SampleClock, LongStepsSampleOncePerStep) {
       clock.taken(0.05 * k);
     }
   EXPECT_EQ(samples, 11);
+}
+
+// An interval far below the step and below the rounding of t (1e-20 s against 1e-6 s
+// steps at t ~ 1e-2: t + every == t) still advances: one sample per step, O(1) each.
+TEST(SampleClock, IntervalBelowRoundingSamplesEveryStep) {
+  SampleClock clock(1e-20);
+  int samples = 0;
+  const int steps = 10000;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = 1e-6 * k + 1e-2;
+    ASSERT_TRUE(clock.due(t)) << "step " << k;
+    clock.taken(t);
+    ++samples;
+    EXPECT_FALSE(clock.due(t));  // not twice at one step end
+  }
+  EXPECT_EQ(samples, steps + 1);
+}
+
+// A token watching a signal flag stops once the flag is set and says which signal.
+TEST(StopToken, WatchesASignalFlag) {
+  std::atomic<int> flag{0};
+  StopToken stop(&flag);
+  EXPECT_FALSE(stop.stop_requested());
+  flag = 2;
+  EXPECT_TRUE(stop.stop_requested());
+  EXPECT_EQ(stop.reason(), StopReason::Signal);
+  EXPECT_EQ(stop.signal(), 2);
 }
 
 TEST(RunLoop, StopRequestEndsAfterTheCurrentStepAndFinishesObservers) {
