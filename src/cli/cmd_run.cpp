@@ -6,6 +6,10 @@
 // over the run / the run's largest energy, hourglass_ratio = peak hourglass / peak
 // internal energy, max_penetration_mm, contact impulses = time integrals of the normal
 // force, ...).
+// Stops (README "Failure modes"): a run guard ends the run with its one-line error and
+// exit 3 (the summary, completed: false, still printed); SIGINT / SIGTERM / SIGHUP stop
+// it at the next step, with one line saying what became of the files, and exit 130 /
+// 143 / 129.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -13,6 +17,7 @@
 #include <vector>
 
 #include "src/cli/commands.hpp"
+#include "src/run/signal_stop.hpp"
 #include "src/scene/parser.hpp"
 #include "src/studies/scene_run.hpp"
 
@@ -44,7 +49,11 @@ void print_summary(const SceneSpec& spec, const SceneRunResult& r, const std::st
     std::printf("  lift: max %.3g mm, %.3g s above %.3g mm (%.3g to %.3g s)\n", s.lift_max_m * 1e3, s.lift_duration_s,
                 spec.analysis.lift->threshold_m * 1e3, s.lift_start_s, s.lift_end_s);
   if (!spec.analysis.release_contacts.empty()) std::printf("  release: %.4g s\n", s.release_time_s);
-  std::printf("wrote %s\n", r.file.string().c_str());
+  for (std::size_t b = 0; b < r.fe_bodies.size(); ++b)
+    if (r.added_mass_fraction[b] > 0.0)
+      std::printf("  mass scaling: %s +%.3g %% mass\n", r.fe_bodies[b].c_str(), 100.0 * r.added_mass_fraction[b]);
+  if (!r.completed) std::printf("  stopped at t = %.6g s: %s\n", r.sim_time_s, r.stop_reason.c_str());
+  if (r.files_kept) std::printf("wrote %s%s\n", r.file.string().c_str(), r.completed ? "" : " (incomplete)");
 }
 
 void run_command(const RunOptions& o) {
@@ -54,11 +63,21 @@ void run_command(const RunOptions& o) {
   options.stem = fs::path(o.scene).stem().string();
   options.progress = !o.quiet;
   options.out_setting = "--out";
-  const SceneRunResult result = run_scene(spec, options);
-  if (o.json)
-    std::printf("%s\n", scene_run_summary(spec, result, o.scene).dump().c_str());
-  else
-    print_summary(spec, result, o.scene);
+  SignalStopScope signals;
+  options.signal_flag = SignalStopScope::token_flag();
+  auto summary = [&](const SceneRunResult& result) {
+    if (o.json)
+      std::printf("%s\n", scene_run_summary(spec, result, o.scene).dump().c_str());
+    else
+      print_summary(spec, result, o.scene);
+    std::fflush(stdout);
+  };
+  try {
+    summary(run_scene(spec, options));
+  } catch (const RunStoppedError& stopped) {
+    summary(stopped.result());
+    throw;
+  }
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
 // The `cosim` command line: subcommands for time-step studies, modal analysis and
-// explicit runs. Any error ends with one line on stderr and a non-zero exit code.
+// explicit runs. Any error ends with one line on stderr and a non-zero exit code:
+// 2 bad usage, 1 an error, 3 a run stopped by a run guard, 128 + N a run stopped by
+// signal N (130 SIGINT, 143 SIGTERM, 129 SIGHUP).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 
 #include "src/cli/commands.hpp"
+#include "src/run/run_guards.hpp"
+#include "src/studies/scene_run.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"cosim: rigid multibody / explicit FE co-simulation for compliant grasping"};
@@ -28,6 +32,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "cosim: error: %s\n", e.what());
     return 2;
+  } catch (const cosim::app::RunStoppedError& e) {  // a guard (3) or a signal (128 + N)
+    std::fprintf(stderr, "cosim: %s%s\n", e.exit_code() == cosim::app::kGuardExitCode ? "error: " : "", e.what());
+    return e.exit_code();
+  } catch (const cosim::app::RunGuardError& e) {  // a run refused by a guard before it started
+    std::fprintf(stderr, "cosim: error: %s\n", e.what());
+    return cosim::app::kGuardExitCode;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cosim: error: %s\n", e.what());
     return 1;

@@ -16,7 +16,20 @@ namespace fs = std::filesystem;
 // ---- helpers -------------------------------------------------------------------------------
 namespace h5 {
 
-void silence_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+namespace {
+// HDF5 closes what is still open at exit (an atexit handler). A file whose H5Fclose
+// failed (a full disk: its metadata could not be written) stays half closed in the
+// library, and that handler then crashes in H5F__close_cb (exit 139 after the error
+// line). Every writer closes its files itself, and a file whose close failed is
+// removed, so the library is told not to clean up at exit; it must be told before its
+// first call, hence a static initialiser of the io layer.
+const bool kNoCleanupAtExit = [] { return H5dont_atexit() >= 0; }();
+}  // namespace
+
+void silence_errors() {
+  (void)kNoCleanupAtExit;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 namespace {
 herr_t collect_message(unsigned /*n*/, const H5E_error2_t* err, void* data) {
@@ -29,6 +42,15 @@ std::string error_message() {
   std::string msg;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_message, &msg);
   H5Eclear2(H5E_DEFAULT);
+  // A failed system call's message is a multi-line dump (time, file, descriptor, errno,
+  // buffer...): keep its system error text, so that the error stays one line.
+  const std::string marker = "error message = '";
+  const std::size_t at = msg.find(marker);
+  if (at != std::string::npos) {
+    const std::size_t end = msg.find('\'', at + marker.size());
+    msg = msg.substr(0, msg.find(':')) + ": " + msg.substr(at + marker.size(), end - at - marker.size());
+  }
+  std::replace(msg.begin(), msg.end(), '\n', ' ');
   return msg;
 }
 

@@ -1,6 +1,8 @@
 #include "src/studies/scene_run.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -8,17 +10,68 @@
 #include "src/io/hdf5_output.hpp"
 #include "src/io/output_files.hpp"
 #include "src/run/progress.hpp"
+#include "src/run/run_guards.hpp"
 #include "src/run/scene_runtime.hpp"
+#include "src/run/signal_stop.hpp"
 
 namespace cosim::app {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+std::string number(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// The samples a clock of interval `every` takes over the run: the regular grid, or one
+// per step when the interval is below the first step, plus the initial and final state.
+double expected_samples(double end_time, double every, double first_step) {
+  return std::floor(end_time / std::max(every, first_step)) + 2.0;
+}
+
+// Refuses a sampled output that would write more than `limit` samples; notes an
+// interval below the first step.
+void check_sampling(double end_time, double every, double first_step, int limit, const std::string& key,
+                    const std::string& limit_key, std::vector<std::string>& notes) {
+  const double samples = expected_samples(end_time, every, first_step);
+  if (samples > limit)
+    throw SceneRuntimeError(limit_key, "the run would write about " + number(samples) + " samples (" + key + " = " +
+                                           number(every) + " s over " + number(end_time) + " s), more than " +
+                                           limit_key + " = " + std::to_string(limit) + ": raise " + key +
+                                           " or the limit");
+  if (every < first_step)
+    notes.push_back(key + " = " + number(every) + " s is below the step (" + number(first_step) +
+                    " s): one sample per step");
+}
+
+// Removes a .partial that a killed run left behind; says so.
+void remove_stale_partial(const fs::path& partial) {
+  std::error_code ec;
+  if (!fs::exists(partial, ec)) return;
+  fs::remove(partial, ec);
+  std::fprintf(stderr, "cosim run: removed %s, left by an earlier run that did not finish\n", partial.c_str());
+}
+
+}  // namespace
 
 SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   // 1. Everything that can fail on the input, before any file exists.
   SceneRuntime rt(spec);
   std::vector<int> field_bodies;
   if (spec.output.fields.every_s > 0.0) field_bodies = field_output_bodies(rt.model());
+  check_added_mass(rt.model());
+  SceneRunResult r;
+  const double first_step = rt.simulation().next_time_step();
+  const double end_time = spec.simulation.end_time_s;
+  check_sampling(end_time, spec.output.every_s, first_step, spec.output.max_samples, "output.every_s",
+                 "output.max_samples", r.notes);
+  if (!field_bodies.empty())
+    check_sampling(end_time, spec.output.fields.every_s, first_step, spec.output.fields.max_snapshots,
+                   "output.fields.every_s", "output.fields.max_snapshots", r.notes);
+  for (const std::string& note : r.notes) std::fprintf(stderr, "cosim run: %s\n", note.c_str());
 
   // 2. Output files.
   const fs::path out_arg(o.out);
@@ -29,12 +82,15 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   fs::path file = out_is_file ? out_arg : spec.output.file.empty() ? dir / (stem + ".h5") : fs::path(spec.output.file);
   if (!out_is_file && file.is_relative() && !spec.output.file.empty()) file = dir / file;
   if (!file.parent_path().empty()) prepare_out_dir(file.parent_path().string(), o.out_setting);
+  remove_stale_partial(fs::path(file.string() + ".partial"));
+  if (!field_bodies.empty() && spec.output.fields.format == FieldFormat::Xdmf)
+    remove_stale_partial(dir / (stem + "_fields.h5.partial"));
   Attributes attributes = scene_attributes(spec);
   attributes.emplace_back("scene_stem", stem);
   TimeHistoryOptions history_options;
   history_options.keep_partial = spec.output.keep_partial;
-  TimeHistoryWriter history(file, attributes, history_options);
-  rt.attach_history(history);
+  auto history = std::make_unique<TimeHistoryWriter>(file, attributes, history_options);
+  rt.attach_history(*history);
   std::unique_ptr<FieldSnapshots> fields;
   if (!field_bodies.empty()) fields = std::make_unique<FieldSnapshots>(rt.model(), field_bodies, dir, stem, attributes);
 
@@ -42,43 +98,75 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   ProgressOptions po;
   po.enabled = o.progress;
   po.label = stem;
-  ProgressBar progress(spec.simulation.end_time_s, po);
+  ProgressBar progress(end_time, po);
   CallbackObserver progress_observer(
       [&progress](const SceneModel& m) { progress.update(m.time(), m.simulation().step_count()); });
+  RunGuardObserver guards(rt.model());
   std::vector<RunObserver*> observers{&progress_observer};
   if (fields) observers.push_back(fields.get());
-  StopToken stop;
+  observers.push_back(&guards);
+  StopToken stop(o.signal_flag);
   const auto wall_start = std::chrono::steady_clock::now();
-  rt.run(observers, stop);
+  const RunOutcome outcome = rt.run(observers, stop);
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  SceneRunResult r;
   r.statistics = rt.statistics();
   r.sim_time_s = rt.time();
   r.wall_s = wall;
-  const RunStatistics& s = r.statistics;
-  history.close({{"dt_s", s.initial_dt_s},
-                 {"dt_min_s", s.min_dt_s},
-                 {"dt_max_s", s.max_dt_s},
-                 {"steps", static_cast<std::int64_t>(s.steps)},
-                 {"wall_s", wall},
-                 {"sim_time_s", rt.time()},
-                 {"energy_error", s.energy_error()},
-                 {"hourglass_ratio", s.hourglass_ratio()},
-                 {"lift_rest_m", s.lift_rest_m}});
-  if (fields) fields->finish(rt.model());
-  if (spec.output.plots) {
-    const std::string note = run_plots("run", file);
-    if (!note.empty()) std::fprintf(stderr, "cosim run: plots skipped: %s\n", note.c_str());
-  }
+  // A guard that fired on the last step still voids the run.
+  const RunGuardError* guard = guards.error();
+  r.completed = outcome.completed && !guard;
   for (int b = 0; b < rt.num_fe_bodies(); ++b) {
     r.elements += rt.fe_model(b).num_elements();
     r.nodes += rt.fe_model(b).num_nodes();
     r.fe_bodies.push_back(rt.fe_name(b));
+    r.added_mass_fraction.push_back(rt.fe_model(b).added_mass_fraction());
   }
   r.dir = dir;
   r.file = file;
+  const int signal = outcome.stop_reason == StopReason::Signal ? stop.signal() : 0;
+  if (guard) r.stop_reason = "guard " + guard->guard() + ": " + guard->message();
+  if (!guard && signal) r.stop_reason = std::string("signal ") + signal_name(signal);
+  // Files of a stopped run: kept (marked incomplete) for a guard that fired during the
+  // run and for a signal with keep_partial; otherwise removed by the writers' destructors.
+  r.files_kept = r.completed || (guard && !guard->before_run()) || (!guard && signal && spec.output.keep_partial);
+  if (r.files_kept) {
+    const RunStatistics& s = r.statistics;
+    history->close({{"dt_s", s.initial_dt_s},
+                    {"dt_min_s", s.min_dt_s},
+                    {"dt_max_s", s.max_dt_s},
+                    {"steps", static_cast<std::int64_t>(s.steps)},
+                    {"wall_s", wall},
+                    {"sim_time_s", rt.time()},
+                    {"energy_error", s.energy_error()},
+                    {"hourglass_ratio", s.hourglass_ratio()},
+                    {"lift_rest_m", s.lift_rest_m},
+                    {"complete", static_cast<std::int64_t>(r.completed ? 1 : 0)},
+                    {"stop_reason", r.stop_reason}});
+    if (fields) fields->finish(rt.model());
+  } else {
+    history.reset();
+    fields.reset();
+  }
+  if (r.completed && spec.output.plots) {
+    const std::string note = run_plots("run", file);
+    if (!note.empty()) std::fprintf(stderr, "cosim run: plots skipped: %s\n", note.c_str());
+  }
+  if (guard) {
+    const std::string files =
+        !r.files_kept ? " (no files written)" : " (" + file.string() + " kept up to the stop, marked complete = 0)";
+    throw RunStoppedError(guard->context(), guard->message() + files, std::move(r), kGuardExitCode);
+  }
+  if (signal) {
+    ErrorContext c;
+    c.step = r.statistics.steps;
+    c.time_s = r.sim_time_s;
+    const std::string files = r.files_kept ? "kept " + file.string() + " up to the stop, marked complete = 0"
+                                           : "removed the partial output (output.keep_partial: true keeps it)";
+    throw RunStoppedError(c, std::string("stopped by ") + signal_name(signal) + "; " + files, std::move(r),
+                          signal_exit_code(signal));
+  }
   return r;
 }
 
@@ -130,6 +218,15 @@ Json scene_run_summary(const SceneSpec& spec, const SceneRunResult& r, const std
   }
   if (!spec.analysis.release_contacts.empty())
     summary.set("release_time_s", s.release_time_s >= 0.0 ? Json(s.release_time_s) : Json());
+  bool scaled = false;
+  Json added = Json::object();
+  for (std::size_t b = 0; b < r.fe_bodies.size(); ++b) {
+    added.set(r.fe_bodies[b], r.added_mass_fraction[b]);
+    scaled = scaled || r.added_mass_fraction[b] > 0.0;
+  }
+  if (scaled) summary.set("added_mass_fraction", std::move(added));
+  if (!r.notes.empty()) summary.set("notes", Json::array_of(r.notes));
+  summary.set("completed", r.completed).set("stop_reason", r.stop_reason);
   summary.set("out", r.dir.string()).set("file", r.file.string());
   return summary;
 }

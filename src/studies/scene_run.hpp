@@ -10,13 +10,29 @@
 //     hourglass_ratio, lift_rest_m;
 //   * field snapshots every output.fields.every_s (> 0; src/io/field_snapshots.hpp);
 //   * the plots of python/cosim_plots/run.py when output.plots is set;
-//   * a progress bar on stderr (terminals only).
+//   * a progress bar on stderr (terminals only);
+//   * the run guards (src/run/run_guards.hpp) watching every step.
+// Refused before any file exists: a scene error, mass scaling past
+// simulation.guards.added_mass_limit, a time history of more than output.max_samples
+// samples or more than output.fields.max_snapshots snapshots (estimated as
+// end_time_s / max(every_s, first step) + 2). A sampling interval below the first step
+// samples every step (one note on stderr and in the summary's `notes`).
+// A run that stops early ends in RunStoppedError, after the files are settled:
+//   guard   the time history is closed as far as it got with root attributes
+//           complete = 0 and stop_reason = "guard <name>: <message>" (a complete run
+//           has complete = 1, stop_reason = ""), the field snapshots are completed;
+//           a guard that fires on the initial state (initial_overlap) leaves no files
+//   signal  with output.keep_partial the files are completed and marked likewise
+//           (stop_reason = "signal SIGINT"), without it they are removed
+// A stale DIR/<stem>.h5.partial (a run that was killed) is removed with a note.
 // `out` is a directory, or FILE.h5: the time history's own path (its directory takes
 // the fields and plots, its stem names them).
+#include <atomic>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "src/common/error.hpp"
 #include "src/common/json.hpp"
 #include "src/run/statistics.hpp"
 #include "src/scene/spec.hpp"
@@ -28,17 +44,43 @@ struct SceneRunOptions {
   std::string stem;                 // names the files when `out` is a directory (e.g. the scene file's stem)
   bool progress = true;             // the progress bar (terminals only)
   std::string out_setting = "out";  // what names `out` in errors (the flag, e.g. "--out")
+  // A signal flag (src/run/signal_stop.hpp) that stops the run at the next step; null: none.
+  const std::atomic<int>* signal_flag = nullptr;
 };
 
 struct SceneRunResult {
   RunStatistics statistics;
   double sim_time_s = 0.0;
   double wall_s = 0.0;
-  long elements = 0, nodes = 0;        // over all FE bodies
-  std::vector<std::string> fe_bodies;  // FE body names, in model order
-  std::filesystem::path dir;           // where fields and plots went
-  std::filesystem::path file;          // the time history
+  long elements = 0, nodes = 0;             // over all FE bodies
+  std::vector<std::string> fe_bodies;       // FE body names, in model order
+  std::filesystem::path dir;                // where fields and plots went
+  std::filesystem::path file;               // the time history
+  std::vector<double> added_mass_fraction;  // per FE body: mass scaling's added mass / physical mass
+  std::vector<std::string> notes;           // said once on stderr (a sampling interval below the step)
+  bool completed = true;                    // reached end_time_s
+  std::string stop_reason;                  // "" | "guard <name>: <message>" | "signal SIGINT"
+  bool files_kept = true;                   // false: a stopped run's files were removed
 };
+
+// A run that stopped before end_time_s (a guard or a signal): what() is the one line
+// to print; result() the run as far as it got (summary: completed false, stop_reason).
+// exit_code(): 3 for a guard, 128 + the signal number for a signal (130 SIGINT,
+// 143 SIGTERM, 129 SIGHUP).
+class RunStoppedError : public Error {
+ public:
+  RunStoppedError(ErrorContext context, const std::string& message, SceneRunResult result, int exit_code)
+      : Error(std::move(context), message), result_(std::move(result)), exit_code_(exit_code) {}
+  const SceneRunResult& result() const { return result_; }
+  int exit_code() const { return exit_code_; }
+
+ private:
+  SceneRunResult result_;
+  int exit_code_;
+};
+
+// The exit status of a run stopped by a guard.
+inline constexpr int kGuardExitCode = 3;
 
 SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& options);
 
@@ -47,7 +89,8 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& options);
 // [{name, pair, contact_impulse_Ns, peak_normal_force_N, in_contact_at_end}],
 // contact_impulse_Ns {name: N s}, max_von_mises_MPa {body: MPa},
 // hourglass_ratio_by_body, lift_* and release_time_s when the scene asks for them,
-// out, file. `scene` names the scene file.
+// added_mass_fraction {body: -} when mass scaling is on, notes (when any), completed,
+// stop_reason, out, file. `scene` names the scene file.
 Json scene_run_summary(const SceneSpec& spec, const SceneRunResult& result, const std::string& scene);
 
 }  // namespace cosim::app
