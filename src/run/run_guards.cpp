@@ -140,8 +140,8 @@ void RunGuardObserver::on_step(const SceneModel& model, StopToken& stop) {
   }
   if (model.time() < g.start_time_s) return;
   const coupling::CoSimEnergy& E = sim.energies();
-  const bool energy_past =
-      g.energy_error_limit > 0.0 && E.peak > 0.0 && std::abs(E.balance_error()) > g.energy_error_limit * E.peak;
+  const bool energy_past = g.energy_error_limit > 0.0 && std::abs(E.balance_error()) > kEnergyFloor_J &&
+                           std::abs(E.balance_error()) > g.energy_error_limit * E.peak;
   energy_steps_ = energy_past ? energy_steps_ + 1 : 0;
   if (energy_steps_ >= kEnergyPersistentSteps) {
     fire(stop, RunGuardError(run_context(model, "simulation.guards.energy_error_limit", ""), "energy_error",

@@ -9,6 +9,7 @@
 //                    initial_overlap_element_fraction of the element size, unless
 //                    allow_initial_overlap
 //   energy_error     |CoSimEnergy::balance_error()| > energy_error_limit * peak energy
+//                    and > kEnergyFloor_J (1e-9 J)
 //   step_collapse    dt < step_collapse_fraction * the first step's dt
 //                    (these two for 50 and 100 steps in a row: the first steps' error
 //                    against a still tiny peak energy, 40 % of 8e-12 J for a falling
@@ -67,6 +68,9 @@ class RunGuardObserver : public RunObserver {
   // it strikes, and the energy is the cause to report.
   static constexpr int kEnergyPersistentSteps = 50;
   static constexpr int kCollapsePersistentSteps = 100;
+  // Below this the balance error is round-off of a scene at rest (two bodies without
+  // gravity: 4e-16 J of 6e-16 J), not energy created (J).
+  static constexpr double kEnergyFloor_J = 1e-9;
 
   explicit RunGuardObserver(const SceneModel& model);
   ~RunGuardObserver() override;
