@@ -11,6 +11,7 @@
 
 #include "src/cli/commands.hpp"
 #include "src/cli/study_flags.hpp"
+#include "src/run/signal_stop.hpp"
 #include "src/studies/impulse_preset.hpp"
 #include "src/studies/scene_run.hpp"
 
@@ -25,6 +26,8 @@ struct Output {
 void run_impulse(const ImpulsePresetOptions& o, Output output) {
   const SceneSpec spec = with_flag_names([&] { return impulse_scene(o); });
   output.run.progress = !output.quiet;
+  SignalStopScope signals;  // SIGINT / SIGTERM / SIGHUP stop the run as in `cosim run`
+  output.run.signal_flag = SignalStopScope::token_flag();
   const SceneRunResult r = run_scene(spec, output.run);
   if (output.json) {
     std::printf("%s\n", scene_run_summary(spec, r, spec.source_name).dump().c_str());
