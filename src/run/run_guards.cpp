@@ -1,6 +1,7 @@
 #include "src/run/run_guards.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -45,6 +46,77 @@ double element_size(const fe::Mesh& mesh, const fe::Index* nodes, int count) {
 }
 
 const std::string& rigid_name(const SceneModel& model, std::size_t r) { return model.spec().rigid_bodies.at(r).name; }
+
+// ---- FE bodies overlapping at t = 0 ----------------------------------------------------
+// A node deep inside another FE body is past the contact's search depth, so no contact
+// sees it: the pair is checked geometrically on the initial state instead. Inside:
+// in one of the element's tets (a hex split into six around its 0-6 diagonal), by the
+// signs of the four sub-volumes. Depth: the smallest distance from the node to the
+// planes of the body's boundary faces, exact for a box and never more than the true
+// depth (so a doubtful case is let through, not refused).
+using P3 = std::array<double, 3>;
+
+P3 node_position(const fe::Model& m, fe::Index n) {
+  const auto& x = m.positions();
+  return {x[0][n], x[1][n], x[2][n]};
+}
+
+double signed_volume(const P3& a, const P3& b, const P3& c, const P3& d) {
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
+               w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
+}
+
+bool in_tet(const P3& p, const P3& a, const P3& b, const P3& c, const P3& d) {
+  const double v = signed_volume(a, b, c, d);
+  if (v == 0.0) return false;
+  const double s = v > 0.0 ? 1.0 : -1.0;
+  return s * signed_volume(p, b, c, d) >= 0.0 && s * signed_volume(a, p, c, d) >= 0.0 &&
+         s * signed_volume(a, b, p, d) >= 0.0 && s * signed_volume(a, b, c, p) >= 0.0;
+}
+
+bool in_body(const fe::Model& body, const P3& p) {
+  static constexpr int kHexTets[6][4] = {{0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6},
+                                         {0, 7, 4, 6}, {0, 4, 5, 6}, {0, 5, 1, 6}};
+  for (const fe::ElementBlock& block : body.mesh().blocks) {
+    const int n = fe::nodes_per_element(block.type);
+    for (fe::Index e = 0; e < block.num_elements(); ++e) {
+      const fe::Index* nodes = block.element_nodes(e);
+      P3 q[8];
+      bool outside_box = false;
+      for (int c = 0; c < 3 && !outside_box; ++c) {
+        double lo = kInf, hi = -kInf;
+        for (int k = 0; k < n; ++k) {
+          q[k] = node_position(body, nodes[k]);
+          lo = std::min(lo, q[k][c]);
+          hi = std::max(hi, q[k][c]);
+        }
+        outside_box = p[c] < lo || p[c] > hi;
+      }
+      if (outside_box) continue;
+      if (n == 4 && in_tet(p, q[0], q[1], q[2], q[3])) return true;
+      if (n == 8)
+        for (const auto& t : kHexTets)
+          if (in_tet(p, q[t[0]], q[t[1]], q[t[2]], q[t[3]])) return true;
+    }
+  }
+  return false;
+}
+
+double depth_below_boundary(const fe::Model& body, const fe::BoundarySurface& boundary, const P3& p) {
+  double depth = kInf;
+  for (const fe::BoundaryFace& f : boundary.faces) {
+    const P3 a = node_position(body, f.nodes[0]), b = node_position(body, f.nodes[1]),
+             c = node_position(body, f.nodes[f.num_nodes - 1]);
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double normal[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double length = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+    if (length == 0.0) continue;
+    depth = std::min(
+        depth, std::abs((p[0] - a[0]) * normal[0] + (p[1] - a[1]) * normal[1] + (p[2] - a[2]) * normal[2]) / length);
+  }
+  return depth;
+}
 
 }  // namespace
 
@@ -125,7 +197,43 @@ void RunGuardObserver::on_start(const SceneModel& model, StopToken& stop) {
     check_added_mass(model);
   } catch (const RunGuardError& e) {
     fire(stop, e);
+    return;
   }
+  const RunGuardsSpec& g = model.spec().simulation.guards;
+  if (!g.allow_initial_overlap) check_fe_overlaps(model, stop, g.initial_overlap_element_fraction);
+}
+
+// FE-FE contact pairs: a node of one body deeper inside the other than `fraction` of its
+// element size at t = 0 (see the helpers above).
+bool RunGuardObserver::check_fe_overlaps(const SceneModel& model, StopToken& stop, double fraction) {
+  for (const coupling::ContactPairDefinition& d : model.simulation().contact().pairs()) {
+    if (d.a.kind != coupling::BodyRef::Kind::Fe || d.b.kind != coupling::BodyRef::Kind::Fe) continue;
+    for (const auto& [slave, master] : {std::pair{d.a.index, d.b.index}, std::pair{d.b.index, d.a.index}}) {
+      const fe::Model& s = model.fe_model(slave);
+      const fe::Model& m = model.fe_model(master);
+      const fe::BoundarySurface boundary = fe::extract_boundary(m.mesh());
+      for (fe::Index n = 0; n < s.num_nodes(); ++n) {
+        const P3 p = node_position(s, n);
+        if (!in_body(m, p)) continue;
+        const double depth = depth_below_boundary(m, boundary, p);
+        if (!(depth > fraction * node_size_[static_cast<std::size_t>(slave)][static_cast<std::size_t>(n)])) continue;
+        ErrorContext c;
+        c.key = "simulation.guards.allow_initial_overlap";
+        c.body = model.fe_name(slave);
+        c.step = 0;
+        c.time_s = 0.0;
+        fire(stop, RunGuardError(std::move(c), "initial_overlap",
+                                 "bodies " + model.fe_name(slave) + " and " + model.fe_name(master) +
+                                     " overlap at t = 0: node " + std::to_string(n) + " of " + model.fe_name(slave) +
+                                     " lies " + number(depth * 1e3) + " mm inside " + model.fe_name(master) +
+                                     "; move them apart, or set simulation.guards.allow_initial_overlap: "
+                                     "true to let the contact push them apart",
+                                 true));
+        return true;
+      }
+    }
+  }
+  return false;
 }
 
 void RunGuardObserver::on_step(const SceneModel& model, StopToken& stop) {

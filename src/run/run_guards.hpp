@@ -7,7 +7,9 @@
 //   initial_overlap  after the first step: the contacts found on the initial state
 //                    (its contact detection is at t = 0) deeper than
 //                    initial_overlap_element_fraction of the element size, unless
-//                    allow_initial_overlap
+//                    allow_initial_overlap; on the initial state (on_start) also FE-FE
+//                    pairs whose nodes lie deep inside the other body, past what the
+//                    contact searches
 //   energy_error     |CoSimEnergy::balance_error()| > energy_error_limit * peak energy
 //                    and > kEnergyFloor_J (1e-9 J)
 //   step_collapse    dt < step_collapse_fraction * the first step's dt
@@ -86,6 +88,7 @@ class RunGuardObserver : public RunObserver {
   bool check_non_finite(const SceneModel& model, StopToken& stop);
   bool check_contacts(const SceneModel& model, StopToken& stop, double fraction, bool initial);
   bool check_travel(const SceneModel& model, StopToken& stop);
+  bool check_fe_overlaps(const SceneModel& model, StopToken& stop, double fraction);
 
   std::vector<std::vector<double>> node_size_;  // per FE body, per node (m)
   std::vector<double> body_max_node_size_;      // per FE body (m)

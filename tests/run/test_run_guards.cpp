@@ -86,6 +86,32 @@ TEST(RunGuards, InitialOverlapIsRefused) {
   EXPECT_NE(allowed.guard, "initial_overlap");
 }
 
+// Two FE cubes, the second 4 mm into the first: deeper than the contact searches, so
+// no contact sees it; the geometric check of the initial state refuses the run.
+TEST(RunGuards, OverlappingFeBodiesAreRefused) {
+  const char* two = R"(
+simulation: {end_time_s: 0.001, gravity: [0, 0, 0]}
+fe_bodies:
+  - name: a
+    mesh: {box: {lengths_m: [0.01, 0.01, 0.01], divisions: [2, 2, 2]}}
+  - name: b
+    mesh: {box: {lengths_m: [0.01, 0.01, 0.01], divisions: [2, 2, 2]}}
+    placement: {translation_m: [0.006, 0, 0]}
+contacts:
+  - {pair: [a, b]}
+output: {plots: false}
+)";
+  const GuardRun r = run_guarded({}, two);
+  ASSERT_EQ(r.guard, "initial_overlap") << r.what;
+  EXPECT_TRUE(r.before_run);
+  EXPECT_EQ(r.steps, 0);
+  EXPECT_NE(r.what.find("bodies a and b overlap at t = 0"), std::string::npos) << r.what;
+  EXPECT_NE(r.what.find("lies 4 mm inside b"), std::string::npos) << r.what;
+  // touching (x = 10 mm) is no overlap
+  const GuardRun touching = run_guarded({"fe_bodies.1.placement.translation_m=[0.01,0,0]"}, two);
+  EXPECT_TRUE(touching.outcome.completed) << touching.what;
+}
+
 // penalty_scale 1e6 on the cube resting on the plane throws it up: energy from
 // nowhere, stopped by the energy guard (limit 5 %) before anything else.
 TEST(RunGuards, EnergyGuardStopsAStiffPenalty) {
