@@ -39,7 +39,20 @@ namespace cosim::app {
 using Vec3d = std::array<double, 3>;
 
 // ---- simulation -------------------------------------------------------------------
+// The run guards (src/run/run_guards.hpp): limits past which a run is stopped with
+// an error instead of running on into nonsense or forever; 0 turns a limit off.
 // Units, ranges and docs of every member below: its visit in src/scene/visit.hpp.
+struct RunGuardsSpec {
+  double energy_error_limit = 0.05;  // |balance error| / peak energy
+  double penetration_element_fraction = 0.5;
+  double travel_element_fraction = 0.5;  // distance moved in one step / element (or body) size
+  double step_collapse_fraction = 0.01;  // dt / the first step's dt
+  double added_mass_limit = 0.05;        // mass added by mass scaling / physical mass
+  double initial_overlap_element_fraction = 0.01;
+  bool allow_initial_overlap = false;
+  double start_time_s = 0.0;  // guards (but the non-finite one) count from here
+};
+
 struct SimulationSpec {
   double end_time_s = 0.0;
   double dt_scale = 0.9;  // a in dt = a min dt_i (paper eq. 4)
@@ -50,6 +63,7 @@ struct SimulationSpec {
   int global_step_iterations = 20;
   Vec3d gravity{0.0, -9.81, 0.0};
   fe::BulkViscosity bulk_viscosity;
+  RunGuardsSpec guards;
 };
 
 // ---- placement (FE bodies) and pose (rigid bodies) --------------------------------
@@ -361,6 +375,7 @@ struct FieldOutputSpec {
   double every_s = 0.0;             // 0 = no snapshots
   std::vector<std::string> bodies;  // empty = every FE body
   FieldFormat format = FieldFormat::Xdmf;
+  int max_snapshots = 10000;  // a run that would write more is refused
 };
 
 struct OutputSpec {
@@ -369,6 +384,7 @@ struct OutputSpec {
   FieldOutputSpec fields;
   bool plots = true;
   bool keep_partial = false;
+  int max_samples = 1000000;  // a run whose time history would hold more is refused
 };
 
 // ---- the whole run -----------------------------------------------------------------
