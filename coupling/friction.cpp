@@ -34,6 +34,7 @@ void FrictionLaw::validate(const std::string& prefix) const {
   require(dynamic_coefficient <= static_coefficient, prefix + ".dynamic_coefficient",
           "must not exceed the static coefficient (" + std::to_string(static_coefficient) + ")");
   require(std::isfinite(decay) && decay >= 0.0, prefix + ".decay", "must be >= 0 s/m");
+  require(std::isfinite(stick_speed) && stick_speed >= 0.0, prefix + ".stick_speed", "must be >= 0 m/s");
 }
 
 // LS-DYNA *CONTACT: mu = FD + (FS - FD) exp(-DC |v_rel|); DC = 0 means FS there, mu_d
@@ -63,12 +64,15 @@ FrictionResult coulomb_friction_update(const FrictionLaw& law, const TangentialS
   const Vec3 trial = old_state.force - k_t * dt * tangential_velocity;
   const double trial_norm = trial.norm();
   const double slip_speed = tangential_velocity.norm();
-  const double slip_limit = law.slip_coefficient(slip_speed) * normal_force;
   const double static_limit = law.static_coefficient * normal_force;
+  // Karnopp's stick band (friction.hpp): slower than stick_speed the contact is at
+  // rest and its friction is the static one, sliding included.
+  const bool in_band = law.convention == FrictionConvention::StickSlip && slip_speed <= law.stick_speed;
+  const double slip_limit = in_band ? static_limit : law.slip_coefficient(slip_speed) * normal_force;
   double limit = slip_limit;
   if (law.convention == FrictionConvention::StickSlip) {
     const bool reversed = tangential_velocity.dot(old_state.force) > 0.0;
-    const bool at_rest = k_t * slip_speed * dt <= static_limit - slip_limit;
+    const bool at_rest = in_band || k_t * slip_speed * dt <= static_limit - slip_limit;
     limit = !old_state.slipping || reversed || at_rest ? static_limit : slip_limit;
   }
   if (trial_norm <= limit) {

@@ -30,7 +30,14 @@ struct FrictionLaw {
   double dynamic_coefficient = 0.3;  // mu_d = FD (-), >= 0
   double decay = 0.0;                // DC (s/m), >= 0; see FrictionConvention
   FrictionConvention convention = FrictionConvention::StickSlip;
-  void validate(const std::string& prefix) const;  // 0 <= mu_d <= mu_s, DC >= 0
+  // StickSlip: the stick band of Karnopp's model (D. Karnopp, "Computer simulation of
+  // stick-slip friction in mechanical dynamic systems", J. Dyn. Syst. Meas. Control
+  // 107, 1985): a contact slipping slower than this (m/s) is at rest, held to and
+  // sliding at the static limit mu_s N. Measured: the nodes of a rubber pad resting
+  // under a suddenly applied load reach 1.0e-3 m/s (penalty transient, vibration);
+  // sliding in the grasp is 0.1 - 0.5 m/s. 0 turns the band off.
+  double stick_speed = 3e-3;
+  void validate(const std::string& prefix) const;  // 0 <= mu_d <= mu_s, DC >= 0, band >= 0
   // mu(v) of a slipping contact in either convention (the LS-DYNA decay form; with
   // DC = 0: mu_d for StickSlip, mu_s for LsDyna).
   double slip_coefficient(double slip_speed) const;
@@ -73,13 +80,18 @@ Vec3 rotate_about_normal(const Vec3& force, const Vec3& normal, double angle);
 // against the work of the relative motion.
 // StickSlip, return to sticking: a slipping contact is held to the static limit
 // again (a) when its tangential velocity reverses (v_t . F_old > 0: moving along its
-// own friction force) or (b) when it comes to rest, i.e. its slip this step is
-// within the stick spring's range between the two limits,
-// k_t |v_t| dt <= (mu_s - mu(|v_t|)) N: too slow for the spring to resolve as
-// sliding. Without (b) a node switched to slipping by the penalty transient at first
-// contact never recovers mu_s while the load exceeds mu_d N (a rubber pad on a slope
-// with mu_d < tan < mu_s slid away). A body that keeps sliding faster than that
-// feels mu_d. `tangential_velocity` is v_t (slave minus master, in the plane).
+// own friction force), (b) when its slip this step is within the stick spring's range
+// between the two limits, k_t |v_t| dt <= (mu_s - mu(|v_t|)) N (too slow for the
+// spring to resolve as sliding), or (c) inside the stick band |v_t| <= stick_speed
+// (Karnopp 1985), where it also slides at mu_s N rather than mu(|v_t|) N: the band's
+// friction is the static one, so a contact dragged slowly is held at mu_s N. Without
+// (c) the law is bistable for mu_d < tan(theta) < mu_s: a rubber pad on such a slope
+// under gravity applied at t = 0 is set slipping by the penalty transient (its nodes
+// reach 1e-3 m/s while the normal force builds and swings by +-40%), feels mu_d from
+// then on and, mu_d N < m g sin(theta), never stops (it slid at 0.47 m/s^2). With the
+// band the slow slip sees mu_s N > m g sin(theta), decelerates and sticks. A body that
+// slides faster than the band feels mu(|v_t|). `tangential_velocity` is v_t (slave
+// minus master, in the plane).
 FrictionResult coulomb_friction_update(const FrictionLaw& law, const TangentialState& old_state, double normal_force,
                                        const Vec3& tangential_velocity, double tangential_stiffness, double dt);
 

@@ -244,7 +244,8 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     d.parameters.friction = {cs.mu_static, cs.mu_dynamic, cs.decay,
                              cs.friction_convention == FrictionConvention::LsDyna
                                  ? coupling::FrictionConvention::LsDyna
-                                 : coupling::FrictionConvention::StickSlip};
+                                 : coupling::FrictionConvention::StickSlip,
+                             cs.stick_speed_m_s};
     try {
       sim_->add_contact(d);
     } catch (const coupling::ContactError& e) {

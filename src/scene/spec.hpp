@@ -292,6 +292,7 @@ struct ContactSpec {
   double mu_static = 0.4;           // (-), >= 0
   double mu_dynamic = 0.3;          // (-), >= 0, <= mu_static
   double decay = 0.0;               // s/m, >= 0: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|)
+  double stick_speed_m_s = 3e-3;    // m/s, >= 0: stick_slip's stick band (coupling::FrictionLaw)
   FrictionConvention friction_convention = FrictionConvention::StickSlip;
   double penalty_scale = 0.1;  // (-), > 0
   double damping_ratio = 0.0;  // (-), >= 0

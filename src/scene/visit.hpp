@@ -464,6 +464,11 @@ void visit(A& a, ContactSpec& c, SceneNames& names) {
                "friction decay: mu = mu_d + (mu_s - mu_d) exp(-decay |v_slip|) while slipping (stick_slip); "
                "0 gives mu_d (stick_slip) or mu_s (lsdyna)")
               .ge(0));
+  a.field("stick_speed_m_s", c.stick_speed_m_s,
+          Meta("m/s",
+               "stick_slip: a contact slipping slower than this is at rest, held to and sliding at mu_s N "
+               "(Karnopp's stick band); 0: off")
+              .ge(0));
   a.enumeration("friction_convention", c.friction_convention, kFrictionConventionNames,
                 Meta("",
                      "stick_slip: mu_s sticking, the decay law slipping; lsdyna: FD + (FS - FD) exp(-DC |v|) "

@@ -1,7 +1,8 @@
 // Coulomb friction with static and dynamic coefficients: the stick/slip law on its
 // own, then FE blocks on a rigid incline (stays for tan(theta) < mu_s, slides with
-// a = g (sin(theta) - mu_d cos(theta)) above it) and on a conveyor belt (follows a
-// belt acceleration below mu_s g, slips at mu_d g above it).
+// a = g (sin(theta) - mu_d cos(theta)) above it), on a conveyor belt (follows a
+// belt acceleration below mu_s g, slips at mu_d g above it), and a rubber pad put on
+// a slope under sudden gravity (holds for mu_d < tan(theta) < mu_s, slides above).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -82,6 +83,31 @@ TEST(Friction, SlowSlipRecoversTheStaticLimit) {
   r = coulomb_friction_update(kPaperLaw, r.state, N, v, kt, dt);
   EXPECT_TRUE(r.state.slipping);
   EXPECT_NEAR(r.state.force.x(), -3.0, 1e-12);
+}
+
+// Karnopp's stick band (friction.hpp): a contact slipping at 1 mm/s (< stick_speed
+// 3 mm/s) is at rest: held to mu_s N and, when dragged past it, sliding at mu_s N
+// (4 N), not mu_d N; at 5 mm/s it slides at mu_d N; with the band off (0) the slow
+// slip falls back to the per-step rule and slides at mu_d N.
+TEST(Friction, SlowSlipInsideTheStickBandFeelsTheStaticLimit) {
+  const double N = 10.0, kt = 1e8, dt = 1e-4;  // k_t |v| dt = 10 N per step at 1 mm/s
+  const TangentialState slipping{Vec3(-3.0, 0.0, 0.0), true};
+  const FrictionResult slow = coulomb_friction_update(kPaperLaw, slipping, N, Vec3(1e-3, 0, 0), kt, dt);
+  EXPECT_TRUE(slow.state.slipping);
+  EXPECT_NEAR(slow.state.force.x(), -4.0, 1e-12);
+  EXPECT_GT(slow.dissipated, 0.0);
+  const FrictionResult fast = coulomb_friction_update(kPaperLaw, slipping, N, Vec3(5e-3, 0, 0), kt, dt);
+  EXPECT_NEAR(fast.state.force.x(), -3.0, 1e-12);
+  FrictionLaw no_band = kPaperLaw;
+  no_band.stick_speed = 0.0;
+  const FrictionResult off = coulomb_friction_update(no_band, slipping, N, Vec3(1e-3, 0, 0), kt, dt);
+  EXPECT_NEAR(off.state.force.x(), -3.0, 1e-12);
+  // A slow pull that the spring carries below mu_s N sticks.
+  const FrictionResult held = coulomb_friction_update(kPaperLaw, slipping, N, Vec3(1e-6, 0, 0), kt, dt);
+  EXPECT_FALSE(held.state.slipping);
+  EXPECT_NEAR(held.state.force.x(), -3.01, 1e-12);
+  no_band.stick_speed = -1.0;
+  EXPECT_THROW(no_band.validate("f"), InvalidContactParameter);
 }
 
 // The two conventions for decay = 0 (friction.hpp): stick_slip slides at mu_d,
@@ -371,8 +397,9 @@ namespace {
 // first contact loads the interface suddenly). Returns the centroid's displacement
 // along the slope over [t_begin, t_end] and its fitted acceleration there.
 struct PadRun {
-  double displacement, acceleration;
+  double displacement, acceleration, velocity_gain, settle;
   int slipping, active;
+  double friction_over_load;  // friction along the slope over m g sin(theta) at t_end
 };
 PadRun pad_on_slope(double tan_theta, double mu_s, double mu_d, double t_begin, double t_end) {
   Incline s;
@@ -381,48 +408,62 @@ PadRun pad_on_slope(double tan_theta, double mu_s, double mu_d, double t_begin, 
   s.build();
   const double theta = std::atan(tan_theta);
   s.set_gravity(theta);
+  const double x0 = centroid(*s.model).x();
   std::vector<double> t, x;
+  double v_begin = 0.0;
   while (s.sim->time() < t_end) {
     s.sim->step();
     if (s.sim->time() >= t_begin) {
+      if (t.empty()) v_begin = centroid_velocity(*s.model).x();
       t.push_back(s.sim->time());
       x.push_back(centroid(*s.model).x());
     }
   }
   const ContactPairOutput& out = s.sim->pair_outputs()[0];
-  return {x.back() - x.front(), fit_acceleration(t, x), out.slipping, out.active};
+  const double load = s.model->total_mass() * s.g * std::sin(theta);
+  return {x.back() - x.front(),
+          fit_acceleration(t, x),
+          centroid_velocity(*s.model).x() - v_begin,
+          x.front() - x0,
+          out.slipping,
+          out.active,
+          -out.force_on_a.x() / load};
 }
 
 }  // namespace
 
-// mu_s = 0.4 > tan(theta) = 0.35 > mu_d = 0.3: the pad should hold. Between 20 and 60
-// ms its centroid should move less than 2 um along the slope; sliding at
-// g (sin - mu_d cos) = 0.46 m/s^2 covers 640 um (the review's failure: nodes switched
-// to slipping by the transient never recover mu_s, and the pad slides away).
-// KNOWN FAILURE, disabled: the return-to-stick-at-rest rule (friction.hpp) does not
-// catch this case. Measured (with the FB hourglass form, the same with the assumed-
-// strain one): within the first 10 steps the pad's nodes reach a tangential speed
-// (2e-4 - 4e-4 m/s) above the rule's rest speed (mu_s - mu_d) N / (k_t dt) = 1.6e-4 m/s,
-// all 25 contacts slip from 0.6 ms on, and the pad slides at 0.47 m/s^2 (0.79 mm over 20-60 ms). Raising the rest speed
-// to 2 mu_s N / (k_t dt) changed nothing (same displacement to 6 digits): the bottom nodes' tangential speeds come from
-// the undamped pad's vibration after the sudden load (the normal force swings by +-50%), not from a slow creep, so no
-// nodal rest-speed rule catches them. An open defect (issue 10, item 3); a fix likely needs damping of the stick spring
-// or a stick test on the pair as a whole.
-TEST(Friction, DISABLED_RubberPadUnderSuddenGravityHoldsOnSlopeBelowStaticFriction) {
+// mu_s = 0.4 > tan(theta) = 0.35 > mu_d = 0.3: the pad holds. The penalty transient
+// (no normal force yet when gravity starts, then +-40% swings) sets its contacts
+// slipping at up to 1e-3 m/s within the first 0.3 ms; inside the stick band
+// (friction.hpp, Karnopp) they feel mu_s N > m g sin(theta), decelerate and stick
+// again. Measured: 0.99 um of settling slide in the first 20 ms, then 7e-10 m over
+// 20-60 ms with all 25 contacts sticking. Asserted: under 0.1 um over 20-60 ms
+// (sliding at g (sin - mu_d cos) = 0.46 m/s^2 would cover 370 um from rest), under
+// 5 um of settling, every contact sticking at the end and friction carrying
+// m g sin(theta) within 5% (the pad's residual vibration). Before the band the pad
+// slid away at 0.47 m/s^2 (0.79 mm over 20-60 ms).
+TEST(Friction, RubberPadUnderSuddenGravityHoldsOnSlopeBelowStaticFriction) {
   const PadRun r = pad_on_slope(0.35, 0.4, 0.3, 0.02, 0.06);
   RecordProperty("displacement_m", sci(r.displacement));
-  EXPECT_LT(std::abs(r.displacement), 2e-6) << "a = " << r.acceleration << " m/s^2";
+  RecordProperty("settle_m", sci(r.settle));
+  RecordProperty("friction_over_load", std::to_string(r.friction_over_load));
+  EXPECT_LT(std::abs(r.displacement), 1e-7) << "a = " << r.acceleration << " m/s^2";
+  EXPECT_LT(std::abs(r.settle), 5e-6);
   EXPECT_EQ(r.slipping, 0);
   EXPECT_EQ(r.active, 25);
+  EXPECT_NEAR(r.friction_over_load, 1.0, 0.05);
 }
 
 // mu_s = 0.33 <= tan(theta) = 0.35: the pad slides; its acceleration along the slope
 // (fit over 10-60 ms, the pad's rocking averaged out) is g (sin - mu_d cos) =
-// 0.46 m/s^2 within 3%.
+// 0.46 m/s^2 within 3% (measured 1.025); its velocity gain over the window is a x 50 ms
+// within 5% (measured 1.034: two single-step velocities carry the pad's rocking).
 TEST(Friction, RubberPadUnderSuddenGravitySlidesAtDynamicFrictionAboveStaticLimit) {
   const PadRun r = pad_on_slope(0.35, 0.33, 0.3, 0.01, 0.06);
   const double theta = std::atan(0.35);
   const double expected = 9.81 * (std::sin(theta) - 0.3 * std::cos(theta));
   RecordProperty("a_over_analytic", std::to_string(r.acceleration / expected));
+  RecordProperty("dv_over_analytic", std::to_string(r.velocity_gain / (expected * 0.05)));
   EXPECT_NEAR(r.acceleration / expected, 1.0, 0.03) << "a = " << r.acceleration;
+  EXPECT_NEAR(r.velocity_gain / (expected * 0.05), 1.0, 0.05) << "dv = " << r.velocity_gain;
 }
