@@ -52,8 +52,12 @@ TEST(DampingCritical, SmallBeamAlphaCrIsTwiceOmega1WithinTheDetectionLimit) {
   CriticalOptions o;
   const CriticalResult r = critical_alpha(spec, o);
   const double ratio = r.alpha_cr / (2.0 * r.omega1);
-  EXPECT_GT(r.omega1, 2 * std::numbers::pi * 5.0);
-  EXPECT_LT(r.omega1, 2 * std::numbers::pi * 7.0);
+  // Euler-Bernoulli cantilever: f1 = 1.8751^2 / (2 pi L^2) sqrt(E h^2 / (12 rho)) =
+  // 5.108 Hz; the 10 x 2 x 2 hex model within 4% (`cosim modal`: 5.249 Hz, +2.75%;
+  // stiffer than the beam by its coarse mesh, +0.76% at 20 x 2 x 2, README).
+  const double L = 0.1, h = 0.01, E = 1e6, rho = 1000.0;
+  const double f_eb = 1.87510407 * 1.87510407 / (2 * std::numbers::pi * L * L) * std::sqrt(E * h * h / 12.0 / rho);
+  EXPECT_NEAR(r.omega1 / (2 * std::numbers::pi * f_eb), 1.0, 0.04);
   EXPECT_GE(ratio, r.sdof_detectable_zeta - o.relative_tolerance);
   EXPECT_LE(ratio, 1.0 + o.relative_tolerance);
   EXPECT_LE(r.bracket_high - r.bracket_low, o.relative_tolerance * r.alpha_cr * 1.0001);
