@@ -69,12 +69,15 @@ TEST_F(CmdRunBlockDrop, JsonSummaryHasTheKeys) {
     EXPECT_TRUE(has_key(result_->out, k)) << k << " missing in " << result_->out;
   EXPECT_GT(json_number(result_->out, "steps"), 100);
   EXPECT_GT(json_number(result_->out, "dt_s"), 0.0);
-  // The ground carries the box: over 0.2 s the normal impulse is of the order of
-  // m g t (4 g, 9.81 m/s^2, the ~0.15 s the box has been down) and below m g t + the
-  // impact momentum.
+  // Momentum along y from rest to rest over T = 0.2 s: the ground's normal impulse
+  // balances gravity less the mass-proportional damping, which acts on the absolute
+  // velocity (alpha = 300 1/s, a drag): J = m (g T - alpha h), h = 2 mm the centre's
+  // fall = 5.448e-3 N s (0.694 m g T; measured 0.99990 of it). Within 0.5%: the
+  // penetration and compression (about 1 um, 2e-4 of h in alpha m h) and the box's
+  // residual velocity are smaller, and the run sums N dt over its steps.
   const double impulse = json_number(result_->out, "contact_impulse_Ns");
-  EXPECT_GT(impulse, 0.004 * 9.81 * 0.1);
-  EXPECT_LT(impulse, 0.004 * 9.81 * 0.2 * 1.1);
+  const double m = 0.004, g = 9.81, T = 0.2, alpha = 300.0, h = 0.002;
+  EXPECT_NEAR(impulse / (m * (g * T - alpha * h)), 1.0, 0.005) << impulse;
   RecordProperty("contact_impulse_Ns", std::to_string(impulse));
   RecordProperty("wall_s", std::to_string(json_number(result_->out, "wall_s")));
 }
@@ -136,8 +139,9 @@ TEST_F(CmdRunBlockDrop, EnergyErrorBelowTwoPercent) {
   const double error = json_number(result_->out, "energy_error");
   EXPECT_GE(error, 0.0);
   EXPECT_LT(error, 0.02);
-  EXPECT_LT(json_number(result_->out, "hourglass_ratio"),
-            0.5);  // measured 0.15: a resting box stores almost no internal energy
+  // Peak hourglass over peak internal energy below 10%, the usual acceptance bound of
+  // explicit codes (LS-DYNA's guideline for the global statistics); measured 0.076.
+  EXPECT_LT(json_number(result_->out, "hourglass_ratio"), 0.1);
   EXPECT_LT(json_number(result_->out, "max_penetration_mm"), 0.1);
   RecordProperty("energy_error", std::to_string(error));
   RecordProperty("hourglass_ratio", std::to_string(json_number(result_->out, "hourglass_ratio")));

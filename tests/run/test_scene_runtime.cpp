@@ -75,23 +75,40 @@ contacts:
 // The grasp scene with the rigid football builds (fingers, drums, pallet, floor, and
 // the football's rigid-rigid pairs with pallet, drums and floor) and its first 50
 // steps put the football's weight onto the pallet's springs without any finger or
-// drum contact (they start away from it).
+// drum contact (they start away from it): the pallet's impulse balances the
+// football's momentum and weight.
 TEST(SceneRigidContact, GraspSceneWithRigidFootballBuilds) {
   SceneRuntime rt(load_scene(kLbts, {"football.model=rigid"}));
   const auto& pairs = rt.simulation().contact().pairs();
   int rigid_rigid = 0;
   for (const auto& d : pairs) rigid_rigid += d.rigid_rigid_pair();
   EXPECT_EQ(rigid_rigid, 4) << "football with pallet, drum_upper, drum_lower, floor";
-  for (int i = 0; i < 50; ++i) rt.simulation().step();
-  double pallet = 0.0;
-  for (std::size_t c = 0; c < pairs.size(); ++c) {
-    const auto& o = rt.simulation().pair_outputs()[c];
-    if (pairs[c].name == "football-pallet")
-      pallet = o.normal_force;
-    else
-      EXPECT_EQ(o.active, 0) << pairs[c].name;
+  std::size_t pallet_pair = pairs.size();
+  for (std::size_t c = 0; c < pairs.size(); ++c)
+    if (pairs[c].name == "football-pallet") pallet_pair = c;
+  ASSERT_LT(pallet_pair, pairs.size());
+  // The pallet's normal impulse, sum N dt over the steps (the forces of a step act
+  // over its dt; the football's force is scaled by dt_avg / dt, equal after the first
+  // step, when nothing touches yet: it starts at zero gap).
+  double impulse = 0.0;
+  for (int i = 0; i < 50; ++i) {
+    rt.simulation().step();
+    impulse += rt.simulation().pair_outputs()[pallet_pair].normal_force * rt.simulation().last_time_step();
   }
-  EXPECT_GT(pallet, 0.0) << "the football presses on the pallet";
+  for (std::size_t c = 0; c < pairs.size(); ++c)
+    if (c != pallet_pair) EXPECT_EQ(rt.simulation().pair_outputs()[c].active, 0) << pairs[c].name;
+  // Momentum along y: the pallet is the only support of the half football (m =
+  // 0.2125 kg, released at rest touching it), so J = m (g t + v_y(t)): measured
+  // 0.99997, asserted within 1% (the first step's half-length velocity update).
+  int football = -1;
+  for (std::size_t r = 0; r < rt.spec().rigid_bodies.size(); ++r)
+    if (rt.spec().rigid_bodies[r].name == "football") football = static_cast<int>(r);
+  ASSERT_GE(football, 0);
+  const double v_y = rt.world().linear_velocity(cosim::rigid::BodyId{football}).y();
+  const double expected = 0.2125 * (9.81 * rt.simulation().time() + v_y);  // default gravity
+  EXPECT_GT(impulse, 0.0) << "the football presses on the pallet";
+  EXPECT_NEAR(impulse / expected, 1.0, 0.01) << impulse << " N s, v_y " << v_y;
+  RecordProperty("impulse_over_momentum", std::to_string(impulse / expected));
 }
 
 namespace {
