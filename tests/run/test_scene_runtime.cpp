@@ -95,8 +95,11 @@ TEST(SceneRigidContact, GraspSceneWithRigidFootballBuilds) {
     rt.simulation().step();
     impulse += rt.simulation().pair_outputs()[pallet_pair].normal_force * rt.simulation().last_time_step();
   }
-  for (std::size_t c = 0; c < pairs.size(); ++c)
-    if (c != pallet_pair) EXPECT_EQ(rt.simulation().pair_outputs()[c].active, 0) << pairs[c].name;
+  for (std::size_t c = 0; c < pairs.size(); ++c) {
+    if (c != pallet_pair) {
+      EXPECT_EQ(rt.simulation().pair_outputs()[c].active, 0) << pairs[c].name;
+    }
+  }
   // Momentum along y: the pallet is the only support of the half football (m =
   // 0.2125 kg, released at rest touching it), so J = m (g t + v_y(t)): measured
   // 0.99997, asserted within 1% (the first step's half-length velocity update).
