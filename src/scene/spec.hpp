@@ -309,6 +309,7 @@ struct ContactSpec {
   double mu_static = 0.4;
   double mu_dynamic = 0.3;
   double decay = 0.0;
+  double stick_speed_m_s = 3e-3;  // stick_slip's stick band (coupling::FrictionLaw)
   FrictionConvention friction_convention = FrictionConvention::StickSlip;
   double penalty_scale = 0.1;
   double damping_ratio = 0.0;
