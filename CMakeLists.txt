@@ -32,6 +32,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(fcl REQUIRED)
+pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)  # FCL's GJK/EPA solver, linked explicitly
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG QUIET)

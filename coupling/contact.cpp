@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "fe/geometry.hpp"
 
@@ -37,6 +38,17 @@ void RigidRigidParameters::validate(const std::string& prefix) const {
           "must be > 0 N/m^3");
   require(std::isfinite(thickness) && thickness >= 0.0, prefix + ".thickness_m", "must be >= 0 m");
   require(half.axis >= -1 && half.axis <= 2, prefix + ".sample_half", "axis must be -1 (none), 0, 1 or 2");
+  require(std::isfinite(narrow_phase_stiffness) && narrow_phase_stiffness > 0.0, prefix + ".narrow_phase_stiffness_N_m",
+          "must be > 0 N/m");
+}
+
+const char* to_string(RigidRigidMethod method) {
+  switch (method) {
+    case RigidRigidMethod::Auto: return "auto";
+    case RigidRigidMethod::NarrowPhase: return "narrow_phase";
+    case RigidRigidMethod::Sampled: return "sampled";
+  }
+  return "?";
 }
 
 // Ericson, Real-Time Collision Detection (2005), sec. 5.1.5 ClosestPtPointTriangle,
@@ -261,12 +273,38 @@ void ContactSolver::initialize() {
   }
   for (int r = 0; r < nr; ++r) broad_.add_box();
   for (const ContactPairDefinition& d : definitions_) broad_.add_interaction(body_id(d.a), body_id(d.b));
-  // Rigid-rigid pairs: the slave's surface samples (body frame).
+  // Rigid-rigid pairs: the method (Auto resolved), then the narrow phase's FCL
+  // geometries or the slave's surface samples (body frame).
   samples_.assign(definitions_.size(), SurfaceSamples{});
+  methods_.assign(definitions_.size(), RigidRigidMethod::Auto);
+  convex_.clear();
+  convex_.resize(definitions_.size());
   for (std::size_t p = 0; p < definitions_.size(); ++p) {
     const ContactPairDefinition& d = definitions_[p];
     if (!d.rigid_rigid_pair()) continue;
     const std::string prefix = "contact[" + (d.name.empty() ? std::to_string(p) : d.name) + "]";
+    const ShapeInstance sa = rigid_->shape_instance(d.a.index), sb = rigid_->shape_instance(d.b.index);
+    RigidRigidMethod method = d.rigid_rigid.method;
+    if (method == RigidRigidMethod::Auto) {
+      const bool convex =
+          sa.shape && sb.shape && is_convex(*sa.shape) && is_convex(*sb.shape) &&
+          !(std::holds_alternative<rigid::Plane>(*sa.shape) && std::holds_alternative<rigid::Plane>(*sb.shape));
+      method = convex ? RigidRigidMethod::NarrowPhase : RigidRigidMethod::Sampled;
+    }
+    methods_[p] = method;
+    if (method == RigidRigidMethod::NarrowPhase) {
+      require(sa.shape && sb.shape, prefix + ".rigid_method",
+              "narrow_phase needs the bodies' shapes, which this rigid system does not give (use sampled)");
+      try {
+        convex_[p] = std::make_unique<ConvexPairQuery>(*sa.shape, *sb.shape);
+      } catch (const InvalidContactParameter& e) {
+        const std::string what = e.what();
+        throw InvalidContactParameter(prefix + "." + e.parameter(),
+                                      what.substr(std::min(what.size(), e.parameter().size() + 2)));
+      }
+      capacity += ContactManifold::kMaxPoints;
+      continue;
+    }
     bool sampled = false;
     try {
       sampled = rigid_->sample_surface(d.a.index, d.rigid_rigid.sample_spacing, d.rigid_rigid.half, samples_[p]);
@@ -328,7 +366,10 @@ void ContactSolver::detect(double dt) {
   for (std::size_t p = 0; p < definitions_.size(); ++p) {
     const ContactPairDefinition& d = definitions_[p];
     if (d.rigid_rigid_pair()) {
-      narrow_rigid_rigid(static_cast<int>(p), candidates);
+      if (convex_[p])
+        narrow_rigid_rigid_manifold(static_cast<int>(p), candidates);
+      else
+        narrow_rigid_rigid(static_cast<int>(p), candidates);
     } else if (d.b.kind == BodyRef::Kind::Rigid) {
       narrow_rigid(static_cast<int>(p), d.a.index, d.b.index, candidates);
     } else {
@@ -424,6 +465,34 @@ void ContactSolver::narrow_rigid_rigid(int pair, const std::vector<CandidatePair
   const double ma = rigid_->mass(d.a.index), mb = rigid_->mass(d.b.index);
   const double m = ma > 0.0 && mb > 0.0 ? ma * mb / (ma + mb) : std::max(ma, mb);
   for (std::size_t k = first; k < contacts_.size(); ++k) contacts_[k].mass = m * contacts_[k].stiffness / stiffness_sum;
+}
+
+void ContactSolver::narrow_rigid_rigid_manifold(int pair, const std::vector<CandidatePair>& candidates) {
+  const ContactPairDefinition& d = definitions_[pair];
+  const int slave = body_id(d.a), master = body_id(d.b);
+  const CandidatePair key{std::min(slave, master), 0, std::max(slave, master), 0};
+  if (!std::binary_search(candidates.begin(), candidates.end(), key)) return;
+  const RigidRigidParameters& rp = d.rigid_rigid;
+  const ShapeInstance sa = rigid_->shape_instance(d.a.index), sb = rigid_->shape_instance(d.b.index);
+  ContactManifold& m = manifold_;
+  if (!convex_[pair]->manifold(sa.pose, sb.pose, rp.thickness, m)) return;
+  // k_i = k / n and m_eff,i = m / n (header comment); a half model takes k / 2.
+  const double k = rp.narrow_phase_stiffness * (rp.half.axis >= 0 ? 0.5 : 1.0) / m.count;
+  const double ma = rigid_->mass(d.a.index), mb = rigid_->mass(d.b.index);
+  const double reduced = ma > 0.0 && mb > 0.0 ? ma * mb / (ma + mb) : std::max(ma, mb);
+  for (int i = 0; i < m.count; ++i) {
+    ActiveContact a;
+    a.slave_body = slave;
+    a.slave_node = static_cast<fe::Index>(i);
+    a.master = master;
+    a.pair = pair;
+    a.normal = m.normal;
+    a.point = m.points[static_cast<std::size_t>(i)];
+    a.gap = m.gaps[static_cast<std::size_t>(i)];
+    a.stiffness = k;
+    a.mass = reduced / m.count;
+    contacts_.push_back(a);
+  }
 }
 
 void ContactSolver::narrow_fe(int pair, int slave, int master, const std::vector<CandidatePair>& candidates) {

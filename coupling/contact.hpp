@@ -67,6 +67,17 @@
 // edge or corner narrower than the spacing can slip between the slave's samples;
 // sample the body with the smoother, smaller surface (the scene does: the dynamic
 // one). The history key is (slave body, sample index, master).
+// Rigid vs rigid by the narrow phase (RigidRigidMethod::NarrowPhase): FCL's GJK/EPA
+// depth, normal and witness points with a contact manifold of up to
+// ContactManifold::kMaxPoints points (coupling/convex_contact.hpp); each point i is a
+// penalty contact of the pair's stiffness k shared equally, k_i = k / n (a half-symmetric
+// model, `half` set, takes k / 2: it carries half the force at the full model's
+// penetration), m_eff,i = m / n, damping and friction as above. A box resting on a face
+// thus sinks m g / k and its n points hold it level. The history key is (slave body,
+// manifold point, master): the clipping order is stable while the contact is.
+// RigidRigidMethod::Auto takes the narrow phase when the rigid system gives both shapes
+// and both are convex (plane, box, cylinder, ellipsoid, convex closed mesh), else the
+// samples.
 // Friction: see coulomb_friction_update (coupling/friction.hpp). The tangential history (stick spring
 // force and stick/slip state) is kept per pair (slave body, slave node, master
 // body) in a vector sorted by that key, merged with the new step's sorted contacts
@@ -77,10 +88,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "coupling/broad_phase.hpp"
+#include "coupling/convex_contact.hpp"
 #include "coupling/friction.hpp"
 #include "coupling/rigid_interface.hpp"
 #include "fe/model.hpp"
@@ -154,13 +167,20 @@ struct BodyRef {
   static BodyRef rigid(int i) { return {Kind::Rigid, i}; }
 };
 
-// Rigid-rigid pairs (see the header comment): the slave's sampling and the
-// foundation modulus.
+// How a rigid-rigid pair is resolved (see the header comment).
+enum class RigidRigidMethod { Auto, NarrowPhase, Sampled };
+const char* to_string(RigidRigidMethod method);  // "auto" | "narrow_phase" | "sampled"
+
+// Rigid-rigid pairs (see the header comment): the method, the slave's sampling and the
+// foundation modulus (sampled), the pair's stiffness (narrow phase).
 struct RigidRigidParameters {
   double sample_spacing = 0.004;    // m, > 0: distance between the slave's samples
   double foundation_modulus = 1e8;  // K_f (N/m^3), > 0: pressure per penetration
   double thickness = 0.0;           // m, >= 0: gap at which contact starts
   SampleHalf half;                  // half-symmetric model: the slave half sampled
+  // The library's default stays the samples; the scene's (src/scene) is auto.
+  RigidRigidMethod method = RigidRigidMethod::Sampled;
+  double narrow_phase_stiffness = 1e6;  // k (N/m), > 0: the pair's, shared by its manifold points
   void validate(const std::string& prefix) const;
 };
 
@@ -271,6 +291,8 @@ class ContactSolver {
   const BroadPhase& broad_phase() const { return broad_; }
   std::size_t candidate_pairs() const { return candidates_; }
   int num_fe_bodies() const { return static_cast<int>(fe_.size()); }
+  // The method a rigid-rigid definition resolved to at initialize() (Auto resolved).
+  RigidRigidMethod rigid_rigid_method(int pair) const { return methods_.at(static_cast<std::size_t>(pair)); }
 
  private:
   struct FeBody {
@@ -305,6 +327,7 @@ class ContactSolver {
   void narrow_rigid(int pair, int slave, int rigid_body, const std::vector<CandidatePair>& candidates);
   void narrow_fe(int pair, int slave, int master, const std::vector<CandidatePair>& candidates);
   void narrow_rigid_rigid(int pair, const std::vector<CandidatePair>& candidates);
+  void narrow_rigid_rigid_manifold(int pair, const std::vector<CandidatePair>& candidates);
   int body_id(const BodyRef& ref) const {
     return ref.kind == BodyRef::Kind::Fe ? ref.index : num_fe_bodies() + ref.index;
   }
@@ -326,7 +349,10 @@ class ContactSolver {
   std::vector<std::int32_t> pass_nodes_;                           // slave boundary nodes seen in a pass
   std::vector<std::pair<std::int32_t, std::int32_t>> pass_pairs_;  // (master patch, slave patch)
   std::vector<double> depth_scratch_;                              // per FE body: search depth as a master
-  std::vector<SurfaceSamples> samples_;  // per definition: the rigid slave's samples (rigid-rigid)
+  std::vector<SurfaceSamples> samples_;                   // per definition: the rigid slave's samples (rigid-rigid)
+  std::vector<RigidRigidMethod> methods_;                 // per definition, resolved (rigid-rigid)
+  std::vector<std::unique_ptr<ConvexPairQuery>> convex_;  // per definition: narrow-phase pairs
+  ContactManifold manifold_;                              // scratch of one pair
   std::uint32_t stamp_ = 0, detect_stamp_ = 0;
   std::size_t candidates_ = 0;
   double min_dt_ = std::numeric_limits<double>::infinity();

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "rigid/shapes.hpp"
+
 namespace cosim::coupling {
 
 using Vec3 = Eigen::Vector3d;
@@ -79,6 +81,14 @@ struct SurfaceSamples {
   }
 };
 
+// A body's exact shape (rigid/shapes.hpp) and the world pose of the shape's frame: what
+// the narrow phase (coupling/convex_contact.hpp) needs. `shape` is null where the
+// system has none to give; it stays valid as long as the system.
+struct ShapeInstance {
+  const rigid::Shape* shape = nullptr;
+  Pose pose;
+};
+
 enum class RigidMotion {
   Static,     // never moves
   Kinematic,  // pose is a prescribed function of time; contact forces are reactions
@@ -109,6 +119,9 @@ class RigidSystem {
   // (coupling/surface_samples.hpp). False when its shape cannot be sampled (a plane).
   virtual bool sample_surface(std::size_t body, double spacing, const SampleHalf& half, SurfaceSamples& out) const = 0;
   virtual Aabb world_aabb(std::size_t body) const = 0;
+  // The body's shape and its frame's current pose, for rigid-rigid narrow_phase pairs;
+  // the default has none (such pairs then use the sampled method or are refused).
+  virtual ShapeInstance shape_instance(std::size_t /*body*/) const { return {}; }
 
   // Contact force (N) acting on the body at a world point (force and torque about
   // the centre of mass); accumulated until step(). On static/kinematic bodies it is

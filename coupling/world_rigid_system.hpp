@@ -37,6 +37,8 @@ class WorldRigidSystem final : public RigidSystem {
   // rigid/shapes.hpp's shape sampled by coupling/surface_samples.hpp (planes: false).
   bool sample_surface(std::size_t body, double spacing, const SampleHalf& half, SurfaceSamples& out) const override;
   Aabb world_aabb(std::size_t body) const override;
+  // rigid::World's shape; its frame is the body frame.
+  ShapeInstance shape_instance(std::size_t body) const override { return {&world_.shape(id(body)), pose(body)}; }
   void add_force_at_point(std::size_t body, const Vec3& force, const Vec3& world_point) override;
   void set_kinematics(double time) override;
   void step(double dt) override { world_.step(dt); }

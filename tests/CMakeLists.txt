@@ -51,6 +51,7 @@ cosim_test_suite(rigid cosim_rigid
 cosim_test_suite(coupling cosim_coupling
   coupling/test_broad_phase.cpp
   coupling/test_contact.cpp
+  coupling/test_convex_contact.cpp
   coupling/test_cosimulation.cpp
   coupling/test_friction.cpp
   coupling/test_rigid_contact.cpp

@@ -122,11 +122,21 @@ SimpleRigidSystem::Body& SimpleRigidSystem::at(std::size_t body) {
   return const_cast<Body&>(static_cast<const SimpleRigidSystem&>(*this).at(body));
 }
 
+namespace {
+// rigid/shapes.hpp's equivalent (the plane in its own frame, see shape_instance).
+rigid::Shape exact_shape(const RigidShape& shape) {
+  if (const auto* s = std::get_if<SphereShape>(&shape)) return rigid::Ellipsoid{Vec3::Constant(s->radius)};
+  if (const auto* b = std::get_if<BoxShape>(&shape)) return rigid::Box{b->half_extents};
+  return rigid::Plane{};
+}
+}  // namespace
+
 std::size_t SimpleRigidSystem::add_static(std::string name, RigidShape shape, const Pose& pose) {
   validate(shape);
   Body b;
   b.name = std::move(name);
   b.shape = shape;
+  b.exact = exact_shape(shape);
   b.pose = pose;
   bodies_.push_back(std::move(b));
   return bodies_.size() - 1;
@@ -140,6 +150,7 @@ std::size_t SimpleRigidSystem::add_kinematic(std::string name, RigidShape shape,
   b.name = std::move(name);
   b.motion = RigidMotion::Kinematic;
   b.shape = shape;
+  b.exact = exact_shape(shape);
   b.kinematic = std::move(motion);
   b.pose = b.kinematic.pose(time_);
   b.velocity = b.kinematic.linear_velocity(time_);
@@ -157,6 +168,7 @@ std::size_t SimpleRigidSystem::add_dynamic(std::string name, RigidShape shape, c
   b.name = std::move(name);
   b.motion = RigidMotion::Dynamic;
   b.shape = shape;
+  b.exact = exact_shape(shape);
   b.pose = pose;
   b.mass = properties.mass;
   b.inertia_diagonal = properties.inertia_diagonal;
@@ -248,6 +260,15 @@ double SimpleRigidSystem::mechanical_energy() const {
     e -= b.mass * gravity_.dot(b.pose.translation);
   }
   return e;
+}
+
+ShapeInstance SimpleRigidSystem::shape_instance(std::size_t body) const {
+  const Body& b = at(body);
+  if (!std::holds_alternative<PlaneShape>(b.shape)) return {&b.exact, b.pose};
+  // rigid::Plane is y <= 0: its frame turns y onto the half-space's z.
+  Mat3 y_to_z;
+  y_to_z << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  return {&b.exact, {b.pose.rotation * y_to_z, b.pose.translation}};
 }
 
 bool SimpleRigidSystem::sample_surface(std::size_t body, double spacing, const SampleHalf& half,

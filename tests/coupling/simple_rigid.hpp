@@ -80,6 +80,9 @@ class SimpleRigidSystem final : public RigidSystem {
   // Spheres as ellipsoids, boxes as boxes (coupling/surface_samples.hpp); planes: false.
   bool sample_surface(std::size_t body, double spacing, const SampleHalf& half, SurfaceSamples& out) const override;
   Aabb world_aabb(std::size_t body) const override;
+  // rigid/shapes.hpp's sphere (an ellipsoid), box or plane (turned so that its y is the
+  // half-space's z); valid until the next add_*.
+  ShapeInstance shape_instance(std::size_t body) const override;
   void add_force_at_point(std::size_t body, const Vec3& force, const Vec3& world_point) override;
   void set_kinematics(double time) override;
   void step(double dt) override;
@@ -99,6 +102,7 @@ class SimpleRigidSystem final : public RigidSystem {
     std::string name;
     RigidMotion motion = RigidMotion::Static;
     RigidShape shape;
+    rigid::Shape exact;  // the same in rigid/shapes.hpp's terms
     Pose pose;
     KinematicMotion kinematic;
     double mass = 0.0;
