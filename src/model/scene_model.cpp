@@ -232,6 +232,11 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
                        cs.rigid_stiffness_N_m3,
                        cs.thickness_m,
                        {slave.sampled_half_axis, slave.sampled_half_positive}};
+      d.rigid_rigid.method = cs.rigid_method == RigidContactMethod::NarrowPhase
+                                 ? coupling::RigidRigidMethod::NarrowPhase
+                             : cs.rigid_method == RigidContactMethod::Sampled ? coupling::RigidRigidMethod::Sampled
+                                                                              : coupling::RigidRigidMethod::Auto;
+      d.rigid_rigid.narrow_phase_stiffness = cs.narrow_phase_stiffness_N_m;
     } else if (const int fb = fe_index(other); fb >= 0) {
       d.b = coupling::BodyRef::fe(fb);
     } else if (const int rb = rigid_index(other); rb >= 0) {

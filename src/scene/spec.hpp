@@ -286,6 +286,15 @@ enum class FrictionConvention { StickSlip, LsDyna };
 inline constexpr NameTable<FrictionConvention, 2> kFrictionConventionNames{
     {{FrictionConvention::StickSlip, "stick_slip"}, {FrictionConvention::LsDyna, "lsdyna"}}};
 
+// How a rigid-rigid pair is resolved (coupling::RigidRigidMethod, same names): auto
+// takes narrow_phase when both shapes are convex (plane, box, cylinder, ellipsoid, convex
+// closed mesh), else sampled.
+enum class RigidContactMethod { Auto, NarrowPhase, Sampled };
+inline constexpr NameTable<RigidContactMethod, 3> kRigidContactMethodNames{
+    {{RigidContactMethod::Auto, "auto"},
+     {RigidContactMethod::NarrowPhase, "narrow_phase"},
+     {RigidContactMethod::Sampled, "sampled"}}};
+
 struct ContactSpec {
   std::string name;                 // optional, unique among contacts ("A": finger A on the football)
   std::array<std::string, 2> pair;  // body names (FE or rigid), distinct; two rigid: one dynamic
@@ -300,6 +309,10 @@ struct ContactSpec {
   // body's surface points and the Winkler foundation modulus K_f (k_i = K_f A_i).
   double sample_spacing_m = 0.004;    // m, > 0
   double rigid_stiffness_N_m3 = 1e8;  // N/m^3, > 0
+  // Rigid-rigid pairs: the method, and the narrow phase's pair stiffness k (shared by
+  // its manifold points; coupling::RigidRigidParameters::narrow_phase_stiffness).
+  RigidContactMethod rigid_method = RigidContactMethod::Auto;
+  double narrow_phase_stiffness_N_m = 1e6;  // N/m, > 0
 };
 
 // ---- probes ------------------------------------------------------------------------

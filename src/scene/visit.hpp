@@ -481,6 +481,15 @@ void visit(A& a, ContactSpec& c, SceneNames& names) {
                "rigid-rigid pairs: Winkler foundation modulus K_f (pressure per penetration; E / h of a surface layer)")
               .gt(0)
               .json_if(rigid_rigid));
+  a.enumeration("rigid_method", c.rigid_method, kRigidContactMethodNames,
+                Meta("",
+                     "rigid-rigid pairs: narrow_phase (FCL GJK/EPA depth with a contact manifold), sampled (Winkler "
+                     "springs on the dynamic body's surface samples) or auto (narrow_phase for convex shapes)")
+                    .json_if(rigid_rigid));
+  a.field("narrow_phase_stiffness_N_m", c.narrow_phase_stiffness_N_m,
+          Meta("N/m", "rigid-rigid narrow_phase: penalty stiffness k of the pair, shared by its manifold points")
+              .gt(0)
+              .json_if(rigid_rigid));
   a.check([&](const Check& k) {
     if (k.has("name")) {
       const auto [it, fresh] = names.contact_names.emplace(c.name, k.path() + ".name");
@@ -496,7 +505,7 @@ void visit(A& a, ContactSpec& c, SceneNames& names) {
         k.fail("pair", "rigid-rigid contact needs a dynamic body: '" + c.pair[0] + "' and '" + c.pair[1] +
                            "' are both static or kinematic");
     } else {
-      for (const char* key : {"sample_spacing_m", "rigid_stiffness_N_m3"})
+      for (const char* key : {"sample_spacing_m", "rigid_stiffness_N_m3", "rigid_method", "narrow_phase_stiffness_N_m"})
         if (k.has(key)) k.fail(key, "applies to rigid-rigid pairs only");
     }
     const auto key = std::minmax(c.pair[0], c.pair[1]);

@@ -1,7 +1,8 @@
 // Rigid-rigid contact pairs in scene files: the parser's checks, the grasp scene's
 // rigid-football variant (scenes/lbts.yaml --set football.model=rigid) built through
 // SceneRuntime, and a small pallet scene whose rigid half football settles at the
-// Winkler penetration and is carried by the moving pallet.
+// Winkler penetration (rigid_method sampled) or at m g / k (narrow_phase) and is
+// carried by the moving pallet.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -82,6 +83,11 @@ TEST(SceneRigidContact, GraspSceneWithRigidFootballBuilds) {
   int rigid_rigid = 0;
   for (const auto& d : pairs) rigid_rigid += d.rigid_rigid_pair();
   EXPECT_EQ(rigid_rigid, 4) << "football with pallet, drum_upper, drum_lower, floor";
+  for (std::size_t c = 0; c < pairs.size(); ++c)
+    if (pairs[c].rigid_rigid_pair())
+      EXPECT_EQ(rt.simulation().contact().rigid_rigid_method(static_cast<int>(c)),
+                cosim::coupling::RigidRigidMethod::NarrowPhase)
+          << pairs[c].name << ": auto takes the narrow phase for convex shapes";
   for (int i = 0; i < 50; ++i) rt.simulation().step();
   double pallet = 0.0;
   for (std::size_t c = 0; c < pairs.size(); ++c) {
@@ -126,8 +132,14 @@ rigid_bodies:
         direction: [-1, 0, 0]
         profile: {kind: step, levels: [[0, 0.457]]}
 contacts:
-  - {name: pallet, pair: [football, pallet], damping_ratio: 0.5}
+  - {name: pallet, pair: [football, pallet], damping_ratio: 0.5, rigid_method: METHOD}
 )";
+
+SceneSpec pallet_scene(const std::string& method) {
+  std::string text = kPallet;
+  text.replace(text.find("METHOD"), 6, method);
+  return parse_scene(text, "pallet.yaml");
+}
 
 }  // namespace
 
@@ -138,7 +150,7 @@ contacts:
 // samples in the half footprint), the pallet contact carries its weight within 2%,
 // and it moves with the pallet (1e-3 m/s).
 TEST(SceneRigidContact, RigidFootballRestsOnMovingPallet) {
-  SceneRuntime rt(parse_scene(kPallet, "pallet.yaml"));
+  SceneRuntime rt(pallet_scene("sampled"));
   rt.run();
   const double a = 0.122, b = 0.066, m = 0.2125, g = 9.80665;
   const double delta = std::sqrt(2 * m * g * b / (1e8 * std::numbers::pi * a * b));
@@ -152,6 +164,25 @@ TEST(SceneRigidContact, RigidFootballRestsOnMovingPallet) {
   RecordProperty("penetration_over_winkler", std::to_string((top + b - centre) / delta));
   RecordProperty("normal_over_weight", std::to_string(rt.simulation().pair_outputs()[0].normal_force / (m * g)));
   RecordProperty("velocity_x", std::to_string(world.linear_velocity(cosim::rigid::BodyId{0}).x()));
+}
+
+// The same through the narrow phase (FCL GJK/EPA, one manifold point under the
+// ellipsoid): the penetration is m_full g / k (the half model takes k / 2 for half
+// the weight) = 4.17 um within 1%, the contact carries the weight within 1% and the
+// football moves with the pallet (1e-3 m/s).
+TEST(SceneRigidContact, RigidFootballRestsOnMovingPalletThroughTheNarrowPhase) {
+  SceneRuntime rt(pallet_scene("narrow_phase"));
+  rt.run();
+  const double b = 0.066, m = 0.2125, g = 9.80665, k = ContactSpec{}.narrow_phase_stiffness_N_m;
+  const auto& world = rt.world();
+  const double top = -0.0152;
+  const double centre = world.pose(cosim::rigid::BodyId{0}).translation.y();
+  const double expected = 2 * m * g / k;
+  EXPECT_NEAR((top + b - centre) / expected, 1.0, 0.01) << "penetration " << top + b - centre;
+  EXPECT_EQ(rt.simulation().pair_outputs()[0].active, 1);
+  EXPECT_NEAR(rt.simulation().pair_outputs()[0].normal_force / (m * g), 1.0, 0.01);
+  EXPECT_NEAR(world.linear_velocity(cosim::rigid::BodyId{0}).x(), -0.457, 1e-3);
+  RecordProperty("penetration_over_mg_k", std::to_string((top + b - centre) / expected));
 }
 
 namespace {
