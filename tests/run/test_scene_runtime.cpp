@@ -58,6 +58,15 @@ contacts:
   EXPECT_NE(parse_error(fe_pair).find("contacts.0.sample_spacing_m: applies to rigid-rigid pairs only"),
             std::string::npos)
       << parse_error(fe_pair);
+  std::string fe_method = fe_pair;
+  fe_method.replace(fe_method.find("sample_spacing_m: 0.002"), 23, "rigid_method: sampled");
+  EXPECT_NE(parse_error(fe_method).find("contacts.0.rigid_method: applies to rigid-rigid pairs only"),
+            std::string::npos)
+      << parse_error(fe_method);
+  std::string bad_method = kTwoRigid;
+  bad_method.replace(bad_method.find("type: static"), 12, "type: dynamic, mass_kg: 1");
+  bad_method.replace(bad_method.find("{pair: [a, b]}"), 14, "{pair: [a, b], rigid_method: gjk}");
+  EXPECT_NE(parse_error(bad_method).find("contacts.0.rigid_method"), std::string::npos) << parse_error(bad_method);
   const SceneSpec s = load_scene(kLbts, {"football.model=rigid"});
   bool found = false;
   for (const RigidBodySpec& b : s.rigid_bodies)
