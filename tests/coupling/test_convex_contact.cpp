@@ -75,6 +75,9 @@ TEST(ConvexContact, BoxOnPlaneFaceAndEdgeManifolds) {
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(flat.gaps[i], -0.001, 1e-12);
   expect_vec(flat.normal, Vec3::UnitY(), 1e-12, "normal");
   EXPECT_NEAR(flat.distance, -0.001, 1e-12);
+  EXPECT_NEAR(flat.witness_a.y(), -0.001, 1e-12) << "a bottom corner";
+  EXPECT_NEAR(flat.witness_b.y(), 0.0, 1e-12) << "its projection on the plane";
+  EXPECT_NEAR((flat.witness_a - flat.witness_b).norm(), 0.001, 1e-12);
 
   const double theta = 0.3, yc = 0.1 * std::sin(theta) + 0.05 * std::cos(theta) - 0.002;
   ContactManifold edge = query(box, at(Vec3(0, yc, 0), turn(Vec3::UnitZ(), theta)), plane, at(Vec3::Zero()));
@@ -163,6 +166,15 @@ TEST(ConvexContact, EllipsoidOnPlaneAndOnBox) {
   ContactManifold on_plane = query(ball, pose, rigid::Plane{}, at(Vec3::Zero()));
   ASSERT_EQ(on_plane.count, 1);
   EXPECT_NEAR(on_plane.gaps[0], -0.0015, 1e-12);
+  // The witness on the ellipsoid is its support point x = A^2 d / |A d| (d = -R^T e_y).
+  const Vec3 d = r.transpose() * -Vec3::UnitY();
+  const Vec3 tip = pose.to_world(axes.cwiseProduct(axes.cwiseProduct(d)) / axes.cwiseProduct(d).norm());
+  expect_vec(on_plane.witness_a, tip, 1e-12, "witness on the ellipsoid");
+  expect_vec(on_plane.witness_b, Vec3(tip.x(), 0.0, tip.z()), 1e-12, "witness on the plane");
+  ContactManifold box_deepest;
+  ConvexPairQuery(ball, rigid::Box{Vec3(0.1, 0.0025, 0.025)}).deepest_point(pose, at(Vec3(0, -0.0025, 0)), box_deepest);
+  expect_vec(box_deepest.witness_a, tip, 1e-5, "EPA witness on the ellipsoid");
+  EXPECT_NEAR(box_deepest.witness_b.y(), 0.0, 1e-6) << "EPA witness on the box's top";
   ContactManifold on_box = query(ball, pose, rigid::Box{Vec3(0.1, 0.0025, 0.025)}, at(Vec3(0, -0.0025, 0)));
   ASSERT_EQ(on_box.count, 1);
   EXPECT_NEAR(on_box.gaps[0], -0.0015, 1e-6);
