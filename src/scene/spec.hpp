@@ -303,6 +303,15 @@ enum class FrictionConvention { StickSlip, LsDyna };
 inline constexpr NameTable<FrictionConvention, 2> kFrictionConventionNames{
     {{FrictionConvention::StickSlip, "stick_slip"}, {FrictionConvention::LsDyna, "lsdyna"}}};
 
+// How a rigid-rigid pair is resolved (coupling::RigidRigidMethod, same names): auto
+// takes narrow_phase when both shapes are convex (plane, box, cylinder, ellipsoid, convex
+// closed mesh), else sampled.
+enum class RigidContactMethod { Auto, NarrowPhase, Sampled };
+inline constexpr NameTable<RigidContactMethod, 3> kRigidContactMethodNames{
+    {{RigidContactMethod::Auto, "auto"},
+     {RigidContactMethod::NarrowPhase, "narrow_phase"},
+     {RigidContactMethod::Sampled, "sampled"}}};
+
 struct ContactSpec {
   std::string name;  // optional ("A": finger A on the football)
   std::array<std::string, 2> pair;
@@ -314,9 +323,12 @@ struct ContactSpec {
   double penalty_scale = 0.1;
   double damping_ratio = 0.0;
   double thickness_m = 0.0;
-  // Rigid-rigid pairs (coupling::RigidRigidParameters): k_i = K_f A_i per sample.
+  // Rigid-rigid pairs (coupling::RigidRigidParameters): k_i = K_f A_i per sample
+  // (sampled), the pair's k shared by its manifold points (narrow_phase).
   double sample_spacing_m = 0.004;
   double rigid_stiffness_N_m3 = 1e8;  // K_f
+  RigidContactMethod rigid_method = RigidContactMethod::Auto;
+  double narrow_phase_stiffness_N_m = 1e6;
 };
 
 // ---- probes ------------------------------------------------------------------------

@@ -516,6 +516,15 @@ void visit(A& a, ContactSpec& c, SceneNames& names) {
           Meta("N/m^3", "Winkler foundation modulus K_f (pressure per penetration; E / h of a surface layer)")
               .gt(0)
               .only_for(rigid_rigid, "rigid-rigid pairs"));
+  a.enumeration("rigid_method", c.rigid_method, kRigidContactMethodNames,
+                Meta("",
+                     "narrow_phase (FCL GJK/EPA depth with a contact manifold), sampled (Winkler springs on the "
+                     "dynamic body's surface samples) or auto (narrow_phase when both shapes are convex)")
+                    .only_for(rigid_rigid, "rigid-rigid pairs"));
+  a.field("narrow_phase_stiffness_N_m", c.narrow_phase_stiffness_N_m,
+          Meta("N/m", "narrow_phase: penalty stiffness k of the pair, shared by its manifold points")
+              .gt(0)
+              .only_for(rigid_rigid, "rigid-rigid pairs"));
   a.check([&](const Check& k) {
     if (k.has("name")) {
       const auto [it, fresh] = names.contact_names.emplace(c.name, k.path() + ".name");
