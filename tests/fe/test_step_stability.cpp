@@ -58,8 +58,9 @@ MaterialParameters realbeam_rubber() {
   return m;
 }
 
+// fixed_dt > 0: every step of that length (two laws compared on one step sequence).
 StabilityRun run_realbeam(double beta, double jitter, int steps, const MaterialParameters& m = realbeam_rubber(),
-                          std::vector<double>* tip_y = nullptr) {
+                          std::vector<double>* tip_y = nullptr, double fixed_dt = 0.0) {
   ModelOptions options;
   options.gravity = Vec3(0, 0, -9.81);
   options.rayleigh.beta = beta;
@@ -69,7 +70,7 @@ StabilityRun run_realbeam(double beta, double jitter, int steps, const MaterialP
   StabilityRun r;
   r.dt = model.stable_time_step();
   for (int n = 0; n < steps; ++n) {
-    model.step(model.stable_time_step());
+    model.step(fixed_dt > 0.0 ? fixed_dt : model.stable_time_step());
     r.worst_relative_error = std::max(r.worst_relative_error, std::abs(model.energies().balance_error()));
   }
   if (tip_y)
@@ -115,8 +116,10 @@ TEST(StepStability, GlobalReestimateIsDeterministic) {
 // A Mooney-Rivlin beam (C01 = C10 / 3, same small-strain mu and kappa as the real
 // beam's rubber) under gravity with beta: the step chosen from its small-strain moduli
 // is stable (balance within 0.1% over 1e4 steps). With C01 = 0 it is the Neo-Hookean
-// beam: every node's position after 2000 steps agrees to 1e-9 m (round-off of the
-// two kernels' different operation order, amplified by 2000 steps).
+// beam: on the same step sequence (the Neo-Hookean beam's stable step) every node's
+// position after 2000 steps agrees to 1e-9 m (round-off of the two kernels' different
+// operation order). Each law choosing its own step would add the power iteration's
+// round-off in w_max to the comparison.
 TEST(StepStability, MooneyRivlinBeamIsStableAndReducesToNeoHookean) {
   const MaterialParameters nh = realbeam_rubber();
   MaterialParameters mr = nh;
@@ -129,8 +132,9 @@ TEST(StepStability, MooneyRivlinBeamIsStableAndReducesToNeoHookean) {
   mr.mooney_c10 = nh.shear_modulus() / 2;
   mr.mooney_c01 = 0.0;
   std::vector<double> a, b;
-  run_realbeam(0.0, 0.1, 2000, mr, &a);
-  run_realbeam(0.0, 0.1, 2000, nh, &b);
+  const double dt = run_realbeam(0.0, 0.1, 1, nh).dt;
+  run_realbeam(0.0, 0.1, 2000, mr, &a, dt);
+  run_realbeam(0.0, 0.1, 2000, nh, &b, dt);
   ASSERT_EQ(a.size(), b.size());
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));

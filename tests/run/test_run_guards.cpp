@@ -122,10 +122,11 @@ TEST(RunGuards, EnergyGuardStopsAStiffPenalty) {
   EXPECT_NE(r.what.find("penalty_scale"), std::string::npos) << r.what;
 }
 
-// A cube at 1e6 m/s moves ~ 1 m per step (dt ~ 1 us) against 5 mm elements: stopped on
-// the first step before it passes through the plane.
+// A cube at 250 m/s (0.77 of its wave speed, 323 m/s: faster is refused as input) moves
+// about 0.9 x 0.77 = 0.7 of a 5 mm element per step (dt = 0.9 h / c): stopped on the
+// first step, before it passes through the plane.
 TEST(RunGuards, TravelGuardStopsTunnelling) {
-  const GuardRun r = run_guarded({"fe_bodies.0.initial_velocity_m_s=[0,-1e6,0]"});
+  const GuardRun r = run_guarded({"fe_bodies.0.initial_velocity_m_s=[0,-250,0]"});
   EXPECT_FALSE(r.outcome.completed);
   ASSERT_EQ(r.guard, "travel") << r.what;
   EXPECT_EQ(r.steps, 1);
