@@ -350,13 +350,7 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
   }
 
   try {
-    sim_->initialize();
-  } catch (const fe::InvertedElementError& e) {
-    throw fe_state_error(e);
-  } catch (const fe::NonFiniteStateError& e) {
-    throw fe_state_error(e);
-  } catch (const fe::StableStepError& e) {
-    throw fe_state_error(e);
+    with_fe_state_errors([&] { sim_->initialize(); });
   } catch (const fe::Error& e) {
     throw SceneRuntimeError("fe_bodies", e.what());
   } catch (const coupling::ContactError& e) {
@@ -380,8 +374,13 @@ int SceneModel::rigid_index(const std::string& name) const {
 
 void SceneModel::advance(double end_time) {
   apply_loads(sim_->time());
+  with_fe_state_errors([&] { sim_->step(std::min(sim_->next_time_step(), end_time - sim_->time())); });
+}
+
+template <class F>
+void SceneModel::with_fe_state_errors(F&& f) const {
   try {
-    sim_->step(std::min(sim_->next_time_step(), end_time - sim_->time()));
+    f();
   } catch (const fe::InvertedElementError& e) {
     throw fe_state_error(e);
   } catch (const fe::NonFiniteStateError& e) {

@@ -69,6 +69,10 @@ class SceneModel {
   // body's setting, the body, the step and the time.
   template <class EngineError>
   FeStateError fe_state_error(const EngineError& e) const;
+  // Runs `f`, turning the FE layer's state errors (inverted element, non-finite state,
+  // collapsed step) into FeStateError naming the body: one list for set-up and steps.
+  template <class F>
+  void with_fe_state_errors(F&& f) const;
   struct AppliedLoad {
     int body;                      // FE body index
     std::vector<fe::Index> nodes;  // the load is split equally over them
