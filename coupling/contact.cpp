@@ -422,12 +422,16 @@ void ContactSolver::narrow_rigid(int pair, int slave, int rigid_body, const std:
   }
 }
 
+// A rigid-rigid pair's only possible candidate: the two bodies' boxes overlap.
+static bool rigid_bodies_are_candidates(int a, int b, const std::vector<CandidatePair>& candidates) {
+  const CandidatePair key{std::min(a, b), 0, std::max(a, b), 0};
+  return std::binary_search(candidates.begin(), candidates.end(), key);
+}
+
 void ContactSolver::narrow_rigid_rigid(int pair, const std::vector<CandidatePair>& candidates) {
   const ContactPairDefinition& d = definitions_[pair];
   const int slave = body_id(d.a), master = body_id(d.b);
-  // The pair's only possible candidate: the two bodies' boxes overlap.
-  const CandidatePair key{std::min(slave, master), 0, std::max(slave, master), 0};
-  if (!std::binary_search(candidates.begin(), candidates.end(), key)) return;
+  if (!rigid_bodies_are_candidates(slave, master, candidates)) return;
   const RigidRigidParameters& rp = d.rigid_rigid;
   const Pose pose = rigid_->pose(d.a.index);
   // The master's box, inflated by the thickness, as a box in the slave's frame
@@ -470,8 +474,7 @@ void ContactSolver::narrow_rigid_rigid(int pair, const std::vector<CandidatePair
 void ContactSolver::narrow_rigid_rigid_manifold(int pair, const std::vector<CandidatePair>& candidates) {
   const ContactPairDefinition& d = definitions_[pair];
   const int slave = body_id(d.a), master = body_id(d.b);
-  const CandidatePair key{std::min(slave, master), 0, std::max(slave, master), 0};
-  if (!std::binary_search(candidates.begin(), candidates.end(), key)) return;
+  if (!rigid_bodies_are_candidates(slave, master, candidates)) return;
   const RigidRigidParameters& rp = d.rigid_rigid;
   const ShapeInstance sa = rigid_->shape_instance(d.a.index), sb = rigid_->shape_instance(d.b.index);
   ContactManifold& m = manifold_;
