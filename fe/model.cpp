@@ -354,7 +354,7 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
     return kernel(e, x, v, r);
   };
 
-  if (options_.threads == 1) {
+  if (options_.threads == 1 || serial_loops_) {
     for (Index e = 0; e < ne; ++e) {
       SolidElementResult r;
       if (!evaluate(e, r)) {
@@ -492,7 +492,7 @@ void Model::compute_internal_forces() {
         });
     }
   }
-  if (options_.threads > 1) {
+  if (options_.threads > 1 && !serial_loops_) {
     const Index n = num_nodes();
 #pragma omp parallel for schedule(static) num_threads(options_.threads)
     for (Index i = 0; i < n; ++i) {
@@ -577,6 +577,14 @@ double Model::estimate_max_frequency(bool warm) {
       }
   }
   const int max_iterations = warm ? options_.global_step_iterations : 1500;
+  // Small bodies: the force evaluations on one thread (ModelOptions::
+  // serial_estimate_below_elements); restored on every way out.
+  struct SerialScope {
+    bool& flag;
+    bool before;
+    ~SerialScope() { flag = before; }
+  } serial_scope{serial_loops_, serial_loops_};
+  if (num_elements() < options_.serial_estimate_below_elements) serial_loops_ = true;
   double quotient = 0.0, quotient_before = 0.0;
   for (int it = 0; it < max_iterations; ++it) {
     double norm = 0.0;  // mass-weighted norm: the iteration is on the symmetric M^-1/2 K M^-1/2

@@ -96,7 +96,15 @@ struct ModelOptions {
   int global_step_interval = 1000;  // steps between re-estimates, >= 1
   int global_step_iterations = 20;  // warm-started power iterations per re-estimate, >= 1
   int threads = 1;                  // OpenMP threads for element loops
-  std::string name;                 // the body's name in errors ("" = unnamed)
+  // The global estimate evaluates the internal forces thousands of times (two per
+  // power iteration, up to 1500 iterations at t = 0); on a body with fewer elements
+  // than this it runs them on one thread: each evaluation is then too short to
+  // amortise an OpenMP fork/join, and on a loaded machine every join waits for a
+  // descheduled thread (a 725-hex finger with 2 threads stalled for over 20 s).
+  // The serial and threaded loops sum in the same order, so results are bitwise
+  // the same either way. 0 = always threaded.
+  Index serial_estimate_below_elements = 16384;
+  std::string name;  // the body's name in errors ("" = unnamed)
 };
 
 // Energy bookkeeping at time t_n, like an explicit code's global statistics.
@@ -291,6 +299,7 @@ class Model {
   double time_ = 0.0;
   std::int64_t step_count_ = 0;
   bool initialized_ = false;
+  bool serial_loops_ = false;  // the element loops on one thread (set during small estimates)
 
   // Accumulated works through the previous step (the current step's half is added
   // in the report, see EnergyReport).

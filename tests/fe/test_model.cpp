@@ -200,15 +200,19 @@ TEST(ExplicitModel, MassScalingReachesTargetStepAndReportsAddedMass) {
   EXPECT_NEAR(model.total_mass(), m.density * (volume_total + 3.0 * thin), 1e-12);
 }
 
-// Multi-threaded element loops give bitwise the same state as the serial one.
+// Multi-threaded element loops give bitwise the same state as the serial one, with
+// the start-up estimate on one thread (the default for a body this small) or threaded
+// (serial_estimate_below_elements = 0).
 TEST(ExplicitModel, ResultsAreIdenticalForOneAndTwoThreads) {
-  auto run = [](int threads) {
+  auto run = [](int threads, Index serial_estimate_below = ModelOptions{}.serial_estimate_below_elements) {
     BoxMeshSpec spec;
     spec.lx = spec.ly = spec.lz = 0.02;
     spec.nx = spec.ny = spec.nz = 4;
     ModelOptions options;
     options.threads = threads;
+    options.serial_estimate_below_elements = serial_estimate_below;
     options.gravity = Vec3(0, -9.81, 0);
+    options.global_step_interval = 50;  // warm re-estimates inside the 200 steps
     Model model(make_box_mesh(spec), {BlockSettings{}}, options);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-0.5, 0.5);
@@ -217,9 +221,12 @@ TEST(ExplicitModel, ResultsAreIdenticalForOneAndTwoThreads) {
     for (int s = 0; s < 200; ++s) model.step(model.stable_time_step());
     return model.positions();
   };
-  const auto serial = run(1), parallel = run(2);
+  const auto serial = run(1), parallel = run(2), parallel_estimate = run(2, 0);
   for (int c = 0; c < 3; ++c)
-    for (std::size_t i = 0; i < serial[c].size(); ++i) ASSERT_EQ(serial[c][i], parallel[c][i]) << "node " << i;
+    for (std::size_t i = 0; i < serial[c].size(); ++i) {
+      ASSERT_EQ(serial[c][i], parallel[c][i]) << "node " << i;
+      ASSERT_EQ(serial[c][i], parallel_estimate[c][i]) << "node " << i;
+    }
 }
 
 TEST(ExplicitModel, InvalidMaterialNamesTheParameter) {
