@@ -43,29 +43,35 @@ std::string gigabytes(double bytes) { return format_number(bytes / 1e9, 3) + " G
 
 }  // namespace
 
-double fe_memory_limit_bytes() {
+double fe_memory_limit_bytes(double limit_gib) {
+  if (limit_gib > 0.0) return limit_gib * 1073741824.0;  // GiB = 2^30 bytes
   const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGE_SIZE);
   if (pages <= 0 || page_size <= 0) return 0.0;  // unknown: no limit
   return 0.5 * static_cast<double>(pages) * static_cast<double>(page_size);
 }
 
-void check_fe_memory(double elements, double nodes, fe::ElementType type, const std::string& key, double limit) {
+void check_fe_memory(double elements, double nodes, fe::ElementType type, const std::string& key, double limit,
+                     const std::string& limit_source) {
   const double bytes = fe::estimated_model_bytes(type, elements, nodes);
   if (limit > 0.0 && bytes > limit)
     throw SceneRuntimeError(key, "the FE model would need about " + gigabytes(bytes) + " (" +
                                      format_number(elements, 4) + " " + fe::to_string(type) + " elements, " +
                                      format_number(nodes, 4) + " nodes), above the limit of " + gigabytes(limit) +
-                                     " (half the physical memory); use fewer divisions");
+                                     " (" + limit_source + "); use fewer divisions");
 }
 
-fe::Mesh build_fe_mesh(const FeBodySpec& b, const std::string& k) {
+fe::Mesh build_fe_mesh(const FeBodySpec& b, const std::string& k, double memory_limit_gib) {
   // Refused before anything is allocated: a 1e8-element box would otherwise take
   // gigabytes in the generator before the model says no.
+  const double limit = fe_memory_limit_bytes(memory_limit_gib);
+  const std::string source = memory_limit_gib > 0.0
+                                 ? "simulation.memory_limit_gib = " + format_number(memory_limit_gib, 4)
+                                 : "half the physical memory; simulation.memory_limit_gib sets another";
   const auto [elements, nodes] = generated_counts(b);
   const bool tets = effective_element(b) == ElementChoice::Tet4;
   if (elements > 0.0)
     check_fe_memory(tets ? 6.0 * elements : elements, nodes, tets ? fe::ElementType::Tet4 : fe::ElementType::Hex8,
-                    k + ".mesh", fe_memory_limit_bytes());
+                    k + ".mesh", limit, source);
   fe::Mesh mesh;
   try {
     switch (b.mesh.kind) {
@@ -111,7 +117,7 @@ fe::Mesh build_fe_mesh(const FeBodySpec& b, const std::string& k) {
   }
   if (b.mesh.kind == MeshSourceSpec::Kind::File)  // hex8 counted for every element of a mixed mesh: the larger
     check_fe_memory(mesh.num_elements(), mesh.num_nodes(), has_hex ? fe::ElementType::Hex8 : fe::ElementType::Tet4,
-                    k + ".mesh", fe_memory_limit_bytes());
+                    k + ".mesh", limit, source);
   return mesh;
 }
 
@@ -120,7 +126,7 @@ std::vector<FeMeshReport> check_fe_meshes(const SceneSpec& spec) {
   for (std::size_t f = 0; f < spec.fe_bodies.size(); ++f) {
     const FeBodySpec& b = spec.fe_bodies[f];
     const std::string key = list_key("fe_bodies", f);
-    const fe::Mesh mesh = build_fe_mesh(b, key);
+    const fe::Mesh mesh = build_fe_mesh(b, key, spec.simulation.memory_limit_gib);
     FeMeshReport r;
     r.body = b.name;
     bool hex = false, tet = false;

@@ -14,15 +14,18 @@ namespace cosim::app {
 // Throws SceneRuntimeError naming `key` (the body's key, "fe_bodies.0") + ".mesh" or
 // ".element".
 // A generated mesh whose FE model (fe::estimated_model_bytes) would exceed
-// fe_memory_limit_bytes() is refused before it is generated, a mesh file's once read.
-fe::Mesh build_fe_mesh(const FeBodySpec& body, const std::string& key);
+// fe_memory_limit_bytes(memory_limit_gib) is refused before it is generated, a mesh
+// file's once read.
+fe::Mesh build_fe_mesh(const FeBodySpec& body, const std::string& key, double memory_limit_gib = 0.0);
 
-// The memory an FE body may take: half the machine's physical memory (0 = unknown,
-// no limit).
-double fe_memory_limit_bytes();
+// The memory an FE body may take: `limit_gib` GiB (simulation.memory_limit_gib) when
+// > 0, else half the machine's physical memory (0 = unknown, no limit).
+double fe_memory_limit_bytes(double limit_gib = 0.0);
 // Throws SceneRuntimeError(key) with the estimate when a model of `elements` x `type`
-// on `nodes` nodes would need more than `limit` bytes (limit <= 0: no check).
-void check_fe_memory(double elements, double nodes, fe::ElementType type, const std::string& key, double limit);
+// on `nodes` nodes would need more than `limit` bytes (limit <= 0: no check);
+// `limit_source` says where the limit comes from.
+void check_fe_memory(double elements, double nodes, fe::ElementType type, const std::string& key, double limit,
+                     const std::string& limit_source = "half the physical memory");
 
 // One FE body's mesh as built for a run, measured (`cosim check-scene`).
 struct FeMeshReport {

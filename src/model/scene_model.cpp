@@ -96,7 +96,7 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
   for (std::size_t f = 0; f < spec_.fe_bodies.size(); ++f) {
     const FeBodySpec& b = spec_.fe_bodies[f];
     const std::string k = list_key("fe_bodies", f);
-    fe::Mesh mesh = build_fe_mesh(b, k);
+    fe::Mesh mesh = build_fe_mesh(b, k, spec_.simulation.memory_limit_gib);
     std::array<std::vector<double>, 3> local{mesh.x, mesh.y, mesh.z};
     // Placement: x_world = R x_local + t.
     const Matrix3d R = rotation_of(b.placement);

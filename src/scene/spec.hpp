@@ -58,6 +58,7 @@ struct SimulationSpec {
   double dt_scale = 0.9;  // a in dt = a min dt_i (paper eq. 4)
   double mass_scaling_target_dt_s = 0.0;
   int threads = 1;
+  double memory_limit_gib = 0.0;     // 0 = half the physical memory
   bool global_step_estimate = true;  // power-iteration check of the element estimate
   int global_step_interval = 1000;
   int global_step_iterations = 20;

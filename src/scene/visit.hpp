@@ -63,6 +63,11 @@ void visit(A& a, SimulationSpec& s) {
   a.field("mass_scaling_target_dt_s", s.mass_scaling_target_dt_s,
           Meta("s", "mass-scale elements whose scaled stable step is below this; 0 = off").ge(0));
   a.field("threads", s.threads, Meta("-", "threads for the element loops").ge(1).le(1024));
+  a.field("memory_limit_gib", s.memory_limit_gib,
+          Meta("GiB",
+               "refuse an FE body whose model would need more memory than this (estimated before its mesh is "
+               "built); 0 = half the physical memory")
+              .ge(0));
   a.field("global_step_estimate", s.global_step_estimate,
           Meta("", "check the Table 1 step against the mesh's highest frequency at t = 0 (power iteration)"));
   a.field("global_step_interval", s.global_step_interval,

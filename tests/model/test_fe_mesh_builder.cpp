@@ -65,6 +65,25 @@ TEST(FeMeshMemory, HugeBoxIsRefusedBeforeItIsGenerated) {
   EXPECT_GT(fe_memory_limit_bytes(), 1e8);  // a machine that runs the tests has more than 200 MB
 }
 
+// simulation.memory_limit_gib replaces half the physical memory: 0.01 GiB (10.7 MB)
+// refuses a 40^3 box (64000 hexes, about 0.12 GB) before it is generated, names the
+// key, and admits the 2^3 box; check-scene's mesh check goes through the same limit.
+TEST(FeMeshMemory, SceneLimitReplacesHalfThePhysicalMemory) {
+  EXPECT_DOUBLE_EQ(fe_memory_limit_bytes(2.0), 2.0 * 1073741824.0);
+  EXPECT_DOUBLE_EQ(fe_memory_limit_bytes(0.0), fe_memory_limit_bytes());
+  const SceneSpec big = parse_scene(box_scene("[40, 40, 40]"), "big.yaml", {"simulation.memory_limit_gib=0.01"});
+  try {
+    check_fe_meshes(big);
+    FAIL() << "a 64000-hex box should be refused at 0.01 GiB";
+  } catch (const SceneRuntimeError& e) {
+    EXPECT_EQ(e.key(), "fe_bodies.0.mesh");
+    EXPECT_TRUE(contains(e.what(), "simulation.memory_limit_gib = 0.01")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "6.4e+04 hex8 elements")) << e.what();
+  }
+  const SceneSpec small = parse_scene(box_scene("[2, 2, 2]"), "small.yaml", {"simulation.memory_limit_gib=0.01"});
+  EXPECT_EQ(check_fe_meshes(small).size(), 1u);
+}
+
 TEST(FeMeshQuality, CheckReportsEveryBody) {
   const SceneSpec spec = parse_scene(box_scene("[2, 1, 4]"), "box.yaml");
   const std::vector<FeMeshReport> reports = check_fe_meshes(spec);
