@@ -126,6 +126,8 @@ FieldWriter::~FieldWriter() {
   if (!m.options.keep_partial) {
     std::error_code ignored;
     fs::remove(m.partial, ignored);
+  } else {
+    h5::keep_if_readable(m.partial);
   }
 }
 
@@ -266,13 +268,17 @@ void FieldWriter::end_snapshot() {
   h5::check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.name, "flushing");
 }
 
-void FieldWriter::close() {
+void FieldWriter::close(const Attributes& final_attributes) {
   Impl& m = *impl_;
   m.require_open("close");
   if (m.in_snapshot) end_snapshot();
   std::vector<double> times;
   for (const auto& s : m.snapshots) times.push_back(s.time);
   h5::write_dataset(m.file.get(), "times", {times.size()}, times.data(), m.name);
+  if (!final_attributes.empty()) {
+    h5::Handle root(H5Gopen2(m.file.get(), "/", H5P_DEFAULT), H5Gclose);
+    h5::write_attributes(root.get(), final_attributes, m.name);
+  }
   m.open = false;
   h5::close_and_publish(m.file, m.partial, m.h5_path, m.options.keep_partial, m.name);
 

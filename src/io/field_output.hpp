@@ -69,8 +69,10 @@ class FieldWriter {
   void write_model(BodyId body, const fe::Model& model);
   void end_snapshot();
 
-  // Writes /times, closes and renames the HDF5 file, and writes the XDMF file.
-  void close();
+  // Writes /times and `final_attributes` on the root (a run's `complete` and
+  // `stop_reason`, as the time history's), closes and renames the HDF5 file, and
+  // writes the XDMF file.
+  void close(const Attributes& final_attributes = {});
 
   std::size_t snapshots() const;
   const std::filesystem::path& hdf5_path() const;

@@ -26,6 +26,22 @@ std::vector<int> field_output_bodies(const SceneModel& model) {
   return bodies;
 }
 
+bool remove_old_vtu_series(const SceneModel& model, const std::vector<int>& bodies, const fs::path& dir,
+                           const std::string& stem) {
+  std::error_code ec;
+  const fs::path series = dir / (stem + "_fields");
+  if (!fs::is_directory(series, ec)) return false;
+  bool has_pvd = false;
+  for (int b : bodies) {
+    const fs::path pvd = dir / (stem + "_" + model.fe_name(b) + ".pvd");
+    if (fs::exists(pvd, ec)) has_pvd = true;
+    fs::remove(pvd, ec);
+  }
+  fs::remove_all(series, ec);
+  if (ec) throw OutputError(series.string() + ": cannot remove the old field snapshots: " + ec.message());
+  return !has_pvd;
+}
+
 // VTU + PVD snapshots of the selected FE bodies (output.fields.format: vtu).
 class FieldSnapshots::VtuSeries {
  public:
@@ -97,8 +113,8 @@ void FieldSnapshots::sample(const SceneModel& model, StopToken& /*stop*/) {
   }
 }
 
-void FieldSnapshots::finish(const SceneModel& model) {
-  if (xdmf_) xdmf_->close();
+void FieldSnapshots::finish(const SceneModel& model, const Attributes& final_attributes) {
+  if (xdmf_) xdmf_->close(final_attributes);
   if (vtu_) vtu_->close(model);
 }
 

@@ -16,6 +16,13 @@
 
 namespace cosim::app {
 
+// Removes the VTU series directory DIR/<stem>_fields of an earlier run, before a new
+// series is written there (old snapshots would otherwise mix with the new ones).
+// Returns true when it was stale: no DIR/<stem>_<body>.pvd of `bodies` beside it, as a
+// killed run leaves it; the PVD files of `bodies` are removed with it.
+bool remove_old_vtu_series(const SceneModel& model, const std::vector<int>& bodies, const std::filesystem::path& dir,
+                           const std::string& stem);
+
 // The FE bodies of output.fields.bodies (all when empty), as model indices; throws
 // SceneRuntimeError ("output.fields.bodies.K") for a name that is not an FE body.
 std::vector<int> field_output_bodies(const SceneModel& model);
@@ -25,8 +32,9 @@ class FieldSnapshots : public SampledObserver {
   FieldSnapshots(const SceneModel& model, std::vector<int> bodies, const std::filesystem::path& dir,
                  const std::string& stem, const Attributes& attributes);
   ~FieldSnapshots() override;
-  // Completes the files (PVD / XDMF); call after the run.
-  void finish(const SceneModel& model);
+  // Completes the files (PVD / XDMF); call after the run. `final_attributes` (the
+  // run's `complete` and `stop_reason`) go on the XDMF's HDF5 file's root.
+  void finish(const SceneModel& model, const Attributes& final_attributes = {});
 
  protected:
   void sample(const SceneModel& model, StopToken& stop) override;

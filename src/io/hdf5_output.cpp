@@ -107,7 +107,10 @@ void close_and_publish(Handle& file, const fs::path& partial, const fs::path& pa
     const std::string message = error_message();
     std::error_code ignored;
     if (!keep_partial) fs::remove(partial, ignored);
-    throw OutputError(name + ": closing the HDF5 file failed: " + message);
+    const std::string kept = !keep_partial               ? ""
+                             : keep_if_readable(partial) ? " (kept " + partial.string() + ", up to its last flush)"
+                                                         : " (removed " + partial.string() + ": it was not readable)";
+    throw OutputError(name + ": closing the HDF5 file failed: " + message + kept);
   }
   std::error_code ec;
   fs::rename(partial, path, ec);
@@ -116,6 +119,20 @@ void close_and_publish(Handle& file, const fs::path& partial, const fs::path& pa
     if (!keep_partial) fs::remove(partial, ignored);
     throw OutputError(name + ": renaming " + partial.string() + " failed: " + ec.message());
   }
+}
+
+bool keep_if_readable(const fs::path& partial) {
+  std::error_code ec;
+  if (!fs::exists(partial, ec)) return false;
+  silence_errors();
+  const hid_t f = H5Fopen(partial.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f >= 0) {
+    H5Fclose(f);
+    return true;
+  }
+  error_message();  // clears the stack
+  fs::remove(partial, ec);
+  return false;
 }
 
 Handle create_file(const fs::path& path) {
@@ -431,6 +448,8 @@ TimeHistoryWriter::~TimeHistoryWriter() {
   if (!m.options.keep_partial) {
     std::error_code ignored;
     fs::remove(m.partial, ignored);
+  } else {
+    h5::keep_if_readable(m.partial);
   }
 }
 

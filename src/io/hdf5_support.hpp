@@ -59,11 +59,15 @@ hid_t check(hid_t id, const std::string& file, const std::string& what);
 
 Handle create_file(const std::filesystem::path& path);  // truncates
 // Closes `file` (written under `partial`) and renames it to `path`; on a failed
-// close or rename the .partial is removed unless `keep_partial`. Throws OutputError naming
-// `name`.
+// close or rename the .partial is removed unless `keep_partial` and HDF5 can still
+// open it (a close that failed on a full disk leaves a file whose superblock does not
+// cover its objects). Throws OutputError naming `name` and what became of the .partial.
 void close_and_publish(Handle& file, const std::filesystem::path& partial, const std::filesystem::path& path,
                        bool keep_partial, const std::string& name);
 Handle open_file_read(const std::filesystem::path& path);
+// Removes `partial` unless HDF5 can open it; true when it was kept. For the writers'
+// keep_partial paths: a kept .partial is readable up to its last flush, or gone.
+bool keep_if_readable(const std::filesystem::path& partial);
 // Creates the group path ("a/b") below `parent` with intermediate groups; an existing
 // group is opened.
 Handle require_group(hid_t parent, const std::string& path, const std::string& file);

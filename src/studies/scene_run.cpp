@@ -85,6 +85,10 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   remove_stale_partial(fs::path(file.string() + ".partial"));
   if (!field_bodies.empty() && spec.output.fields.format == FieldFormat::Xdmf)
     remove_stale_partial(dir / (stem + "_fields.h5.partial"));
+  if (!field_bodies.empty() && spec.output.fields.format == FieldFormat::Vtu &&
+      remove_old_vtu_series(rt.model(), field_bodies, dir, stem))
+    std::fprintf(stderr, "cosim run: removed %s, left by an earlier run that did not finish\n",
+                 (dir / (stem + "_fields")).c_str());
   Attributes attributes = scene_attributes(spec);
   attributes.emplace_back("scene_stem", stem);
   TimeHistoryOptions history_options;
@@ -144,7 +148,9 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
                     {"lift_rest_m", s.lift_rest_m},
                     {"complete", static_cast<std::int64_t>(r.completed ? 1 : 0)},
                     {"stop_reason", r.stop_reason}});
-    if (fields) fields->finish(rt.model());
+    if (fields)
+      fields->finish(rt.model(),
+                     {{"complete", static_cast<std::int64_t>(r.completed ? 1 : 0)}, {"stop_reason", r.stop_reason}});
   } else {
     history.reset();
     fields.reset();

@@ -201,8 +201,61 @@ TEST(CmdRunStops, StalePartialIsRemovedByTheNextRun) {
   EXPECT_FALSE(fs::exists(partial));
 }
 
+// A killed run's VTU series (cube_fields/ without cube_box.pvd) is removed by the next
+// run with the same output, which says so; the new series holds only its own snapshots.
+TEST(CmdRunStops, StaleVtuSeriesIsRemovedByTheNextRun) {
+  TempDir dir("cosim-stops");
+  const fs::path scene = write_scene(dir);
+  const fs::path series = dir.path() / "cube_fields";
+  fs::create_directories(series);
+  std::ofstream(series / "box_09999.vtu") << "left by a killed run";
+  const std::vector<std::string> run{"run",
+                                     scene.string(),
+                                     "--out",
+                                     dir.path().string(),
+                                     "--quiet",
+                                     "--set",
+                                     "simulation.end_time_s=1e-4",
+                                     "--set",
+                                     "output.fields.every_s=1e-4",
+                                     "--set",
+                                     "output.fields.format=vtu"};
+  const CommandResult r = run_cosim(run);
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_NE(r.err.find("removed " + series.string() + ", left by an earlier run"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(series / "box_09999.vtu"));
+  EXPECT_TRUE(fs::exists(series / "box_00000.vtu"));
+  ASSERT_TRUE(fs::exists(dir.path() / "cube_box.pvd"));
+  // A completed series is replaced without a word.
+  const CommandResult again = run_cosim(run);
+  ASSERT_EQ(again.exit_code, 0) << describe(again);
+  EXPECT_EQ(again.err.find("removed"), std::string::npos) << again.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "cube_box.pvd"));
+}
+
+// The XDMF fields' HDF5 file says what the time history says: complete = 1 for a run
+// that ended, 0 and the stop reason for one a guard stopped.
+TEST(CmdRunStops, FieldsFileIsMarkedLikeTheHistory) {
+  TempDir dir("cosim-stops");
+  const fs::path scene = write_scene(dir);
+  const CommandResult done = run_cosim({"run", scene.string(), "--out", (dir.path() / "a").string(), "--quiet", "--set",
+                                        "simulation.end_time_s=2e-4", "--set", "output.fields.every_s=1e-4"});
+  ASSERT_EQ(done.exit_code, 0) << describe(done);
+  EXPECT_EQ(int_attribute(dir.path() / "a" / "cube_fields.h5", "complete"), 1);
+  EXPECT_EQ(string_attribute(dir.path() / "a" / "cube_fields.h5", "stop_reason"), "");
+  const CommandResult stopped = run_cosim(
+      {"run", scene.string(), "--out", (dir.path() / "b").string(), "--quiet", "--set", "contacts.0.penalty_scale=1e6",
+       "--set", "fe_bodies.0.placement.translation_m=[0,0,0]", "--set", "output.fields.every_s=1e-5"});
+  ASSERT_EQ(stopped.exit_code, 3) << describe(stopped);
+  const fs::path fields = dir.path() / "b" / "cube_fields.h5";
+  ASSERT_TRUE(fs::exists(fields));
+  EXPECT_EQ(int_attribute(fields, "complete"), 0);
+  EXPECT_EQ(string_attribute(fields, "stop_reason").rfind("guard energy_error:", 0), 0u);
+}
+
 // A full disk (a 200 kB tmpfs): one error line, exit 1 (no crash in HDF5's shutdown),
-// no .partial left. Needs root for the mount; skipped otherwise.
+// no .partial left; with keep_partial the .partial is kept only if HDF5 can open it. Needs root for the mount; skipped
+// otherwise.
 TEST(CmdRunStops, FullDiskFailsCleanly) {
   TempDir dir("cosim-stops");
   const fs::path scene = write_scene(dir);
@@ -218,4 +271,23 @@ TEST(CmdRunStops, FullDiskFailsCleanly) {
   EXPECT_EQ(r.exit_code, 1) << describe(r);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_TRUE(left.empty()) << left.front();
+
+  ASSERT_EQ(::mount("tmpfs", tiny.c_str(), "tmpfs", 0, "size=200k"), 0);
+  const CommandResult kept =
+      run_cosim({"run", scene.string(), "--out", tiny.string(), "--quiet", "--set", "output.every_s=1.2e-5", "--set",
+                 "simulation.end_time_s=0.05", "--set", "output.keep_partial=true"});
+  const fs::path partial = tiny / "cube.h5.partial";
+  bool readable = false;
+  if (fs::exists(partial)) {
+    try {
+      h5::open_file_read(partial);
+      readable = true;
+    } catch (const std::exception&) {
+    }
+  }
+  const bool existed = fs::exists(partial);
+  ::umount(tiny.c_str());
+  EXPECT_EQ(kept.exit_code, 1) << describe(kept);
+  EXPECT_EQ(std::count(kept.err.begin(), kept.err.end(), '\n'), 1) << kept.err;
+  EXPECT_EQ(existed, readable) << "a kept .partial must be readable: " << kept.err;
 }
