@@ -27,7 +27,16 @@ std::string ErrorContext::prefix() const {
   return p;
 }
 
+std::string one_line(const std::string& text, std::size_t max_chars) {
+  std::string s = text.size() > max_chars ? text.substr(0, max_chars) + "..." : text;
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  return s;
+}
+
 Error::Error(ErrorContext context, std::string message)
-    : std::runtime_error(context.prefix() + message), context_(std::move(context)), message_(std::move(message)) {}
+    : std::runtime_error(one_line(context.prefix() + message)),
+      context_(std::move(context)),
+      message_(std::move(message)) {}
 
 }  // namespace cosim::app

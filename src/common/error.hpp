@@ -27,6 +27,12 @@ struct ErrorContext {
   std::string prefix() const;
 };
 
+// `text` as one line for an error message: every control character (a newline in a
+// YAML key that a broken file made span lines, a tab) becomes a space, and a text over
+// `max_chars` is cut there with "..." (a key of thousands of characters stays readable).
+std::string one_line(const std::string& text, std::size_t max_chars = 1000);
+
+// what() is one_line(context.prefix() + message): the command line prints it as one line.
 class Error : public std::runtime_error {
  public:
   Error(ErrorContext context, std::string message);

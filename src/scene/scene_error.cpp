@@ -33,6 +33,6 @@ SceneError::SceneError(std::string file, int line, int column, std::string key_p
                        std::string override_arg)
     : Error(scene_context(file, line, column, key_path), message),
       override_arg_(std::move(override_arg)),
-      text_(scene_error_text(file, line, column, key_path, message, override_arg_)) {}
+      text_(one_line(scene_error_text(file, line, column, key_path, message, override_arg_))) {}
 
 }  // namespace cosim::app

@@ -28,6 +28,12 @@ void check(const ImpulsePresetOptions& o) {
   require(std::isfinite(o.E) && o.E > 0.0, "E", "Young's modulus must be finite and > 0 Pa");
   require(std::isfinite(o.nu) && o.nu > -1.0 && o.nu < 0.5, "nu", "Poisson's ratio must be in (-1, 0.5)");
   require(std::isfinite(o.rho) && o.rho > 0.0, "rho", "density must be finite and > 0 kg/m^3");
+  // In range, E and rho can still give a wave speed sqrt(E / rho) outside double
+  // precision (E = 1e308: the run's first step is not finite).
+  const double c = std::sqrt(o.E / o.rho);
+  require(std::isnormal(c), "E",
+          "E = " + format_number(o.E) + " Pa and rho = " + format_number(o.rho) + " kg/m^3 give a wave speed " +
+              format_number(c) + " m/s, outside double precision; use values nearer 1 in SI units");
   require(o.impulse >= 0.0 && std::isfinite(o.impulse), "impulse", "must be >= 0 N s");
   require(o.pulse_ms > 0.0 && std::isfinite(o.pulse_ms), "pulse_ms", "must be > 0 ms");
   require(o.duration > 0.0 && o.duration < 100.0, "duration", "must be in (0, 100) s");

@@ -81,6 +81,13 @@ fe::MaterialParameters material_from(const ModalStudyOptions& o) {
     const std::string& p = e.parameter();
     throw_as_input(e, p.substr(p.find('.') + 1));
   }
+  // E and rho in range can still give a bar wave speed sqrt(E / rho) outside double
+  // precision (E = 1e308, rho = 1e-300: inf), which the model meets as a stable step
+  // of 0; refused here by the inputs that carry it.
+  const double c = std::sqrt(o.E / o.rho);
+  if (!(std::isnormal(c) && c > 0.0))
+    throw InvalidStudyInput("E", "E = " + num(o.E) + " Pa and rho = " + num(o.rho) + " kg/m^3 give a wave speed " +
+                                     num(c) + " m/s, outside double precision; use values nearer 1 in SI units");
   return m;
 }
 
@@ -120,9 +127,19 @@ ModalBody body_from_mesh(const ModalStudyOptions& o) {
   block.hourglass.stiffness = o.hourglass;
   fe::ModelOptions options;
   options.global_step_estimate = false;  // no time stepping here
-  body.own = std::make_unique<fe::Model>(std::move(mesh), std::vector<fe::BlockSettings>{block}, options);
-  body.own->fix_nodes(fixed);
-  body.own->initialize();
+  // A mesh that reads or generates but cannot make a model (elements of zero volume:
+  // a box of 1e-300 m) is an error of the input that gave the mesh.
+  const std::string mesh_input = !o.mesh.empty() ? "mesh" : o.box ? "box" : "finger";
+  try {
+    body.own = std::make_unique<fe::Model>(std::move(mesh), std::vector<fe::BlockSettings>{block}, options);
+    body.own->fix_nodes(fixed);
+    body.own->initialize();
+  } catch (const InvalidParameter& e) {
+    if (e.parameter() != "mesh") throw;
+    throw InvalidStudyInput(mesh_input, e.what());
+  } catch (const fe::Error& e) {
+    throw InvalidStudyInput(mesh_input, e.what());
+  }
   body.model = body.own.get();
   body.fix = o.fix;
   return body;
