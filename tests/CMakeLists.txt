@@ -100,6 +100,11 @@ cosim_app_test_suite(cli cosim_cli
   cli/test_cmd_timestep.cpp
   cli/test_cmd_timing.cpp
 )
+# The seeded fuzz test spans the layers (scene, model, mesh and record readers, the
+# binary): linked to the top library below cli.
+cosim_app_test_suite(fuzz cosim_studies
+  fuzz/test_fuzz.cpp
+)
 
 if(COSIM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

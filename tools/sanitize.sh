@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# AddressSanitizer + UndefinedBehaviorSanitizer build of everything (build-asan/,
+# Debug at -O1: the sanitizers' usual level, compiles faster than -O2 and runs Eigen
+# code fast enough for the suite) and the quick suite run under it. Any report (a memory error, a leak,
+# undefined behaviour) aborts the test it occurs in, so the exit code is non-zero.
+# Third-party false positives are suppressed only by the documented files in
+# tools/sanitize/ (lsan.supp: leaks inside system libraries we do not build).
+#   tools/sanitize.sh                 configure, build, run `ctest -L quick`
+#   tools/sanitize.sh -R Fuzz         extra arguments go to ctest
+# COSIM_ASAN_BUILD_DIR overrides the build directory (default: build-asan);
+# COSIM_ASAN_TARGETS="cosim test_fuzz" builds only those targets (then pass -R to ctest).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+build_dir=${COSIM_ASAN_BUILD_DIR:-build-asan}
+flags="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+mkdir -p "$build_dir"
+log="$build_dir/build.log"
+: >"$log"
+if ! { cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Debug -DCOSIM_BUILD_BENCHMARKS=OFF \
+         -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
+         -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+         -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" &&
+       cmake --build "$build_dir" -j "$(nproc)" ${COSIM_ASAN_TARGETS:+--target $COSIM_ASAN_TARGETS}; } >>"$log" 2>&1; then
+  echo "sanitize: build failed; last 60 lines of $log:" >&2
+  tail -n 60 "$log" >&2
+  exit 1
+fi
+
+supp="$PWD/tools/sanitize"
+# detect_leaks: LeakSanitizer at exit; abort_on_error: a report is a failed test.
+# The cosim binary the end-to-end tests spawn inherits these.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
+export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+ctest --test-dir "$build_dir" -L quick --output-on-failure -j "$(nproc)" --timeout 1800 "$@"
