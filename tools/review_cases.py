@@ -350,7 +350,7 @@ def main():
 
     check_case("mass scaling within the limit is reported",
                ["run", cube, "--quiet", "--json", "--out", str(tmp / "w8"), "--set",
-                "simulation.mass_scaling_target_dt_s=1.3e-5", "--set", "simulation.end_time_s=0.001",
+                "simulation.mass_scaling_target_dt_s=1.5e-5", "--set", "simulation.end_time_s=0.001",
                 "--set", "simulation.guards.added_mass_limit=0.5"],
                added_mass_reported)
 
@@ -406,11 +406,17 @@ def main():
                                    str(tmp / "imp1")], ("fe_bodies.0",))
     err_case("impulse --impulse 1e300", ["impulse", "--impulse", "1e300", "--duration", "0.001", "--quiet", "--out",
                                          str(tmp / "imp2")], ("fe_bodies.0",))
-    err_case("timing --sweep E=1e308", ["timing", "--scene", str(ROOT / "scenes/finger_impulse_4p5in.yaml"),
-                                        "--sweep", "E=1e308", "--measure-steps", "2", "--repeats", "1",
-                                        "--sim-time", "1e-4"], ("E",))
+    def timing_finite(rc, out, err):
+        if rc != 0:
+            return "FAIL", f"exit {rc}"
+        return ("correct", "dt ~ sqrt(rho / E): finite") if "1e+308" in out and "inf" not in out and "nan" not in out \
+            else ("FAIL", "no finite row for 1e308")
+
+    check_case("timing --sweep E=6.1e6,1e308", ["timing", "--scene", str(ROOT / "scenes/finger_impulse_4p5in.yaml"),
+                                                "--sweep", "E=6.1e6,1e308", "--measure-steps", "2", "--repeats", "1",
+                                                "--sim-time", "1e-4"], timing_finite)
     err_case("timing --sweep scale=1e-300", ["timing", "--scene", str(ROOT / "scenes/finger_impulse_4p5in.yaml"),
-                                             "--sweep", "scale=1e-300", "--measure-steps", "2", "--repeats", "1",
+                                             "--sweep", "scale=1,1e-300", "--measure-steps", "2", "--repeats", "1",
                                              "--sim-time", "1e-4"], ("scale",))
     realbeam = ROOT / "data/realbeam"
     fit = ["damping", "fit", "--scene", str(ROOT / "scenes/realbeam.yaml"), "--measured",

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <utility>
 
 #include "fe/error.hpp"
@@ -329,8 +330,17 @@ SweepResult run_timing_sweep(const TimingOptions& o, const TimingSweep& s) {
   result.key = s.key;
   std::vector<SweepRow>& rows = result.rows;
   for (double v : s.values) {
-    const SceneSpec spec = load_with(o, sweep_overrides(s, v, body, b));
-    SceneRuntime runtime(spec);
+    // A value in range can still make a body that does not build (scale = 1e-300:
+    // elements of zero volume): an error of the sweep value, named as such.
+    std::unique_ptr<SceneRuntime> built;
+    SceneSpec spec;
+    try {
+      spec = load_with(o, sweep_overrides(s, v, body, b));
+      built = std::make_unique<SceneRuntime>(spec);
+    } catch (const Error& e) {
+      throw InvalidStudyInput("sweep", s.key + " = " + format_number(v) + ": " + e.what());
+    }
+    SceneRuntime& runtime = *built;
     const fe::Model& model = runtime.fe_model(body);
     SweepRow r;
     r.value = v;
