@@ -234,13 +234,15 @@ TEST(CmdRunStops, StaleVtuSeriesIsRemovedByTheNextRun) {
 }
 
 // The XDMF fields' HDF5 file says what the time history says: complete = 1 for a run
-// that ended, 0 and the stop reason for one a guard stopped.
+// that ended (fields every 1e-20 s: one snapshot per step, said on stderr), 0 and the
+// stop reason for one a guard stopped.
 TEST(CmdRunStops, FieldsFileIsMarkedLikeTheHistory) {
   TempDir dir("cosim-stops");
   const fs::path scene = write_scene(dir);
   const CommandResult done = run_cosim({"run", scene.string(), "--out", (dir.path() / "a").string(), "--quiet", "--set",
-                                        "simulation.end_time_s=2e-4", "--set", "output.fields.every_s=1e-4"});
+                                        "simulation.end_time_s=2e-4", "--set", "output.fields.every_s=1e-20"});
   ASSERT_EQ(done.exit_code, 0) << describe(done);
+  EXPECT_NE(done.err.find("output.fields.every_s = 1e-20 s is below the step"), std::string::npos) << done.err;
   EXPECT_EQ(int_attribute(dir.path() / "a" / "cube_fields.h5", "complete"), 1);
   EXPECT_EQ(string_attribute(dir.path() / "a" / "cube_fields.h5", "stop_reason"), "");
   const CommandResult stopped = run_cosim(

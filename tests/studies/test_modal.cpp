@@ -92,6 +92,15 @@ TEST(ModalStudy, RejectedInputsNameTheirOptionsField) {
   two_bodies.mesh.append("other.msh");
   EXPECT_EQ(rejected_input(two_bodies), "mesh");
   EXPECT_EQ(rejected_input(with([](ModalStudyOptions& o) { o.box->nx = 0; })), "box");
+  // In range, but outside double precision together: a wave speed sqrt(E / rho) of inf
+  // (was "the stable time step is 0 s"), and a 1e-300 m box whose elements have zero
+  // volume (was "mesh: element 0 has non-positive volume").
+  EXPECT_EQ(rejected_input(with([](ModalStudyOptions& o) {
+              o.E = 1e308;
+              o.rho = 1e-300;
+            })),
+            "E");
+  EXPECT_EQ(rejected_input(with([](ModalStudyOptions& o) { o.box->lx = o.box->ly = o.box->lz = 1e-300; })), "box");
 }
 
 }  // namespace
