@@ -1,6 +1,7 @@
 #include "fe/material.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "fe/error.hpp"
 
@@ -41,6 +42,21 @@ void MaterialParameters::validate(const std::string& prefix) const {
     throw InvalidParameter(prefix + ".E", "Young's modulus must be > 0 Pa, got " + fmt(youngs_modulus));
   if (!std::isfinite(poisson_ratio) || !(poisson_ratio > -1.0 && poisson_ratio < 0.5))
     throw InvalidParameter(prefix + ".nu", "Poisson's ratio must satisfy -1 < nu < 0.5, got " + fmt(poisson_ratio));
+  // In range, E, nu and rho can still give a Lame constant or a dilatational wave
+  // speed c = sqrt((lambda + 2 mu) / rho) outside double precision (E = 1e308 with
+  // nu = 0.49: lambda = E nu / ((1 + nu)(1 - 2 nu)) = 1.6e309 = inf; rho = 1e-300:
+  // c = inf), which the kernels would meet as a non-finite force.
+  const double lambda = youngs_modulus * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio));
+  const double mu = youngs_modulus / (2.0 * (1.0 + poisson_ratio));
+  const double c = std::sqrt((lambda + 2.0 * mu) / density);
+  if (!std::isfinite(lambda) || !std::isnormal(c)) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "E = %g Pa, nu = %g and rho = %g kg/m^3 give lambda = %g Pa and a wave speed of %g m/s, outside "
+                  "double precision; use values nearer 1 in SI units",
+                  youngs_modulus, poisson_ratio, density, lambda, c);
+    throw InvalidParameter(prefix + ".E", text);
+  }
 }
 
 }  // namespace cosim::fe

@@ -158,6 +158,13 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     const fe::Index n = mesh.num_nodes();
     try {
       models_.push_back(std::make_unique<fe::Model>(std::move(mesh), std::vector<fe::BlockSettings>{block}, options));
+    } catch (const fe::InvalidParameter& e) {
+      // "blocks.box.material.E: ..." is the body's material.E.
+      const std::string& p = e.parameter();
+      const std::size_t m = p.find(".material.");
+      if (m == std::string::npos) throw SceneRuntimeError(k, e.what());
+      const std::string what = e.what();
+      throw SceneRuntimeError(k + p.substr(m), what.substr(std::min(what.size(), p.size() + 2)));
     } catch (const fe::Error& e) {
       throw SceneRuntimeError(k, e.what());
     }

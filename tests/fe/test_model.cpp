@@ -245,6 +245,18 @@ TEST(ExplicitModel, InvalidMaterialNamesTheParameter) {
   m = MaterialParameters{};
   m.density = 0;
   EXPECT_THROW(Model(bar_mesh(0.1, 0.01, 2), {BlockSettings{m, {}, {}}}), InvalidParameter);
+  // In range but outside double precision together: lambda = E nu / ((1 + nu)(1 - 2 nu))
+  // overflows for E = 1e308 at nu = 0.49 (the run's first step was not finite).
+  m = MaterialParameters{};
+  m.youngs_modulus = 1e308;
+  m.poisson_ratio = 0.49;
+  try {
+    Model model(bar_mesh(0.1, 0.01, 2), {BlockSettings{m, {}, {}}});
+    FAIL() << "expected InvalidParameter";
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(e.parameter(), "blocks.box.material.E");
+    EXPECT_NE(std::string(e.what()).find("outside double precision"), std::string::npos) << e.what();
+  }
 }
 
 // Crushing an element raises InvertedElementError with element id, step and time.
