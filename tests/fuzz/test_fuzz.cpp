@@ -56,7 +56,10 @@ constexpr double kSlowdown = 10.0;  // ASan + UBSan builds (tools/sanitize.sh) r
 constexpr double kSlowdown = 1.0;
 #endif
 // Per-case limits: a case that takes longer hangs (the review's hangs ran forever).
+// A model build adds its start-up step estimate (up to 1500 power iterations: 0.1 to
+// 0.3 s for a badly shaped 100-element mesh, over 1 s on a loaded machine).
 constexpr double kInProcessLimitS = 1.0 * kSlowdown;
+constexpr double kModelBuildLimitS = 3.0 * kSlowdown;
 constexpr double kSpawnedLimitS = 10.0 * kSlowdown;
 // In-process meshes are held below this (simulation.memory_limit_gib), so that a
 // mutated division count is refused in milliseconds instead of generated.
@@ -274,7 +277,7 @@ std::string guarded(const std::function<void()>& body, const std::string& file) 
   return "";
 }
 
-std::string check_scene_text(const std::string& text, const std::vector<std::string>& overrides) {
+std::string check_scene_text(const std::string& text, const std::vector<std::string>& overrides, bool& built) {
   std::vector<std::string> all = overrides;
   all.emplace_back(kMemoryLimit);
   return guarded(
@@ -286,6 +289,7 @@ std::string check_scene_text(const std::string& text, const std::vector<std::str
         // The model (rigid world, contacts, probes, the start-up step estimate) for
         // small scenes only: its power iteration is the cost.
         if (elements <= 300 && spec.rigid_bodies.size() <= 8) {
+          built = true;
           SceneModel model(spec);
           (void)model;
         }
@@ -497,10 +501,11 @@ std::string run_case(const Case& k, const fs::path& dir, bool spawn) {
   const Corpus& c = corpus();
   const auto start = std::chrono::steady_clock::now();
   std::string problem;
+  bool built = false;  // a model was built (a longer limit)
   const fs::path file = dir / ("fuzz" + k.ext);
   switch (k.kind) {
-    case Kind::Scene: problem = check_scene_text(k.input, {}); break;
-    case Kind::Set: problem = check_scene_text(k.input, k.overrides); break;
+    case Kind::Scene: problem = check_scene_text(k.input, {}, built); break;
+    case Kind::Set: problem = check_scene_text(k.input, k.overrides, built); break;
     case Kind::Mesh: problem = check_mesh_text(k.input, file); break;
     case Kind::Csv: problem = check_csv_text(k.input, file, c.channel_map); break;
     case Kind::Map: {
@@ -511,8 +516,9 @@ std::string run_case(const Case& k, const fs::path& dir, bool spawn) {
     }
   }
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (problem.empty() && took > kInProcessLimitS)
-    problem = "took " + std::to_string(took) + " s in process (limit " + std::to_string(kInProcessLimitS) + " s)";
+  const double limit = built ? kModelBuildLimitS : kInProcessLimitS;
+  if (problem.empty() && took > limit)
+    problem = "took " + std::to_string(took) + " s in process (limit " + std::to_string(limit) + " s)";
   if (!problem.empty() || !spawn) return problem;
 
   // Through the binary: check-scene of a scene, or a 1 ms run of a --set case.
