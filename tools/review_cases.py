@@ -406,15 +406,11 @@ def main():
                                    str(tmp / "imp1")], ("fe_bodies.0",))
     err_case("impulse --impulse 1e300", ["impulse", "--impulse", "1e300", "--duration", "0.001", "--quiet", "--out",
                                          str(tmp / "imp2")], ("fe_bodies.0",))
-    def timing_finite(rc, out, err):
-        if rc != 0:
-            return "FAIL", f"exit {rc}"
-        return ("correct", "dt ~ sqrt(rho / E): finite") if "1e+308" in out and "inf" not in out and "nan" not in out \
-            else ("FAIL", "no finite row for 1e308")
-
-    check_case("timing --sweep E=6.1e6,1e308", ["timing", "--scene", str(ROOT / "scenes/finger_impulse_4p5in.yaml"),
-                                                "--sweep", "E=6.1e6,1e308", "--measure-steps", "2", "--repeats", "1",
-                                                "--sim-time", "1e-4"], timing_finite)
+    # E = 1e308 at nu = 0.49: lambda = E nu / ((1 + nu)(1 - 2 nu)) = inf, refused by the
+    # material check and named as the sweep value.
+    err_case("timing --sweep E=6.1e6,1e308", ["timing", "--scene", str(ROOT / "scenes/finger_impulse_4p5in.yaml"),
+                                              "--sweep", "E=6.1e6,1e308", "--measure-steps", "2", "--repeats", "1",
+                                              "--sim-time", "1e-4"], ("--sweep: E = 1e+308",))
     err_case("timing --sweep scale=1e-300", ["timing", "--scene", str(ROOT / "scenes/finger_impulse_4p5in.yaml"),
                                              "--sweep", "scale=1,1e-300", "--measure-steps", "2", "--repeats", "1",
                                              "--sim-time", "1e-4"], ("scale",))
