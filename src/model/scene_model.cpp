@@ -96,7 +96,7 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
   for (std::size_t f = 0; f < spec_.fe_bodies.size(); ++f) {
     const FeBodySpec& b = spec_.fe_bodies[f];
     const std::string k = list_key("fe_bodies", f);
-    fe::Mesh mesh = build_fe_mesh(b, k);
+    fe::Mesh mesh = build_fe_mesh(b, k, spec_.simulation.memory_limit_gib);
     std::array<std::vector<double>, 3> local{mesh.x, mesh.y, mesh.z};
     // Placement: x_world = R x_local + t.
     const Matrix3d R = rotation_of(b.placement);
@@ -158,6 +158,13 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     const fe::Index n = mesh.num_nodes();
     try {
       models_.push_back(std::make_unique<fe::Model>(std::move(mesh), std::vector<fe::BlockSettings>{block}, options));
+    } catch (const fe::InvalidParameter& e) {
+      // "blocks.box.material.E: ..." is the body's material.E.
+      const std::string& p = e.parameter();
+      const std::size_t m = p.find(".material.");
+      if (m == std::string::npos) throw SceneRuntimeError(k, e.what());
+      const std::string what = e.what();
+      throw SceneRuntimeError(k + p.substr(m), what.substr(std::min(what.size(), p.size() + 2)));
     } catch (const fe::Error& e) {
       throw SceneRuntimeError(k, e.what());
     }
