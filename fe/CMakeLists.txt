@@ -3,6 +3,7 @@
 add_library(cosim_fe STATIC
   geometry.cpp
   material.cpp
+  frequency_range_damping.cpp
   mesh.cpp
   mesh_generators.cpp
   mesh_io.cpp

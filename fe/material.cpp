@@ -26,6 +26,7 @@ void MaterialParameters::validate(const std::string& prefix) const {
   auto fmt = [](double v) { return std::to_string(v); };
   if (!std::isfinite(density) || !(density > 0.0))
     throw InvalidParameter(prefix + ".rho", "density must be > 0 kg/m^3, got " + fmt(density));
+  validate_prony(prefix);
   if (model == MaterialModel::MooneyRivlin) {
     // C10 > 0, C01 >= 0: the energy is then polyconvex, so stable in every deformation
     // (Holzapfel 2000, sec. 6.5); a fit with C01 < 0 can lose stability at large strain.
@@ -41,6 +42,30 @@ void MaterialParameters::validate(const std::string& prefix) const {
     throw InvalidParameter(prefix + ".E", "Young's modulus must be > 0 Pa, got " + fmt(youngs_modulus));
   if (!std::isfinite(poisson_ratio) || !(poisson_ratio > -1.0 && poisson_ratio < 0.5))
     throw InvalidParameter(prefix + ".nu", "Poisson's ratio must satisfy -1 < nu < 0.5, got " + fmt(poisson_ratio));
+}
+
+void MaterialParameters::validate_prony(const std::string& prefix) const {
+  if (prony.empty()) return;
+  if (model == MaterialModel::LinearElastic)
+    throw InvalidParameter(prefix + ".prony", "a Prony series needs a hyperelastic law (neo-hookean or mooney-rivlin)");
+  if (prony.size() > static_cast<std::size_t>(kMaxPronyTerms))
+    throw InvalidParameter(prefix + ".prony",
+                           "at most " + std::to_string(kMaxPronyTerms) + " terms, got " + std::to_string(prony.size()));
+  double sum = 0.0;
+  for (std::size_t i = 0; i < prony.size(); ++i) {
+    const std::string key = prefix + ".prony[" + std::to_string(i) + "]";
+    if (!std::isfinite(prony[i].g) || !(prony[i].g >= 0.0))
+      throw InvalidParameter(key + ".g", "must be >= 0 (0: the term is off), got " + std::to_string(prony[i].g));
+    if (!std::isfinite(prony[i].tau) || !(prony[i].tau > 0.0))
+      throw InvalidParameter(key + ".tau_s", "must be > 0 s, got " + std::to_string(prony[i].tau));
+    sum += prony[i].g;
+  }
+  // sum g < 1 keeps a positive long-term modulus (1 - sum g) E.
+  if (!(sum < 1.0))
+    throw InvalidParameter(prefix + ".prony",
+                           "the relative moduli must sum to < 1 (the long-term modulus is (1 - sum g) "
+                           "times the instantaneous one), got " +
+                               std::to_string(sum));
 }
 
 }  // namespace cosim::fe

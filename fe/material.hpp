@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace cosim::fe {
 
@@ -24,6 +25,18 @@ enum class MaterialModel {
 const char* to_string(MaterialModel model);
 MaterialModel parse_material_model(const std::string& name);  // "linear-elastic" | "neo-hookean" | "mooney-rivlin"
 
+// One term of a Prony series on the isochoric stress (fe/viscoelastic.hpp): a Maxwell
+// branch that carries the fraction g of the instantaneous shear response and relaxes
+// with time constant tau.
+struct PronyTerm {
+  double g = 0.0;    // relative modulus g_i (-), >= 0 (0: the term is off); the terms' sum < 1
+  double tau = 0.0;  // relaxation time tau_i (s), > 0
+  // false: on the isochoric stress only (the material's series); true: on the whole
+  // elastic stress, volumetric part included (the frequency-range damping's terms).
+  bool volumetric = false;
+};
+inline constexpr int kMaxPronyTerms = 8;
+
 struct MaterialParameters {
   MaterialModel model = MaterialModel::NeoHookean;
   double youngs_modulus = 6.1e6;  // E (Pa), paper Table 8 rubber
@@ -34,11 +47,17 @@ struct MaterialParameters {
   double mooney_c10 = 0.0;    // C10 (Pa)
   double mooney_c01 = 0.0;    // C01 (Pa)
   double mooney_kappa = 0.0;  // kappa (Pa), the bulk modulus (Abaqus D1 = 2 / kappa)
+  // Viscoelastic relaxation of the isochoric stress (hyperelastic laws only; empty:
+  // purely elastic). E (or C10, C01) is then the instantaneous modulus, and the
+  // long-term one is (1 - sum g) times it.
+  std::vector<PronyTerm> prony;
 
   // Throws InvalidParameter naming `prefix`.E / .nu / .rho (.C10 / .C01 / .K for
-  // Mooney-Rivlin) unless E > 0, -1 < nu < 0.5 (C10 > 0, C01 >= 0, K > 0) and rho > 0
-  // (and all finite).
+  // Mooney-Rivlin, .prony[i].g / .tau_s) unless E > 0, -1 < nu < 0.5 (C10 > 0,
+  // C01 >= 0, K > 0), rho > 0, every Prony g >= 0 and tau > 0 with sum g < 1, at most
+  // kMaxPronyTerms terms, and a hyperelastic law when there are any (all finite).
   void validate(const std::string& prefix = "material") const;
+  void validate_prony(const std::string& prefix) const;
 
   // The small-strain moduli of every law.
   double shear_modulus() const {

@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "fe/error.hpp"
+#include "fe/frequency_range_damping.hpp"
 #include "fe/geometry.hpp"
 #include "fe/mesh_quality.hpp"
 
@@ -82,9 +83,10 @@ Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
   Index first = 0;
   for (std::size_t b = 0; b < mesh_.blocks.size(); ++b) {
     const ElementBlock& mb = mesh_.blocks[b];
-    const BlockSettings& settings = blocks_[b];
+    BlockSettings& settings = blocks_[b];
     const std::string prefix = "blocks." + (mb.name.empty() ? std::to_string(b) : mb.name);
     settings.material.validate(prefix + ".material");
+    if (options_.frequency_range.enabled()) add_frequency_range_series(settings.material);
     require(settings.hourglass.stiffness >= 0.0 && settings.hourglass.viscous >= 0.0, prefix + ".hourglass",
             "coefficients must be >= 0");
     if (mb.type == ElementType::Tet4 && settings.tet_formulation == TetFormulation::NodalPressure)
@@ -143,11 +145,34 @@ Model::Model(Mesh mesh, std::vector<BlockSettings> blocks, ModelOptions options)
       k.hourglass_two_mu = fb ? 0.0 : hg.stiffness * 2.0 * m.shear_modulus();
       k.hourglass_damping = 0.0;  // set in initialize() once the density is final
     }
+    if (!m.prony.empty()) {
+      data.viscoelastic_step.set(m.prony, m.shear_modulus(), m.bulk_modulus(), 0.0, false);
+      data.viscoelastic_state.assign(static_cast<std::size_t>(ne) * static_cast<std::size_t>(viscoelastic_state_size(
+                                                                        data.viscoelastic_step.terms)),
+                                     0.0);
+    }
     first += ne;
     block_data_.push_back(std::move(data));
   }
   elem_von_mises_.assign(mesh_.num_elements(), 0.0);
   elem_stable_step_.assign(mesh_.num_elements(), 0.0);
+}
+
+void Model::add_frequency_range_series(MaterialParameters& m) {
+  require(m.model != MaterialModel::LinearElastic, "damping.frequency_range",
+          "needs a hyperelastic material (neo-hookean or mooney-rivlin)");
+  const FrequencyRangeSeries series =
+      frequency_range_series(options_.frequency_range, kMaxPronyTerms - static_cast<int>(m.prony.size()));
+  // The band's centre keeps the material's modulus (fe/frequency_range_damping.hpp):
+  // every modulus of the law scales, so nu (or C01 / C10) is unchanged.
+  const double s = series.modulus_scale;
+  m.youngs_modulus *= s;
+  m.mooney_c10 *= s;
+  m.mooney_c01 *= s;
+  m.mooney_kappa *= s;
+  m.prony.insert(m.prony.end(), series.terms.begin(), series.terms.end());
+  frequency_range_modulus_scale_ = s;
+  frequency_range_zeta_error_ = series.largest_zeta_error;
 }
 
 void Model::fix_nodes(const std::vector<Index>& nodes, unsigned component_mask) {
@@ -308,7 +333,9 @@ void Model::initialize() {
     shortest_edge_ = shortest_element_edge(mesh_);
     update_global_estimate(false);
   }
-  compute_internal_forces();
+  // A body that starts deformed takes the instantaneous response (Q_i = g_i S0).
+  for (BlockData& block : block_data_) std::fill(block.viscoelastic_state.begin(), block.viscoelastic_state.end(), 0.0);
+  compute_step_end_forces(0.0);
 
   double kinetic = 0.0;
   for (Index i = 0; i < num_nodes(); ++i)
@@ -427,14 +454,22 @@ void Model::compute_internal_forces() {
   for (std::size_t b = 0; b < block_data_.size(); ++b) {
     BlockData& block = block_data_[b];
     const ElementBlock& mb = mesh_.blocks[b];
+    const MaterialParameters& material = blocks_[b].material;
+    if (!material.prony.empty())
+      block.viscoelastic_step.set(material.prony, material.shear_modulus(), material.bulk_modulus(), viscoelastic_dt_,
+                                  viscoelastic_commit_);
     if (block.type == ElementType::Hex8) {
       if (block.model == MaterialModel::NeoHookean)
         element_loop<8>(block, [&](Index e, const double(*x)[8], const double(*v)[8], SolidElementResult& r) {
-          return hex8_internal_force<MaterialModel::NeoHookean>(block.hex[e], x, v, block.constants[e], r);
+          const ViscoelasticPoint p = block.viscoelastic_point(e);
+          return hex8_internal_force<MaterialModel::NeoHookean>(block.hex[e], x, v, block.constants[e], r,
+                                                                p.step ? &p : nullptr);
         });
       else if (block.model == MaterialModel::MooneyRivlin)
         element_loop<8>(block, [&](Index e, const double(*x)[8], const double(*v)[8], SolidElementResult& r) {
-          return hex8_internal_force<MaterialModel::MooneyRivlin>(block.hex[e], x, v, block.constants[e], r);
+          const ViscoelasticPoint p = block.viscoelastic_point(e);
+          return hex8_internal_force<MaterialModel::MooneyRivlin>(block.hex[e], x, v, block.constants[e], r,
+                                                                  p.step ? &p : nullptr);
         });
       else
         element_loop<8>(block, [&](Index e, const double(*x)[8], const double(*v)[8], SolidElementResult& r) {
@@ -470,7 +505,9 @@ void Model::compute_internal_forces() {
           const Index* nodes = mb.element_nodes(e);
           const double p = 0.25 * (nodal_pressure_[nodes[0]] + nodal_pressure_[nodes[1]] + nodal_pressure_[nodes[2]] +
                                    nodal_pressure_[nodes[3]]);
-          return tet4_nodal_pressure_force<Model>(block.tet[e], x, v, p, block.constants[e], r);
+          const ViscoelasticPoint point = block.viscoelastic_point(e);
+          return tet4_nodal_pressure_force<Model>(block.tet[e], x, v, p, block.constants[e], r,
+                                                  point.step ? &point : nullptr);
         });
       };
       if (block.model == MaterialModel::MooneyRivlin)
@@ -480,11 +517,15 @@ void Model::compute_internal_forces() {
     } else {
       if (block.model == MaterialModel::NeoHookean)
         element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {
-          return tet4_internal_force<MaterialModel::NeoHookean>(block.tet[e], x, v, block.constants[e], r);
+          const ViscoelasticPoint p = block.viscoelastic_point(e);
+          return tet4_internal_force<MaterialModel::NeoHookean>(block.tet[e], x, v, block.constants[e], r,
+                                                                p.step ? &p : nullptr);
         });
       else if (block.model == MaterialModel::MooneyRivlin)
         element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {
-          return tet4_internal_force<MaterialModel::MooneyRivlin>(block.tet[e], x, v, block.constants[e], r);
+          const ViscoelasticPoint p = block.viscoelastic_point(e);
+          return tet4_internal_force<MaterialModel::MooneyRivlin>(block.tet[e], x, v, block.constants[e], r,
+                                                                  p.step ? &p : nullptr);
         });
       else
         element_loop<4>(block, [&](Index e, const double(*x)[4], const double(*v)[4], SolidElementResult& r) {
@@ -700,9 +741,21 @@ void Model::step(double dt) {
   for (int c = 0; c < 3; ++c) std::fill(f_coupling_[c].begin(), f_coupling_[c].end(), 0.0);
   // Re-estimate the global factor as the mesh deforms (ModelOptions), then the
   // forces at the actual state (the estimate's evaluations overwrote them).
+  // The estimate's evaluations see the state advanced over this step without storing it.
+  viscoelastic_dt_ = dt;
   if (options_.global_step_estimate && step_count_ % options_.global_step_interval == 0) update_global_estimate(true);
-  compute_internal_forces();
+  compute_step_end_forces(dt);
   require_usable_step();
+}
+
+void Model::compute_step_end_forces(double dt) {
+  viscoelastic_dt_ = dt;
+  viscoelastic_commit_ = true;
+  compute_internal_forces();
+  // Every other evaluation (the estimate, checks) only reads the state, and until the
+  // next step it reads it at the time it was stored (no further relaxation).
+  viscoelastic_commit_ = false;
+  viscoelastic_dt_ = 0.0;
 }
 
 void Model::require_usable_step() const {

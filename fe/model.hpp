@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "fe/frequency_range_damping.hpp"
 #include "fe/material.hpp"
 #include "fe/mesh.hpp"
 #include "fe/solid_elements.hpp"
@@ -73,6 +74,9 @@ struct ModelOptions {
   double time_step_scale = 0.9;  // a in dt = a min dt_i (paper eq. 4)
   BulkViscosity bulk_viscosity;
   RayleighDamping rayleigh;
+  // A nearly constant damping ratio over a band, added to every block's material as a
+  // relaxation series (fe/frequency_range_damping.hpp); zeta = 0: off.
+  FrequencyRangeDamping frequency_range;
   // Mass scaling: when > 0, elements whose scaled stable step a dt_e is below this
   // target get their density raised so that a dt_e = target (at the reference state).
   double mass_scaling_target_step = 0.0;  // (s)
@@ -210,6 +214,10 @@ class Model {
 
   // Mass scaling report: added mass over the physical mass (-), 0 when off.
   double added_mass_fraction() const { return added_mass_fraction_; }
+  // Frequency-range damping: the instantaneous / material modulus (1 without it), and
+  // the fitted series' largest departure from the requested zeta over the band.
+  double frequency_range_modulus_scale() const { return frequency_range_modulus_scale_; }
+  double frequency_range_zeta_error() const { return frequency_range_zeta_error_; }
   double physical_mass() const { return physical_mass_; }
   double total_mass() const;
 
@@ -231,6 +239,16 @@ class Model {
     std::vector<Hex8Reference> hex;
     std::vector<Tet4Reference> tet;
     std::vector<SolidElementConstants> constants;
+    // Prony series (fe/viscoelastic.hpp): the step constants and, per element,
+    // viscoelastic_state_size(terms) doubles (empty without a series).
+    ViscoelasticStep viscoelastic_step;
+    std::vector<double> viscoelastic_state;
+    ViscoelasticPoint viscoelastic_point(Index e) {
+      if (viscoelastic_state.empty()) return {};
+      return {&viscoelastic_step, viscoelastic_state.data() +
+                                      static_cast<std::size_t>(e) *
+                                          static_cast<std::size_t>(viscoelastic_state_size(viscoelastic_step.terms))};
+    }
   };
   const std::vector<BlockData>& block_data() const { return block_data_; }
   const std::vector<unsigned char>& fixed_mask() const { return fixed_mask_; }
@@ -250,6 +268,11 @@ class Model {
   double estimate_max_frequency(bool warm);
   // Runs the estimate and sets stability_factor_ (see ModelOptions).
   void update_global_estimate(bool warm);
+  // compute_internal_forces() as the evaluation that ends a step of `dt` (0 at t = 0):
+  // the only one that advances the viscoelastic state.
+  void compute_step_end_forces(double dt);
+  // Appends the frequency-range series to a block's material and scales its moduli.
+  void add_frequency_range_series(MaterialParameters& material);
 
   Mesh mesh_;
   std::vector<BlockSettings> blocks_;
@@ -288,6 +311,10 @@ class Model {
   double elastic_energy_ = 0.0, hourglass_stored_ = 0.0;
   double viscous_power_ = 0.0, hourglass_power_ = 0.0;
   double previous_dt_ = 0.0;
+  // The viscoelastic update of the next force evaluation: over viscoelastic_dt_ (the
+  // last step), stored only when viscoelastic_commit_ (compute_step_end_forces).
+  double viscoelastic_dt_ = 0.0;
+  bool viscoelastic_commit_ = false;
   double time_ = 0.0;
   std::int64_t step_count_ = 0;
   bool initialized_ = false;
@@ -297,6 +324,7 @@ class Model {
   double work_external_ = 0.0, work_damping_ = 0.0, work_hourglass_ = 0.0;
   EnergyReport energies_;
   double added_mass_fraction_ = 0.0, physical_mass_ = 0.0;
+  double frequency_range_modulus_scale_ = 1.0, frequency_range_zeta_error_ = 0.0;
 };
 
 }  // namespace cosim::fe

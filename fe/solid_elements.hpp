@@ -27,6 +27,7 @@
 #include "fe/geometry.hpp"
 #include "fe/material.hpp"
 #include "fe/stable_time_step.hpp"
+#include "fe/viscoelastic.hpp"
 
 namespace cosim::fe {
 
@@ -197,6 +198,23 @@ inline PointStress deviatoric_stress(const Mat3& F, double J, const SolidElement
     return neo_hookean_deviatoric_stress(F, J, k.shear_modulus);
 }
 
+// The Prony series (fe/viscoelastic.hpp) on the full hyperelastic stress: its
+// isochoric energy is the energy less the volumetric kappa/2 (J - 1)^2 of both laws.
+// Returns the branches' dissipation power density (0 without a series).
+template <MaterialModel Model>
+[[gnu::always_inline]] inline double add_prony_series(const Mat3& F, const Mat3& Fdot, double J,
+                                                      const SolidElementConstants& k, const ViscoelasticPoint* visco,
+                                                      PointStress& elastic) {
+  if constexpr (Model == MaterialModel::LinearElastic) {
+    (void)F, (void)Fdot, (void)J, (void)k, (void)visco, (void)elastic;
+    return 0.0;
+  } else {
+    if (visco == nullptr) return 0.0;
+    const double iso = elastic.energy_density - neo_hookean_volumetric_energy(J, k.bulk_modulus);
+    return apply_prony_series(F, Fdot, iso, *visco, elastic);
+  }
+}
+
 // Viscous Cauchy stress: bulk viscosity pressure q (LS-DYNA Theory Manual, sec. 18:
 // q = rho Le (C0 Le tr(D)^2 - C1 c tr(D)) for tr(D) < 0) and the Rayleigh beta term
 // beta C:D, which makes the damping matrix exactly beta K in the linear range.
@@ -284,7 +302,8 @@ template <MaterialModel Model>
 template <MaterialModel Model>
 [[gnu::always_inline]] inline bool hex8_internal_force(const Hex8Reference& ref, const double (*__restrict x)[8],
                                                        const double (*__restrict v)[8], const SolidElementConstants& k,
-                                                       SolidElementResult& out) {
+                                                       SolidElementResult& out,
+                                                       const ViscoelasticPoint* visco = nullptr) {
   // F = sum_a x_a (x) b_a and Fdot likewise, with the node loop outermost: nine
   // independent accumulators the compiler keeps in registers. The force is built in
   // a local array (no aliasing with the inputs) and copied out once.
@@ -318,9 +337,11 @@ template <MaterialModel Model>
 
   // Table 1: Le = V / A_max at the current geometry, V = J V0.
   const double Le = J * ref.volume / hex8_max_face_area(x);
-  const PointStress elastic = detail::elastic_stress<Model>(F, J, k);
+  PointStress elastic = detail::elastic_stress<Model>(F, J, k);
+  const double prony_power = detail::add_prony_series<Model>(F, Fdot, J, k, visco, elastic);
   out.elastic_energy = ref.volume * elastic.energy_density;
   const Mat3 P = ref.volume * detail::first_piola<Model>(F, Fdot, J, Le, k, out, ref.volume, elastic);
+  out.viscous_power += ref.volume * prony_power;
 
   // f_a = V0 P b_a; rows of the component-major output are contiguous over nodes.
   alignas(32) double f[3][8];
@@ -335,18 +356,43 @@ template <MaterialModel Model>
   if (k.hourglass_form == HourglassForm::FlanaganBelytschko) {
     // FB: force gamma_a (k q + d' qdot), d' = d + beta k.
     const double d_total = k.hourglass_damping + k.beta * k.hourglass_stiffness;
-    for (int i = 0; i < 3; ++i) {
-      double r[4];
-      for (int m = 0; m < 4; ++m) {
-        stored += q[i][m] * q[i][m];
-        qdot2 += qd[i][m] * qd[i][m];
-        r[m] = k.hourglass_stiffness * q[i][m] + d_total * qd[i][m];
+    if (visco != nullptr) {
+      // The springs relax with the material (apply_prony_to_hourglass).
+      double spring[3][4], rate[3][4];
+      for (int i = 0; i < 3; ++i)
+        for (int m = 0; m < 4; ++m) {
+          stored += q[i][m] * q[i][m];
+          spring[i][m] = k.hourglass_stiffness * q[i][m];
+          rate[i][m] = 0.0;
+          for (int a = 0; a < 8; ++a) rate[i][m] += v[i][a] * ref.gamma_t[a][m];
+        }
+      double energy = 0.5 * k.hourglass_stiffness * stored;
+      out.viscous_power += apply_prony_to_hourglass(spring, rate, energy, *visco);
+      for (int i = 0; i < 3; ++i) {
+        double r[4];
+        for (int m = 0; m < 4; ++m) {
+          qdot2 += qd[i][m] * qd[i][m];
+          r[m] = spring[i][m] + d_total * qd[i][m];
+        }
+        for (int a = 0; a < 8; ++a)
+          f[i][a] +=
+              ref.gamma_t[a][0] * r[0] + ref.gamma_t[a][1] * r[1] + ref.gamma_t[a][2] * r[2] + ref.gamma_t[a][3] * r[3];
       }
-      for (int a = 0; a < 8; ++a)
-        f[i][a] +=
-            ref.gamma_t[a][0] * r[0] + ref.gamma_t[a][1] * r[1] + ref.gamma_t[a][2] * r[2] + ref.gamma_t[a][3] * r[3];
+      out.hourglass_energy = energy;
+    } else {
+      for (int i = 0; i < 3; ++i) {
+        double r[4];
+        for (int m = 0; m < 4; ++m) {
+          stored += q[i][m] * q[i][m];
+          qdot2 += qd[i][m] * qd[i][m];
+          r[m] = k.hourglass_stiffness * q[i][m] + d_total * qd[i][m];
+        }
+        for (int a = 0; a < 8; ++a)
+          f[i][a] +=
+              ref.gamma_t[a][0] * r[0] + ref.gamma_t[a][1] * r[1] + ref.gamma_t[a][2] * r[2] + ref.gamma_t[a][3] * r[3];
+      }
+      out.hourglass_energy = 0.5 * k.hourglass_stiffness * stored;
     }
-    out.hourglass_energy = 0.5 * k.hourglass_stiffness * stored;
     out.hourglass_power = k.hourglass_damping * qdot2;
     out.viscous_power += k.beta * k.hourglass_stiffness * qdot2;
   } else {
@@ -366,6 +412,20 @@ template <MaterialModel Model>
         Q[i][r] = 0.125 * (ref.axes[i][0] * pr[0] + ref.axes[i][1] * pr[1] + ref.axes[i][2] * pr[2]);
     }
     out.hourglass_energy = assumed_strain_hourglass_gradient(Q, ref.half_length, ref.volume, k, g);
+    if (visco != nullptr) {
+      // The stabilisation relaxes with the material (apply_prony_to_hourglass), at the
+      // rate of its amplitudes Qdot = A^T F^-1 qdot / 8 (the pull-back's own rate left out).
+      double rate[3][4];
+      for (int r = 0; r < 4; ++r) {
+        Eigen::Vector3d qdr = Eigen::Vector3d::Zero();
+        for (int a = 0; a < 8; ++a)
+          for (int i = 0; i < 3; ++i) qdr[i] += v[i][a] * ref.gamma_t[a][r];
+        const Eigen::Vector3d pr = Finv * qdr;
+        for (int i = 0; i < 3; ++i)
+          rate[i][r] = 0.125 * (ref.axes[i][0] * pr[0] + ref.axes[i][1] * pr[1] + ref.axes[i][2] * pr[2]);
+      }
+      out.viscous_power += apply_prony_to_hourglass(g, rate, out.hourglass_energy, *visco);
+    }
     double gd[3][4] = {};
     double beta_power = 0.0;
     if (k.beta != 0.0) {
@@ -428,7 +488,8 @@ inline void tet4_nodal_forces(const Tet4Reference& ref, const Mat3& P, SolidElem
 template <MaterialModel Model>
 [[gnu::always_inline]] inline bool tet4_internal_force(const Tet4Reference& ref, const double x[3][4],
                                                        const double v[3][4], const SolidElementConstants& k,
-                                                       SolidElementResult& out) {
+                                                       SolidElementResult& out,
+                                                       const ViscoelasticPoint* visco = nullptr) {
   Mat3 F, Fdot;
   detail::tet4_gradients(ref, x, v, F, Fdot);
   const double J = F.determinant();
@@ -436,9 +497,11 @@ template <MaterialModel Model>
   if (!(J > 0.0)) return false;
   // Table 1: Le = minimum altitude = 3 V / largest face area.
   const double Le = 3.0 * J * ref.volume / tet4_max_face_area(x);
-  const PointStress elastic = detail::elastic_stress<Model>(F, J, k);
+  PointStress elastic = detail::elastic_stress<Model>(F, J, k);
+  const double prony_power = detail::add_prony_series<Model>(F, Fdot, J, k, visco, elastic);
   out.elastic_energy = ref.volume * elastic.energy_density;
   const Mat3 P = detail::first_piola<Model>(F, Fdot, J, Le, k, out, ref.volume, elastic);
+  out.viscous_power += ref.volume * prony_power;
   detail::tet4_nodal_forces(ref, P, out);
   out.hourglass_energy = 0.0;
   out.hourglass_power = 0.0;
@@ -462,8 +525,8 @@ inline double tet4_jacobian(const Tet4Reference& ref, const double x[3][4]) {
 // the deviatoric part only. The force is the exact gradient of that total energy.
 template <MaterialModel Model>
 inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[3][4], const double v[3][4],
-                                      double element_pressure, const SolidElementConstants& k,
-                                      SolidElementResult& out) {
+                                      double element_pressure, const SolidElementConstants& k, SolidElementResult& out,
+                                      const ViscoelasticPoint* visco = nullptr) {
   Mat3 F, Fdot;
   detail::tet4_gradients(ref, x, v, F, Fdot);
   const double J = F.determinant();
@@ -471,9 +534,13 @@ inline bool tet4_nodal_pressure_force(const Tet4Reference& ref, const double x[3
   if (!(J > 0.0)) return false;
   const double Le = 3.0 * J * ref.volume / tet4_max_face_area(x);
   PointStress elastic = detail::deviatoric_stress<Model>(F, J, k);
+  // The series acts on the element's own (isochoric) stress, before the nodal pressure.
+  const double prony_power =
+      visco == nullptr ? 0.0 : apply_prony_series(F, Fdot, elastic.energy_density, *visco, elastic);
   out.elastic_energy = ref.volume * elastic.energy_density;
   elastic.kirchhoff.diagonal().array() += J * element_pressure;  // tau_vol = J p I
   const Mat3 P = detail::first_piola<Model>(F, Fdot, J, Le, k, out, ref.volume, elastic);
+  out.viscous_power += ref.volume * prony_power;
   detail::tet4_nodal_forces(ref, P, out);
   out.hourglass_energy = 0.0;
   out.hourglass_power = 0.0;

@@ -33,6 +33,8 @@ cosim_test_suite(fe cosim_fe
   fe/test_boundary.cpp
   fe/test_hourglass.cpp
   fe/test_material.cpp
+  fe/test_viscoelastic.cpp
+  fe/test_frequency_range_damping.cpp
   fe/test_mesh_generators.cpp
   fe/test_mesh_io.cpp
   fe/test_modal.cpp

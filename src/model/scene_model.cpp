@@ -147,6 +147,7 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     options.time_step_scale = sim_spec.dt_scale;
     options.bulk_viscosity = sim_spec.bulk_viscosity;
     options.rayleigh = b.damping;
+    options.frequency_range = b.frequency_range;
     options.mass_scaling_target_step = sim_spec.mass_scaling_target_dt_s;
     options.gravity = to_vector(sim_spec.gravity);
     options.global_step_estimate = sim_spec.global_step_estimate;

@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "fe/frequency_range_damping.hpp"
 #include "fe/material.hpp"
 #include "fe/model.hpp"
 #include "fe/stable_time_step.hpp"
@@ -227,6 +228,7 @@ struct FeBodySpec {
   fe::MaterialParameters material;  // defaults: the paper's rubber (Table 8), fe/material.hpp
   fe::HourglassControl hourglass;
   fe::RayleighDamping damping;
+  fe::FrequencyRangeDamping frequency_range;
   PlacementSpec placement;
   ConstraintSpec constraints;
   std::optional<AttachSpec> attach_to;

@@ -200,6 +200,18 @@ void visit(A& a, MeshSourceSpec& m) {
 }
 
 template <class A>
+void visit(A& a, fe::PronyTerm& s) {
+  a.field("g", s.g,
+          Meta("-", "relative modulus g_i (its share of the instantaneous shear modulus; 0: the term is off)")
+              .ge(0)
+              .lt(1)
+              .required());
+  a.field("tau_s", s.tau, Meta("s", "relaxation time tau_i").gt(0).required());
+  a.field("volumetric", s.volumetric,
+          Meta("", "the term relaxes the whole stress, volumetric part included (false: the isochoric part only)"));
+}
+
+template <class A>
 void visit(A& a, fe::MaterialParameters& s) {
   a.enumeration("model", s.model, kMaterialModelNames,
                 Meta("",
@@ -223,6 +235,22 @@ void visit(A& a, fe::MaterialParameters& s) {
               .only_for(mooney, mooney_law, model)
               .required_for(mooney, mooney_law));
   a.field("rho", s.density, Meta("kg/m^3", "density").gt(0));
+  const bool hyperelastic = s.model != fe::MaterialModel::LinearElastic;
+  a.list("prony", s.prony,
+         Meta("",
+              "viscoelastic relaxation of the isochoric stress (Simo 1987; LS-DYNA MAT_077): terms {g, tau_s}, "
+              "sum g < 1, at most 8; E (C10, C01) is then the instantaneous modulus, the long-term one (1 - sum g) "
+              "times it")
+             .only_for(hyperelastic, "neo-hookean and mooney-rivlin materials", model));
+  a.check([&](const Check& c) {
+    double sum = 0.0;
+    for (const fe::PronyTerm& t : s.prony) sum += t.g;
+    if (s.prony.size() > static_cast<std::size_t>(fe::kMaxPronyTerms))
+      c.fail("prony", "at most " + std::to_string(fe::kMaxPronyTerms) + " terms");
+    else if (!(sum < 1.0))
+      c.fail("prony",
+             "the terms' g must sum to < 1 (the long-term modulus is (1 - sum g) times the instantaneous one)");
+  });
 }
 
 template <class A>
@@ -239,6 +267,25 @@ template <class A>
 void visit(A& a, fe::RayleighDamping& s) {
   a.field("alpha", s.alpha, Meta("1/s", "mass-proportional coefficient").ge(0));
   a.field("beta", s.beta, Meta("s", "stiffness-proportional coefficient").ge(0));
+}
+
+template <class A>
+void visit(A& a, fe::FrequencyRangeDamping& s) {
+  a.field("zeta", s.zeta,
+          Meta("-",
+               "damping ratio held nearly constant over the band, as a relaxation series on the stress "
+               "(0: off)")
+              .ge(0)
+              .le(0.25));
+  const bool on = s.enabled();
+  const std::string who = "a frequency range with zeta > 0";
+  a.field("f_low_hz", s.f_low_hz, Meta("Hz", "lower end of the band").gt(0).required_for(on, who));
+  a.field("f_high_hz", s.f_high_hz,
+          Meta("Hz", "upper end of the band (at most 1000 f_low_hz)").gt(0).required_for(on, who));
+  a.check([&](const Check& c) {
+    if (on && !(s.f_high_hz > s.f_low_hz)) c.fail("f_high_hz", "must be above f_low_hz");
+    if (on && s.f_high_hz > 1000.0 * s.f_low_hz) c.fail("f_high_hz", "the band may span at most 1000:1");
+  });
 }
 
 template <class A>
@@ -323,7 +370,14 @@ void visit(A& a, FeBodySpec& b) {
       c.fail("tet_formulation", "nodal-pressure tets need a hyperelastic material (neo-hookean or mooney-rivlin)");
   });
   a.map("hourglass", b.hourglass, Meta("", "hourglass control of the one-point hex"));
-  a.map("damping", b.damping, Meta("", "Rayleigh damping C = alpha M + beta K (paper eq. 5)"));
+  a.map_with("damping", Meta("", "Rayleigh damping C = alpha M + beta K (paper eq. 5), and frequency-range damping"),
+             [&](auto& d) {
+               visit(d, b.damping);
+               d.map("frequency_range", b.frequency_range,
+                     Meta("",
+                          "a nearly constant damping ratio from f_low_hz to f_high_hz (LS-DYNA "
+                          "*DAMPING_FREQUENCY_RANGE's purpose; a fitted relaxation series, added to alpha and beta)"));
+             });
   a.map_with("placement", Meta("", "placement of the local frame in the world: x = R x_local + t"),
              [&](auto& p) { visit(p, b.placement, "the body"); });
   a.map("constraints", b.constraints, Meta("", "displacement constraints"));

@@ -285,3 +285,34 @@ TEST(SceneParserErrors, MooneyRivlinKeys) {
   const SceneError c = parse_error(box_scene("    material: {C10: 3.0e5}\n"));
   EXPECT_TRUE(contains(c.message(), "applies to mooney-rivlin materials only (this one is neo-hookean)")) << c.what();
 }
+
+// A Prony series: {g, tau_s} terms (both required), sum g < 1, hyperelastic laws only;
+// the frequency range needs its band once zeta > 0.
+TEST(SceneParserErrors, PronySeriesAndFrequencyRangeKeys) {
+  const SceneSpec ok = parse_scene(
+      box_scene("    material: {prony: [{g: 0.2, tau_s: 0.01}, {g: 0.1, tau_s: 1, volumetric: true}]}\n"), "scene.yaml");
+  ASSERT_EQ(ok.fe_bodies[0].material.prony.size(), 2u);
+  EXPECT_DOUBLE_EQ(ok.fe_bodies[0].material.prony[1].tau, 1.0);
+  EXPECT_TRUE(ok.fe_bodies[0].material.prony[1].volumetric);
+  const SceneError sum = parse_error(box_scene("    material: {prony: [{g: 0.6, tau_s: 0.01}, {g: 0.5, tau_s: 1}]}\n"));
+  EXPECT_TRUE(contains(sum.message(), "must sum to < 1")) << sum.what();
+  EXPECT_TRUE(contains(sum.what(), "fe_bodies.0.material.prony")) << sum.what();
+  const SceneError tau = parse_error(box_scene("    material: {prony: [{g: 0.2}]}\n"));
+  EXPECT_TRUE(contains(tau.message(), "tau_s")) << tau.what();
+  const SceneError negative = parse_error(box_scene("    material: {prony: [{g: -0.2, tau_s: 1}]}\n"));
+  EXPECT_TRUE(contains(negative.what(), "prony.0.g")) << negative.what();
+  const SceneError linear =
+      parse_error(box_scene("    material: {model: linear-elastic, prony: [{g: 0.2, tau_s: 1}]}\n"));
+  EXPECT_TRUE(contains(linear.message(), "applies to neo-hookean and mooney-rivlin materials only")) << linear.what();
+
+  const SceneSpec fr =
+      parse_scene(box_scene("    damping: {frequency_range: {zeta: 0.05, f_low_hz: 2, f_high_hz: 40}}\n"), "scene.yaml");
+  EXPECT_DOUBLE_EQ(fr.fe_bodies[0].frequency_range.zeta, 0.05);
+  const SceneError band = parse_error(box_scene("    damping: {frequency_range: {zeta: 0.05, f_low_hz: 2}}\n"));
+  EXPECT_TRUE(contains(band.message(), "f_high_hz")) << band.what();
+  const SceneError order =
+      parse_error(box_scene("    damping: {frequency_range: {zeta: 0.05, f_low_hz: 20, f_high_hz: 10}}\n"));
+  EXPECT_TRUE(contains(order.message(), "must be above f_low_hz")) << order.what();
+  const SceneError big = parse_error(box_scene("    damping: {frequency_range: {zeta: 0.5, f_low_hz: 2, f_high_hz: 4}}\n"));
+  EXPECT_TRUE(contains(big.what(), "zeta")) << big.what();
+}
