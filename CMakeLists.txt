@@ -44,8 +44,10 @@ endif()
 find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsShiftSolver.h REQUIRED)
 
 # One library per top-level module; dependencies point one way:
-# fe (Eigen), rigid (Bullet) <- coupling (fe + rigid + FCL) <- src/ layers
+# state (the run-state archive interface, header only) <- fe (Eigen), rigid (Bullet)
+# <- coupling (fe + rigid + FCL) <- src/ layers
 # (common <- scene <- model <- run <- io, studies <- cli; README: Architecture).
+add_subdirectory(state)
 add_subdirectory(fe)
 add_subdirectory(rigid)
 add_subdirectory(coupling)

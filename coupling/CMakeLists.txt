@@ -2,6 +2,7 @@
 add_library(cosim_coupling STATIC
   broad_phase.cpp
   contact.cpp
+  contact_state.cpp
   convex_contact.cpp
   cosimulation.cpp
   friction.cpp

@@ -98,6 +98,10 @@
 #include "coupling/rigid_interface.hpp"
 #include "fe/model.hpp"
 
+namespace cosim::state {
+class StateArchive;
+}
+
 namespace cosim::coupling {
 
 struct ContactParameters {
@@ -293,6 +297,13 @@ class ContactSolver {
   int num_fe_bodies() const { return static_cast<int>(fe_.size()); }
   // The method a rigid-rigid definition resolved to at initialize() (Auto resolved).
   RigidRigidMethod rigid_rigid_method(int pair) const { return methods_.at(static_cast<std::size_t>(pair)); }
+
+  // Checkpoint state (state/state_archive.hpp; coupling/contact_state.cpp): the last
+  // step's active contacts with their friction history (stick spring force and
+  // stick/slip state: what the next step's contacts are matched against), the pair
+  // outputs, the energies and accumulated works, the step the stored tangential forces
+  // were made for, and the search stamps. Call after initialize().
+  void visit_state(state::StateArchive& archive);
 
  private:
   struct FeBody {

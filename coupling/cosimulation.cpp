@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "state/state_archive.hpp"
+
 namespace cosim::coupling {
 
 CoSimulation::CoSimulation(CoSimulationOptions options) : options_(options) {
@@ -165,6 +167,34 @@ void CoSimulation::step(double dt) {
   last_dt_ = dt;
   time_ += dt;
   ++steps_;
+}
+
+void CoSimulation::visit_state(state::StateArchive& a) {
+  if (!initialized_) throw ContactError("CoSimulation: initialize() must be called before visit_state()");
+  a.value("time", time_);
+  a.value("steps", steps_);
+  a.value("last_dt", last_dt_);
+  a.value("last_contact_dt", last_contact_dt_);
+  a.value("contact_limit", contact_limit_);
+  a.value("initial_fe", initial_fe_);
+  CoSimEnergy& e = energy_;
+  a.value("energy_time", e.time);
+  a.value("energy_fe_kinetic", e.fe_kinetic);
+  a.value("energy_fe_internal", e.fe_internal);
+  a.value("energy_fe_hourglass", e.fe_hourglass);
+  a.value("energy_fe_damping", e.fe_damping);
+  a.value("energy_fe_external_work", e.fe_external_work);
+  a.value("energy_rigid_mechanical", e.rigid_mechanical);
+  a.value("energy_rigid_external_work", e.rigid_external_work);
+  a.value("energy_drive_work", e.drive_work);
+  a.value("energy_initial_total", e.initial_total);
+  a.value("energy_peak", e.peak);
+  // energy_.contact is the contact solver's report at the step's end: restored with it.
+  {
+    state::StateGroup group(a, "contact");
+    contact_.visit_state(a);
+  }
+  if (a.reading()) e.contact = contact_.energy();
 }
 
 void CoSimulation::run_until(double end_time, const std::function<void(const CoSimulation&)>& after_step) {

@@ -127,6 +127,12 @@ class CoSimulation {
   const std::string& fe_name(int body) const { return bodies_.at(body).name; }
   int num_fe_bodies() const { return static_cast<int>(bodies_.size()); }
 
+  // Checkpoint state (state/state_archive.hpp): the clock, the last step and contact
+  // step, the held contact limit, the energies and the contact solver's state. The FE
+  // models and the rigid system are visited by their owner (src/model/scene_model.hpp).
+  // The wall-clock timings are not state. Call after initialize().
+  void visit_state(state::StateArchive& archive);
+
  private:
   struct Body {
     fe::Model* model;

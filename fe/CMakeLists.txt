@@ -16,4 +16,4 @@ add_library(cosim_fe STATIC
   stable_time_step.cpp
   stiffness.cpp)
 target_include_directories(cosim_fe PUBLIC ${PROJECT_SOURCE_DIR} ${SPECTRA_INCLUDE_DIR})
-target_link_libraries(cosim_fe PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(cosim_fe PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX cosim_state)

@@ -9,6 +9,7 @@
 #include "fe/error.hpp"
 #include "fe/geometry.hpp"
 #include "fe/mesh_quality.hpp"
+#include "state/state_archive.hpp"
 
 namespace cosim::fe {
 
@@ -703,6 +704,35 @@ void Model::step(double dt) {
   if (options_.global_step_estimate && step_count_ % options_.global_step_interval == 0) update_global_estimate(true);
   compute_internal_forces();
   require_usable_step();
+}
+
+void Model::visit_state(state::StateArchive& a) {
+  require(initialized_, "model", "initialize() must be called before its state is saved or restored");
+  a.components("x", x_);
+  a.components("v", v_);
+  a.components("f_applied", f_applied_);
+  a.components("f_coupling", f_coupling_);
+  a.value("time", time_);
+  a.value("step_count", step_count_);
+  a.value("previous_dt", previous_dt_);
+  a.value("work_external", work_external_);
+  a.value("work_damping", work_damping_);
+  a.value("work_hourglass", work_hourglass_);
+  a.value("energy_time", energies_.time);
+  a.value("energy_kinetic", energies_.kinetic);
+  a.value("energy_internal", energies_.internal);
+  a.value("energy_hourglass", energies_.hourglass);
+  a.value("energy_damping", energies_.damping);
+  a.value("energy_external_work", energies_.external_work);
+  a.value("energy_initial_total", energies_.initial_total);
+  a.value("energy_peak", energies_.peak);
+  a.value("stability_factor", stability_factor_);
+  a.value("max_frequency", max_frequency_);
+  a.vector("power_iteration_vector", power_u_);  // the warm start of the next re-estimate
+  if (a.reading()) {
+    compute_internal_forces();
+    require_usable_step();
+  }
 }
 
 void Model::require_usable_step() const {

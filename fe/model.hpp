@@ -22,6 +22,10 @@
 #include "fe/solid_elements.hpp"
 #include "fe/stable_time_step.hpp"
 
+namespace cosim::state {
+class StateArchive;
+}
+
 namespace cosim::fe {
 
 using Vec3 = Eigen::Vector3d;
@@ -212,6 +216,15 @@ class Model {
   double added_mass_fraction() const { return added_mass_fraction_; }
   double physical_mass() const { return physical_mass_; }
   double total_mass() const;
+
+  // Checkpoint state (state/state_archive.hpp): positions, velocities, held and
+  // coupling loads, the clock and step count, the accumulated works and the energy
+  // report, and the global estimate's factor, frequency and warm-start vector. What
+  // follows from them (internal forces, stored energies, element results, the stable
+  // step) is recomputed on restore from the restored positions and velocities, bit for
+  // bit the values the saved model held, and with the current material constants when
+  // a restart changed them. Call after initialize().
+  void visit_state(state::StateArchive& archive);
 
   // Evaluates internal forces at the current state (also updates stable step and
   // per-element results). Public for tests and for assembling checks.

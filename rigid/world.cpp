@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rigid/error.hpp"
+#include "state/state_archive.hpp"
 
 #ifndef BT_USE_DOUBLE_PRECISION
 #error "cosim::rigid needs Bullet in double precision (pkg-config bullet-float64)"
@@ -522,6 +523,49 @@ double World::potential_energy(BodyId id) const {
 
 double World::applied_work(BodyId id) const { return impl_->body(id).work; }
 double World::gravity_work(BodyId id) const { return impl_->body(id).gravity_work; }
+
+void World::visit_state(state::StateArchive& a) {
+  Impl& im = *impl_;
+  a.value("time", im.time);
+  a.value("time_compensation", im.time_compensation);
+  a.value("steps", im.steps);
+  for (std::size_t i = 0; i < im.bodies.size(); ++i) {
+    Impl::Body& b = *im.bodies[i];
+    state::StateGroup group(a, std::to_string(i));
+    a.dense("reaction_force", b.reaction_force);
+    a.dense("reaction_torque", b.reaction_torque);
+    a.dense("force_accumulated", b.force_acc);
+    a.dense("torque_accumulated", b.torque_acc);
+    if (b.kind == BodyKind::Kinematic && a.reading()) im.set_kinematic_state(b, time());
+    if (b.kind != BodyKind::Dynamic) continue;
+    const btTransform& t = b.rb->getCenterOfMassTransform();
+    std::array<double, 9> basis;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) basis[static_cast<std::size_t>(3 * r + c)] = t.getBasis()[r][c];
+    std::array<double, 3> origin{t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z()};
+    const btVector3& lv = b.rb->getLinearVelocity();
+    const btVector3& av = b.rb->getAngularVelocity();
+    std::array<double, 3> linear{lv.x(), lv.y(), lv.z()}, angular{av.x(), av.y(), av.z()};
+    a.dense("bullet_basis", basis);
+    a.dense("bullet_origin", origin);
+    a.dense("bullet_linear_velocity", linear);
+    a.dense("bullet_angular_velocity", angular);
+    if (a.reading()) {
+      // Velocities first: setCenterOfMassTransform copies them into the interpolation
+      // state, and it recomputes the world inverse inertia from the basis, as a step does.
+      b.rb->setLinearVelocity(btVector3(linear[0], linear[1], linear[2]));
+      b.rb->setAngularVelocity(btVector3(angular[0], angular[1], angular[2]));
+      const btMatrix3x3 m(basis[0], basis[1], basis[2], basis[3], basis[4], basis[5], basis[6], basis[7], basis[8]);
+      b.rb->setCenterOfMassTransform(btTransform(m, btVector3(origin[0], origin[1], origin[2])));
+      im.sync_dynamic_from_bullet(b);
+    }
+    a.dense("v_com", b.v_com);
+    a.dense("omega", b.omega);
+    a.dense("angular_momentum", b.momentum);
+    a.value("applied_work", b.work);
+    a.value("gravity_work", b.gravity_work);
+  }
+}
 
 EnergyReport World::energy() const {
   EnergyReport e;

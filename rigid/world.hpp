@@ -48,6 +48,10 @@
 #include "rigid/motion_profile.hpp"
 #include "rigid/shapes.hpp"
 
+namespace cosim::state {
+class StateArchive;
+}
+
 namespace cosim::rigid {
 
 // Standard acceleration of gravity, 9.80665 m/s^2 (3rd CGPM 1901, ISO 80000-3).
@@ -212,6 +216,17 @@ class World {
   double applied_work(BodyId id) const;
   double gravity_work(BodyId id) const;
   EnergyReport energy() const;
+
+  // ---- checkpoint state (state/state_archive.hpp) ----
+  // The clock (time, its compensation, step count) and, one group per body ("0",
+  // "1", ...): the last step's reactions; for dynamic bodies Bullet's centre-of-mass
+  // transform as its 9 basis entries and origin (a quaternion would not round-trip
+  // bit for bit), Bullet's velocities, and the body's centre-of-mass velocity, angular
+  // velocity, angular momentum and works. Kinematic bodies are functions of time: on
+  // restore they are placed at their profile pose at the restored time. Everything
+  // else (pose, centre of mass, inertia in the world) follows from the transform as in
+  // step(). Bodies must have been added as in the saved world.
+  void visit_state(state::StateArchive& archive);
 
  private:
   struct Impl;

@@ -1,4 +1,5 @@
-// `cosim run SCENE [--set key=value ...] [--out DIR] [--json] [--quiet]`: runs a scene
+// `cosim run SCENE [--set key=value ...] [--out DIR] [--restart FILE [--allow-thread-change]]
+// [--json] [--quiet]`: runs a scene
 // file (src/scene/parser.hpp) through src/studies/scene_run.hpp, which says what it writes.
 // A bad scene or --set leaves nothing behind (one error line, exit 1). A progress bar
 // on stderr (terminals only; --quiet turns it off) and a summary on stdout: text, or
@@ -10,6 +11,9 @@
 // exit 3 (the summary, completed: false, still printed); SIGINT / SIGTERM / SIGHUP stop
 // it at the next step, with one line saying what became of the files, and exit 130 /
 // 143 / 129.
+// --restart FILE resumes from a checkpoint (output.checkpoint_every_s; README
+// "Checkpoint and restart"): a checkpoint that is not one, is damaged, of another
+// version, of another structure or thread count is one error line, exit 1, no files.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -32,6 +36,8 @@ struct RunOptions {
   std::string out = "out";
   bool json = false;
   bool quiet = false;
+  std::string restart;
+  bool allow_thread_change = false;
 };
 
 void print_summary(const SceneSpec& spec, const SceneRunResult& r, const std::string& scene) {
@@ -63,6 +69,9 @@ void run_command(const RunOptions& o) {
   options.stem = fs::path(o.scene).stem().string();
   options.progress = !o.quiet;
   options.out_setting = "--out";
+  options.restart = o.restart;
+  options.allow_thread_change = o.allow_thread_change;
+  options.restart_setting = "--restart";
   SignalStopScope signals;
   options.signal_flag = SignalStopScope::token_flag();
   auto summary = [&](const SceneRunResult& result) {
@@ -92,6 +101,11 @@ void register_run_command(CLI::App& app) {
       ->allow_extra_args(false);
   cmd->add_option("--out", o->out, "output directory, or FILE.h5: the time history's path (fields and plots beside it)")
       ->capture_default_str();
+  cmd->add_option("--restart", o->restart,
+                  "resume from a checkpoint (output.checkpoint_every_s): the scene (with --set) must have its "
+                  "structure; the run goes on to simulation.end_time_s");
+  cmd->add_flag("--allow-thread-change", o->allow_thread_change,
+                "with --restart: accept a checkpoint written with another simulation.threads (not bit for bit)");
   cmd->add_flag("--json", o->json, "print the summary as JSON on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->callback([o]() { run_command(*o); });

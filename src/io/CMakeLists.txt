@@ -3,6 +3,7 @@
 # scripts.
 add_library(cosim_io STATIC
   calculix.cpp
+  checkpoint.cpp
   field_output.cpp
   field_snapshots.cpp
   hdf5_output.cpp

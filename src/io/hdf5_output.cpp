@@ -518,6 +518,45 @@ void TimeHistoryWriter::flush() {
   impl_->flush();
 }
 
+TimeHistoryWriter::Samples TimeHistoryWriter::samples_so_far() {
+  Impl& m = *impl_;
+  m.require_open("samples_so_far");
+  m.flush();
+  Samples out;
+  out.time = h5::read_doubles(m.file.get(), "/time");
+  for (const Impl::Series& s : m.series) {
+    out.paths.push_back(s.path);
+    out.columns.push_back(s.columns);
+    out.values.push_back(h5::read_doubles(m.file.get(), s.path));
+  }
+  return out;
+}
+
+void TimeHistoryWriter::append_samples(const Samples& samples) {
+  Impl& m = *impl_;
+  m.require_open("append_samples");
+  const std::size_t n = samples.time.size();
+  std::vector<const double*> sources(m.series.size(), nullptr);
+  for (std::size_t i = 0; i < m.series.size(); ++i) {
+    const Impl::Series& s = m.series[i];
+    for (std::size_t j = 0; j < samples.paths.size(); ++j)
+      if (samples.paths[j] == s.path) {
+        if (samples.columns[j] != s.columns || samples.values[j].size() != n * s.columns)
+          throw OutputError(m.name + ": the stored history's " + s.path + " has " + std::to_string(samples.columns[j]) +
+                            " columns, the run " + std::to_string(s.columns));
+        sources[i] = samples.values[j].data();
+      }
+    if (!sources[i]) throw OutputError(m.name + ": the stored history has no " + s.path);
+  }
+  for (std::size_t r = 0; r < n; ++r) {
+    for (std::size_t i = 0; i < m.series.size(); ++i) {
+      Impl::Series& s = m.series[i];
+      std::copy(sources[i] + r * s.columns, sources[i] + (r + 1) * s.columns, s.staging.begin());
+    }
+    append(samples.time[r]);
+  }
+}
+
 void TimeHistoryWriter::close(const Attributes& final_attributes) {
   Impl& m = *impl_;
   m.require_open("close");

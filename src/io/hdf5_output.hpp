@@ -85,6 +85,20 @@ class TimeHistoryWriter : public TimeHistorySink {
 
   // Writes the buffered samples and flushes the file to disk.
   void flush();
+
+  // Every sample so far, series by series: what a checkpoint stores of the history
+  // (src/io/checkpoint.hpp), and what a restarted run appends before it samples on.
+  struct Samples {
+    std::vector<double> time;
+    std::vector<std::string> paths;           // "/probes/tip", in the order added
+    std::vector<std::size_t> columns;         // per series
+    std::vector<std::vector<double>> values;  // per series: samples x columns, row-major
+  };
+  // Flushes, then reads the samples back from the file.
+  Samples samples_so_far();
+  // Appends `samples` (every series of this writer, with its column count, in any
+  // order). Throws OutputError naming a series that is missing or of another width.
+  void append_samples(const Samples& samples);
   // Writes what is buffered, `samples` and `final_attributes` on the root, closes the
   // file and renames it to path(). The writer is closed afterwards (further calls throw).
   void close(const Attributes& final_attributes = {});

@@ -1,5 +1,7 @@
 #include "src/model/scene_model.hpp"
 
+#include "state/state_archive.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
@@ -447,6 +449,26 @@ ProbeValues SceneModel::probe_values(std::size_t index) const {
 
 // Applied loads at t_n, the time of the force evaluation of the coming step (central
 // difference uses f_n to advance v_{n-1/2} to v_{n+1/2}).
+void SceneModel::visit_state(state::StateArchive& a) {
+  {
+    state::StateGroup fe(a, "fe");
+    for (std::size_t i = 0; i < models_.size(); ++i) {
+      const std::string& name = spec_.fe_bodies[i].name;
+      state::StateGroup body(a, name.empty() ? std::to_string(i) : name);
+      with_fe_state_errors([&] { models_[i]->visit_state(a); });
+    }
+  }
+  {
+    state::StateGroup rigid(a, "rigid");
+    world_->visit_state(a);
+  }
+  {
+    state::StateGroup coupling(a, "coupling");
+    sim_->visit_state(a);
+  }
+  state::StateGroup rng(a, "rng");
+}
+
 void SceneModel::apply_loads(double time) {
   if (loads_.empty()) return;
   for (const AppliedLoad& load : loads_) {

@@ -64,6 +64,14 @@ class SceneModel {
   const std::vector<ProbeDefinition>& probes() const { return probes_; }
   ProbeValues probe_values(std::size_t probe) const;
 
+  // Checkpoint state (state/state_archive.hpp): one group per part, "fe/<body name>"
+  // (fe::Model), "rigid" (rigid::World), "coupling" (CoSimulation with its contact
+  // solver) and "rng", reserved: no random number generator exists yet (one added
+  // later visits its state there). Applied loads are functions of time and need
+  // nothing. Restoring into a model built from a scene of the same structure makes it
+  // step on exactly as the saved one.
+  void visit_state(state::StateArchive& archive);
+
  private:
   // An engine's InvertedElementError / NonFiniteStateError as FeStateError naming the
   // body's setting, the body, the step and the time.

@@ -1,6 +1,7 @@
 # The one run loop, its observers (statistics and analysis, probe recorder, sampled
 # outputs), the stop token, progress. Writes through the TimeHistorySink interface.
 add_library(cosim_run STATIC
+  checkpoint.cpp
   probe_recorder.cpp
   probe_sampler.cpp
   progress.cpp

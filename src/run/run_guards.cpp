@@ -236,6 +236,12 @@ bool RunGuardObserver::check_fe_overlaps(const SceneModel& model, StopToken& sto
   return false;
 }
 
+void RunGuardObserver::visit_state(state::StateArchive& a) {
+  a.value("first_dt", first_dt_);
+  a.value("energy_steps", energy_steps_);
+  a.value("collapse_steps", collapse_steps_);
+}
+
 void RunGuardObserver::on_step(const SceneModel& model, StopToken& stop) {
   if (error_) return;
   const coupling::CoSimulation& sim = model.simulation();

@@ -80,6 +80,9 @@ class RunGuardObserver : public RunObserver {
   void on_start(const SceneModel& model, StopToken& stop) override;
   void on_step(const SceneModel& model, StopToken& stop) override;
 
+  // Checkpoint state: the first step and the streak counters.
+  void visit_state(state::StateArchive& archive) override;
+
   // The guard that stopped the run (null: none fired).
   const RunGuardError* error() const { return error_ ? &*error_ : nullptr; }
 

@@ -2,8 +2,14 @@
 
 namespace cosim::app {
 
-RunOutcome run_loop(SceneModel& model, double end_time, std::span<RunObserver* const> observers, StopToken& stop) {
-  for (RunObserver* o : observers) o->on_start(model, stop);
+RunOutcome run_loop(SceneModel& model, double end_time, std::span<RunObserver* const> observers, StopToken& stop,
+                    bool resumed) {
+  for (RunObserver* o : observers) {
+    if (resumed)
+      o->on_resume(model, stop);
+    else
+      o->on_start(model, stop);
+  }
   // The relative slack ends the run at end_time up to rounding of the summed steps
   // instead of taking one more step of ~1e-12 end_time.
   while (!stop.stop_requested() && model.time() < end_time * (1.0 - 1e-12)) {

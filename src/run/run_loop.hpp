@@ -18,6 +18,9 @@ struct RunOutcome {
 // Steps until `end_time` (the last step is cut short to land on it) or until `stop`
 // is requested (checked after every step). Observers see on_start before the first
 // step, on_step after each step and on_finish at the end, in the order given.
-RunOutcome run_loop(SceneModel& model, double end_time, std::span<RunObserver* const> observers, StopToken& stop);
+// `resumed`: the model and the observers were restored from a checkpoint
+// (src/run/checkpoint.hpp); observers see on_resume instead of on_start.
+RunOutcome run_loop(SceneModel& model, double end_time, std::span<RunObserver* const> observers, StopToken& stop,
+                    bool resumed = false);
 
 }  // namespace cosim::app

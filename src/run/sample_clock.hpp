@@ -15,6 +15,8 @@
 // which it does by at least one unit of rounding even above 2^53.
 #include <cmath>
 
+#include "state/state_archive.hpp"
+
 namespace cosim::app {
 
 class SampleClock {
@@ -34,6 +36,13 @@ class SampleClock {
   // The time of the last sample taken (< 0: none yet).
   double last() const { return last_; }
   double every() const { return every_; }
+  // Checkpoint state: the count, the next due time and the last sample (the interval
+  // is the scene's; a restart that changes it samples on at the new one).
+  void visit_state(state::StateArchive& a) {
+    a.value("count", count_);
+    a.value("next", next_);
+    a.value("last", last_);
+  }
 
  private:
   double every_;

@@ -22,6 +22,10 @@ class SampledObserver : public RunObserver {
     StopToken ignored;  // the run is over: a stop request means nothing now
     take(model, ignored);
   }
+  void visit_state(state::StateArchive& archive) override {
+    state::StateGroup group(archive, "clock");
+    clock_.visit_state(archive);
+  }
 
  protected:
   // One sample of the state at model.time().

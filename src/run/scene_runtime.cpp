@@ -8,11 +8,17 @@ SceneRuntime::~SceneRuntime() = default;
 
 void SceneRuntime::attach_history(TimeHistorySink& sink) { recorder_ = std::make_unique<ProbeRecorder>(model_, sink); }
 
-RunOutcome SceneRuntime::run(std::span<RunObserver* const> observers, StopToken& stop) {
+RunOutcome SceneRuntime::run(std::span<RunObserver* const> observers, StopToken& stop, bool resumed) {
   std::vector<RunObserver*> all{&statistics_};
   if (recorder_) all.push_back(recorder_.get());
   all.insert(all.end(), observers.begin(), observers.end());
-  return run_loop(model_, model_.spec().simulation.end_time_s, all, stop);
+  return run_loop(model_, model_.spec().simulation.end_time_s, all, stop, resumed);
+}
+
+std::vector<StatefulObserver> SceneRuntime::stateful_observers() {
+  std::vector<StatefulObserver> out{{"statistics", &statistics_}};
+  if (recorder_) out.push_back({"history", recorder_.get()});
+  return out;
 }
 
 RunOutcome SceneRuntime::run(const std::function<void(const SceneRuntime&)>& after_step) {

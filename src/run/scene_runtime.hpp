@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "src/model/scene_model.hpp"
+#include "src/run/checkpoint.hpp"
 #include "src/run/probe_recorder.hpp"
 #include "src/run/run_loop.hpp"
 #include "src/run/statistics.hpp"
@@ -40,7 +41,11 @@ class SceneRuntime {
 
   // Steps to simulation.end_time_s (or until `stop` is requested) with the statistics,
   // the history (when attached) and then `observers`, in that order, watching.
-  RunOutcome run(std::span<RunObserver* const> observers, StopToken& stop);
+  // `resumed`: the model and the observers were restored from a checkpoint (run_loop).
+  RunOutcome run(std::span<RunObserver* const> observers, StopToken& stop, bool resumed = false);
+  // The statistics ("statistics") and, when attached, the history recorder ("history"):
+  // the observers of every run whose state a checkpoint holds (src/run/checkpoint.hpp).
+  std::vector<StatefulObserver> stateful_observers();
   // The same with `after_step` (may be empty) called on the initial state and after
   // every step.
   RunOutcome run(const std::function<void(const SceneRuntime&)>& after_step = {});

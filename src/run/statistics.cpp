@@ -33,6 +33,36 @@ void RunStatisticsObserver::sample(const SceneModel& model, StopToken& /*stop*/)
         std::max(stats_.peak_von_mises_Pa[b], model.fe_model(static_cast<int>(b)).max_von_mises());
 }
 
+void RunStatisticsObserver::visit_state(state::StateArchive& a) {
+  SampledObserver::visit_state(a);
+  RunStatistics& s = stats_;
+  a.value("steps", s.steps);
+  a.value("samples", s.samples);
+  a.value("initial_dt_s", s.initial_dt_s);
+  a.value("min_dt_s", s.min_dt_s);
+  a.value("max_dt_s", s.max_dt_s);
+  a.value("max_abs_balance_error_J", s.max_abs_balance_error_J);
+  a.value("peak_energy_J", s.peak_energy_J);
+  a.value("peak_internal_J", s.peak_internal_J);
+  a.value("peak_hourglass_J", s.peak_hourglass_J);
+  a.value("max_penetration_m", s.max_penetration_m);
+  a.vector("contact_impulse_Ns", s.contact_impulse_Ns);
+  a.vector("peak_normal_force_N", s.peak_normal_force_N);
+  a.bytes("in_contact_at_end",
+          std::span(reinterpret_cast<unsigned char*>(s.in_contact_at_end.data()), s.in_contact_at_end.size()));
+  a.vector("peak_von_mises_Pa", s.peak_von_mises_Pa);
+  a.vector("body_peak_internal_J", s.body_peak_internal_J);
+  a.vector("body_peak_hourglass_J", s.body_peak_hourglass_J);
+  a.value("lift_rest_m", s.lift_rest_m);
+  a.value("lift_max_m", s.lift_max_m);
+  a.value("lift_duration_s", s.lift_duration_s);
+  a.value("lift_start_s", s.lift_start_s);
+  a.value("lift_end_s", s.lift_end_s);
+  a.value("release_time_s", s.release_time_s);
+  a.value("lift_rested", lift_rested_);
+  a.value("lift_above_since", lift_above_since_);
+}
+
 void RunStatisticsObserver::on_step(const SceneModel& model, StopToken& stop) {
   const coupling::CoSimulation& s = model.simulation();
   const coupling::CoSimEnergy& E = s.energies();

@@ -44,6 +44,8 @@ class RunStatisticsObserver : public SampledObserver {
 
   void on_step(const SceneModel& model, StopToken& stop) override;
   const RunStatistics& statistics() const { return stats_; }
+  // Checkpoint state: the clock and every field of RunStatistics and of the analysis.
+  void visit_state(state::StateArchive& archive) override;
 
  protected:
   void sample(const SceneModel& model, StopToken& stop) override;

@@ -397,7 +397,8 @@ struct OutputSpec {
   FieldOutputSpec fields;
   bool plots = true;
   bool keep_partial = false;
-  int max_samples = 1000000;  // a run whose time history would hold more is refused
+  int max_samples = 1000000;        // a run whose time history would hold more is refused
+  double checkpoint_every_s = 0.0;  // checkpoints for `cosim run --restart` (src/run/checkpoint.hpp); 0 = none
 };
 
 // ---- the whole run -----------------------------------------------------------------

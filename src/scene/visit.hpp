@@ -649,6 +649,11 @@ void visit(A& a, OutputSpec& s) {
   a.map("fields", s.fields, Meta("", "field snapshots for ParaView"));
   a.field("plots", s.plots, Meta("", "run the plot scripts after the run"));
   a.field("keep_partial", s.keep_partial, Meta("", "keep the temporary HDF5 file of a run that fails"));
+  a.field("checkpoint_every_s", s.checkpoint_every_s,
+          Meta("s",
+               "write OUT/SCENE.checkpoint.h5 every this much simulated time (the latest kept), for cosim run "
+               "--restart; 0 = none")
+              .ge(0));
 }
 
 // ---- the whole scene ------------------------------------------------------------------------------

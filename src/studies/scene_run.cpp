@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <memory>
 
+#include "src/common/text.hpp"
+#include "src/io/checkpoint.hpp"
 #include "src/io/field_snapshots.hpp"
 #include "src/io/hdf5_output.hpp"
 #include "src/io/output_files.hpp"
@@ -47,12 +49,42 @@ void check_sampling(double end_time, double every, double first_step, int limit,
                     " s): one sample per step");
 }
 
-// Removes a .partial that a killed run left behind; says so.
-void remove_stale_partial(const fs::path& partial) {
+// Removes a .partial that a killed run left behind; says so, and names the checkpoint
+// to resume from when the killed run left one (`checkpoint` empty: none is looked for).
+void remove_stale_partial(const fs::path& partial, const fs::path& checkpoint = {}) {
   std::error_code ec;
   if (!fs::exists(partial, ec)) return;
   fs::remove(partial, ec);
-  std::fprintf(stderr, "cosim run: removed %s, left by an earlier run that did not finish\n", partial.c_str());
+  std::string resume;
+  if (!checkpoint.empty() && fs::exists(checkpoint, ec)) {
+    try {
+      const CheckpointFile c(checkpoint);
+      resume = "; its checkpoint " + checkpoint.string() + " (t = " + number(c.time_s()) +
+               " s) resumes it: cosim run SCENE --restart " + checkpoint.string();
+    } catch (const CheckpointError&) {
+      // Not a usable checkpoint: nothing to offer.
+    }
+  }
+  std::fprintf(stderr, "cosim run: removed %s, left by an earlier run that did not finish%s\n", partial.c_str(),
+               resume.c_str());
+}
+
+// The checkpoint to restart from, checked against the model before any file exists.
+std::unique_ptr<CheckpointFile> open_restart(const SceneSpec& spec, const SceneRunOptions& o, const SceneModel& model,
+                                             std::span<const StatefulObserver> observers) {
+  auto checkpoint = std::make_unique<CheckpointFile>(o.restart);
+  const std::string difference =
+      fingerprint_difference(checkpoint->structure(), structure_fingerprint(model, observers));
+  if (!difference.empty()) {
+    const std::string who = spec.overrides.empty() ? "the scene" : "--set " + join(spec.overrides, ", --set ");
+    throw CheckpointError(o.restart, who + " changes the model's structure (" + difference + ")");
+  }
+  if (checkpoint->threads() != spec.simulation.threads && !o.allow_thread_change)
+    throw CheckpointError(o.restart, "written with simulation.threads = " + std::to_string(checkpoint->threads()) +
+                                         ", this run has " + std::to_string(spec.simulation.threads) +
+                                         ": results are bit for bit only for the same thread count "
+                                         "(--allow-thread-change runs on anyway)");
+  return checkpoint;
 }
 
 }  // namespace
@@ -72,6 +104,24 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
     check_sampling(end_time, spec.output.fields.every_s, first_step, spec.output.fields.max_snapshots,
                    "output.fields.every_s", "output.fields.max_snapshots", r.notes);
   for (const std::string& note : r.notes) std::fprintf(stderr, "cosim run: %s\n", note.c_str());
+  RunGuardObserver guards(rt.model());
+  // The observers whose state checkpoints hold; "history" is the recorder, which exists
+  // once its file does (the fingerprint needs only the names).
+  std::vector<StatefulObserver> stateful = rt.stateful_observers();
+  stateful.push_back({"guards", &guards});
+  std::vector<StatefulObserver> named = stateful;
+  named.insert(named.begin() + 1, StatefulObserver{"history", nullptr});
+  std::unique_ptr<CheckpointFile> restart;
+  TimeHistoryWriter::Samples restored_history;
+  if (!o.restart.empty()) {
+    if (!field_bodies.empty())
+      throw SceneRuntimeError(
+          "output.fields.every_s",
+          "field snapshots do not carry over a restart: set output.fields.every_s=0 with " + o.restart_setting);
+    restart = open_restart(spec, o, rt.model(), named);
+    restored_history = restart->history();
+    restart->restore(&rt.model(), stateful);
+  }
 
   // 2. Output files.
   const fs::path out_arg(o.out);
@@ -82,15 +132,37 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   fs::path file = out_is_file ? out_arg : spec.output.file.empty() ? dir / (stem + ".h5") : fs::path(spec.output.file);
   if (!out_is_file && file.is_relative() && !spec.output.file.empty()) file = dir / file;
   if (!file.parent_path().empty()) prepare_out_dir(file.parent_path().string(), o.out_setting);
-  remove_stale_partial(fs::path(file.string() + ".partial"));
+  const fs::path checkpoint_file = checkpoint_path_for(file);
+  remove_stale_partial(fs::path(file.string() + ".partial"), checkpoint_file);
+  remove_stale_partial(fs::path(checkpoint_file.string() + ".partial"));
   if (!field_bodies.empty() && spec.output.fields.format == FieldFormat::Xdmf)
     remove_stale_partial(dir / (stem + "_fields.h5.partial"));
   Attributes attributes = scene_attributes(spec);
   attributes.emplace_back("scene_stem", stem);
+  if (restart) {
+    attributes.emplace_back("restarted_from", restart->path().string());
+    attributes.emplace_back("restarted_at_s", restart->time_s());
+  }
   TimeHistoryOptions history_options;
   history_options.keep_partial = spec.output.keep_partial;
   auto history = std::make_unique<TimeHistoryWriter>(file, attributes, history_options);
   rt.attach_history(*history);
+  if (restart) {
+    const std::vector<StatefulObserver> all = rt.stateful_observers();
+    restart->restore(nullptr, std::span(all).subspan(1));  // the recorder's clock
+    history->append_samples(restored_history);
+    restart.reset();  // read in full: the run may write a checkpoint of the same name
+  }
+  std::unique_ptr<CheckpointFileWriter> checkpoints;
+  std::unique_ptr<CheckpointObserver> checkpoint_observer;
+  if (spec.output.checkpoint_every_s > 0.0) {
+    std::vector<StatefulObserver> saved = rt.stateful_observers();
+    saved.push_back({"guards", &guards});
+    checkpoints = std::make_unique<CheckpointFileWriter>(checkpoint_file, spec, history.get(),
+                                                         structure_fingerprint(rt.model(), saved));
+    checkpoint_observer =
+        std::make_unique<CheckpointObserver>(rt.model(), spec.output.checkpoint_every_s, *checkpoints, saved);
+  }
   std::unique_ptr<FieldSnapshots> fields;
   if (!field_bodies.empty()) fields = std::make_unique<FieldSnapshots>(rt.model(), field_bodies, dir, stem, attributes);
 
@@ -101,13 +173,13 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   ProgressBar progress(end_time, po);
   CallbackObserver progress_observer(
       [&progress](const SceneModel& m) { progress.update(m.time(), m.simulation().step_count()); });
-  RunGuardObserver guards(rt.model());
   std::vector<RunObserver*> observers{&progress_observer};
   if (fields) observers.push_back(fields.get());
   observers.push_back(&guards);
+  if (checkpoint_observer) observers.push_back(checkpoint_observer.get());  // last: after every other on_step
   StopToken stop(o.signal_flag);
   const auto wall_start = std::chrono::steady_clock::now();
-  const RunOutcome outcome = rt.run(observers, stop);
+  const RunOutcome outcome = rt.run(observers, stop, !o.restart.empty());
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 

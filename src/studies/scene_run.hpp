@@ -24,7 +24,19 @@
 //           a guard that fires on the initial state (initial_overlap) leaves no files
 //   signal  with output.keep_partial the files are completed and marked likewise
 //           (stop_reason = "signal SIGINT"), without it they are removed
-// A stale DIR/<stem>.h5.partial (a run that was killed) is removed with a note.
+// A stale DIR/<stem>.h5.partial (a run that was killed) is removed with a note, which
+// names the checkpoint DIR/<stem>.checkpoint.h5 and how to resume from it when there is one.
+// Checkpoints (output.checkpoint_every_s > 0; src/run/checkpoint.hpp, src/io/checkpoint.hpp):
+// DIR/<stem>.checkpoint.h5 (beside the time history) every checkpoint_every_s of
+// simulated time and at a signal stop (not at the end: its last step is cut short),
+// each replacing the one before.
+// Restart (`restart` set): the model is built from `spec` as always, then the
+// checkpoint is checked (a cosim checkpoint of this version, the same structure
+// fingerprint, the same simulation.threads unless allow_thread_change) and restored
+// with the time history so far, all before any file exists; the run then goes on to
+// end_time_s and writes its files as one uninterrupted run would have (bit for bit
+// when the scene's values are unchanged). Field snapshots do not carry over: a restart
+// with output.fields.every_s > 0 is refused.
 // `out` is a directory, or FILE.h5: the time history's own path (its directory takes
 // the fields and plots, its stem names them).
 #include <atomic>
@@ -46,6 +58,9 @@ struct SceneRunOptions {
   std::string out_setting = "out";  // what names `out` in errors (the flag, e.g. "--out")
   // A signal flag (src/run/signal_stop.hpp) that stops the run at the next step; null: none.
   const std::atomic<int>* signal_flag = nullptr;
+  std::string restart;                      // a checkpoint file to resume from ("" = a fresh run)
+  bool allow_thread_change = false;         // restart with another simulation.threads (not bit for bit)
+  std::string restart_setting = "restart";  // what names `restart` in errors (the flag, "--restart")
 };
 
 struct SceneRunResult {
