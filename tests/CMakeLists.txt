@@ -75,6 +75,7 @@ cosim_app_test_suite(model cosim_model
   model/test_scene_model.cpp
 )
 cosim_app_test_suite(run cosim_run
+  run/test_checkpoint.cpp
   run/test_progress.cpp
   run/test_run_guards.cpp
   run/test_run_loop.cpp

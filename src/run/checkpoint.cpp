@@ -60,9 +60,9 @@ std::string fingerprint_difference(const std::vector<StructureEntry>& saved, con
   return "";
 }
 
-CheckpointObserver::CheckpointObserver(SceneModel& model, double every_s, CheckpointSink& sink,
+CheckpointObserver::CheckpointObserver(SceneModel& model, double every_s, double end_time, CheckpointSink& sink,
                                        std::vector<StatefulObserver> observers)
-    : model_(model), clock_(every_s), sink_(sink), observers_(std::move(observers)) {}
+    : model_(model), clock_(every_s), end_time_(end_time), sink_(sink), observers_(std::move(observers)) {}
 
 void CheckpointObserver::on_start(const SceneModel& model, StopToken&) { clock_.taken(model.time()); }
 
@@ -71,7 +71,10 @@ void CheckpointObserver::on_resume(const SceneModel& model, StopToken&) { clock_
 void CheckpointObserver::on_step(const SceneModel& model, StopToken& stop) {
   const double t = model.time();
   const bool stopping = stop.stop_requested() && stop.reason() != StopReason::Guard;
-  if (!(clock_.due(t) || stopping)) return;
+  // The step that reaches end_time was cut short to land on it: not a state of a longer
+  // run, so the checkpoint before it stays the latest.
+  const bool at_end = t >= end_time_ * (1.0 - 1e-12);  // run_loop's end test
+  if (at_end || !(clock_.due(t) || stopping)) return;
   sink_.write(model_, observers_);
   clock_.taken(t);
   ++written_;

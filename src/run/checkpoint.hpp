@@ -59,12 +59,15 @@ class CheckpointSink {
 // after each k * every_s, the clock of src/run/sample_clock.hpp) and at the step after
 // which a signal or an observer asked for a stop (not a guard: its state is the one
 // that went wrong). Always after the other observers' on_step, so that their state
-// includes the step: it must be the last observer. Not at the end of the run: its last
-// step was cut short to land on end_time_s, so that state is on no longer run's path,
-// while a periodic checkpoint is a state of every run of the scene that goes past it.
+// includes the step: it must be the last observer. Never at the step that reaches the
+// end (even when it is due): that step was cut short to land on end_time_s, so its
+// state is on no longer run's path, while a periodic checkpoint is a state of every run
+// of the scene that goes past it.
 class CheckpointObserver : public RunObserver {
  public:
-  CheckpointObserver(SceneModel& model, double every_s, CheckpointSink& sink, std::vector<StatefulObserver> observers);
+  // `end_time`: the run's end (no checkpoint at the step that reaches it).
+  CheckpointObserver(SceneModel& model, double every_s, double end_time, CheckpointSink& sink,
+                     std::vector<StatefulObserver> observers);
   void on_start(const SceneModel& model, StopToken& stop) override;
   void on_resume(const SceneModel& model, StopToken& stop) override;
   void on_step(const SceneModel& model, StopToken& stop) override;
@@ -73,6 +76,7 @@ class CheckpointObserver : public RunObserver {
  private:
   SceneModel& model_;  // the writer only reads it (visit_state is one function for both ways)
   SampleClock clock_;
+  double end_time_;
   CheckpointSink& sink_;
   std::vector<StatefulObserver> observers_;
   int written_ = 0;

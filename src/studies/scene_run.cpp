@@ -161,7 +161,7 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
     checkpoints = std::make_unique<CheckpointFileWriter>(checkpoint_file, spec, history.get(),
                                                          structure_fingerprint(rt.model(), saved));
     checkpoint_observer =
-        std::make_unique<CheckpointObserver>(rt.model(), spec.output.checkpoint_every_s, *checkpoints, saved);
+        std::make_unique<CheckpointObserver>(rt.model(), spec.output.checkpoint_every_s, end_time, *checkpoints, saved);
   }
   std::unique_ptr<FieldSnapshots> fields;
   if (!field_bodies.empty()) fields = std::make_unique<FieldSnapshots>(rt.model(), field_bodies, dir, stem, attributes);

@@ -1,0 +1,175 @@
+// Checkpoint state (src/run/checkpoint.cpp and every visit_state below it): a model
+// saved after k steps and restored into a freshly built one steps on bit for bit like
+// the one that never stopped (every state array and the run statistics, compared bit
+// for bit), and leaving out one piece of state (the friction springs) breaks that,
+// which shows the comparison can fail. The scene has friction that sticks at the
+// checkpoint (a rubber cube carried by a kinematic pallet moving at 2 mm/s, under
+// gravity tilted by atan 0.1 < mu_s 0.4), a dynamic rigid ball resting on the cube
+// (on its top centre node), and probes. Also the structure fingerprint and its difference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "src/run/checkpoint.hpp"
+#include "src/run/statistics.hpp"
+#include "src/scene/parser.hpp"
+#include "tests/support/memory_state_archive.hpp"
+
+using namespace cosim::app;
+using cosim::test::MemoryStateArchive;
+
+namespace {
+
+const char* kScene = R"(
+simulation: {end_time_s: 1.0, gravity: [0.981, -9.81, 0]}
+fe_bodies:
+  - name: cube
+    mesh: {box: {lengths_m: [0.01, 0.01, 0.01], divisions: [2, 2, 2], origin_m: [-0.005, 0, -0.005]}}
+    material: {model: neo-hookean, E: 6.1e6, nu: 0.49, rho: 1000}
+    damping: {alpha: 300}
+rigid_bodies:
+  - name: pallet
+    type: kinematic
+    shape: {box: {half_extents_m: [0.02, 0.002, 0.02]}}
+    pose: {translation_m: [0, -0.002, 0]}
+    motion: {translation: {direction: [1, 0, 0], profile: {kind: step, levels: [[0, 0.002]]}}}
+  - name: ball
+    type: dynamic
+    shape: {ellipsoid: {semi_axes_m: [0.003, 0.003, 0.003]}}
+    mass_kg: 0.0002
+    pose: {translation_m: [0, 0.0130, 0]}
+contacts:
+  - {name: floor, pair: [cube, pallet], damping_ratio: 1.0}
+  - {name: ball, pair: [cube, ball], damping_ratio: 1.0}
+probes:
+  - {name: cube_center, kind: body_center, body: cube}
+  - {name: ball_center, kind: body_center, body: ball}
+  - {name: floor_force, kind: contact_force, pair: [cube, pallet]}
+  - {name: energy, kind: energies}
+output: {every_s: 1.0e-4, plots: false}
+)";
+
+SceneSpec scene() { return parse_scene(kScene, "checkpoint.yaml"); }
+
+// A model with the run statistics watching it, stepped by hand.
+struct SteppedRun {
+  explicit SteppedRun(const SceneSpec& spec) : model(spec), statistics(model) {}
+  void start() { statistics.on_start(model, stop); }
+  void steps(int n) {
+    for (int i = 0; i < n; ++i) {
+      model.advance(1.0);
+      statistics.on_step(model, stop);
+    }
+  }
+  std::vector<StatefulObserver> observers() { return {{"statistics", &statistics}}; }
+  // Every state array, for a bitwise comparison.
+  MemoryStateArchive state() {
+    MemoryStateArchive a;
+    a.start_writing();
+    visit_run_state(a, &model, observers());
+    return a;
+  }
+  SceneModel model;
+  RunStatisticsObserver statistics;
+  StopToken stop;
+};
+
+constexpr int kStepsBefore = 400, kStepsAfter = 300;
+
+// Restores `saved` (written after kStepsBefore steps) into a fresh model, skipping
+// the entries `skip` names, and steps both kStepsAfter steps.
+std::string difference_after_restart(const std::vector<std::string>& skip) {
+  SteppedRun original(scene());
+  original.start();
+  original.steps(kStepsBefore);
+  MemoryStateArchive saved = original.state();
+  saved.skip = skip;
+
+  SteppedRun restarted(scene());
+  saved.start_reading();
+  visit_run_state(saved, &restarted.model, restarted.observers());
+  original.steps(kStepsAfter);
+  restarted.steps(kStepsAfter);
+  return MemoryStateArchive::first_difference(original.state(), restarted.state());
+}
+
+}  // namespace
+
+// The scene does what the test needs at the checkpoint (t = 4.3 ms): the pallet contact
+// sticks at every node and carries a tangential force (the friction springs are
+// loaded), the ball is in contact.
+TEST(Checkpoint, SceneSticksAtTheCheckpoint) {
+  SteppedRun run(scene());
+  run.start();
+  run.steps(kStepsBefore);
+  const auto& outputs = run.model.simulation().pair_outputs();
+  EXPECT_GT(outputs[0].sticking, 0);
+  EXPECT_EQ(outputs[0].slipping, 0);
+  EXPECT_GT(outputs[0].tangential_force, 0.1 * 0.981 * 1e-3 * 0.5);  // about m g sin(theta): 0.98 mN
+  EXPECT_GT(outputs[1].active, 0);
+}
+
+// Saved after 400 steps, restored into a new model, 300 more steps: every state array
+// of the model and the statistics equal to the last bit (EXPECT_EQ on the bits).
+TEST(Checkpoint, RestoredModelStepsOnBitForBit) {
+  EXPECT_EQ(difference_after_restart({}), "");
+  // And directly, a few of the arrays the output is made of.
+  SteppedRun original(scene());
+  original.start();
+  original.steps(kStepsBefore);
+  MemoryStateArchive saved = original.state();
+  SteppedRun restarted(scene());
+  saved.start_reading();
+  visit_run_state(saved, &restarted.model, restarted.observers());
+  original.steps(kStepsAfter);
+  restarted.steps(kStepsAfter);
+  const cosim::fe::Model& a = original.model.fe_model(0);
+  const cosim::fe::Model& b = restarted.model.fe_model(0);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(a.positions()[c], b.positions()[c]);
+    EXPECT_EQ(a.velocities()[c], b.velocities()[c]);
+    EXPECT_EQ(a.internal_forces()[c], b.internal_forces()[c]);
+  }
+  EXPECT_EQ(a.stable_time_step(), b.stable_time_step());
+  EXPECT_EQ(original.model.simulation().energies().balance_error(),
+            restarted.model.simulation().energies().balance_error());
+  const cosim::rigid::BodyId ball{1};
+  EXPECT_EQ(original.model.world().pose(ball).rotation, restarted.model.world().pose(ball).rotation);
+  EXPECT_EQ(original.model.world().pose(ball).translation, restarted.model.world().pose(ball).translation);
+  EXPECT_EQ(original.model.world().angular_momentum(ball), restarted.model.world().angular_momentum(ball));
+  EXPECT_EQ(original.statistics.statistics().max_abs_balance_error_J,
+            restarted.statistics.statistics().max_abs_balance_error_J);
+  EXPECT_EQ(original.statistics.statistics().contact_impulse_Ns, restarted.statistics.statistics().contact_impulse_Ns);
+}
+
+// The comparison can fail: without the friction springs (the restored model starts
+// them from zero) the runs part; likewise without the rigid ball's state or the FE
+// velocities.
+TEST(Checkpoint, LeavingOutStateBreaksEquality) {
+  EXPECT_NE(difference_after_restart({"tangential_force"}), "");
+  EXPECT_NE(difference_after_restart({"/rigid/1/"}), "");
+  EXPECT_NE(difference_after_restart({"/fe/cube/v_"}), "");
+}
+
+// A reading archive of another model's state is refused by entry (a 3x2x2 cube has
+// more nodes), and the fingerprint names the difference.
+TEST(Checkpoint, FingerprintNamesStructuralDifferences) {
+  SceneModel a(scene());
+  SceneModel b(parse_scene(kScene, "checkpoint.yaml", {"fe_bodies.0.mesh.box.divisions=[3,2,2]"}));
+  const std::vector<StatefulObserver> names{{"statistics", nullptr}};
+  const auto fa = structure_fingerprint(a, names), fb = structure_fingerprint(b, names);
+  EXPECT_EQ(fingerprint_difference(fa, fa), "");
+  EXPECT_EQ(fingerprint_difference(fa, fb),
+            "fe body cube: 27 nodes, 8 elements in the checkpoint, 36 nodes, 12 elements now");
+  SceneModel c(parse_scene(kScene, "checkpoint.yaml", {"contacts.0.mu_static=0.5", "simulation.end_time_s=2"}));
+  EXPECT_EQ(fingerprint_difference(fa, structure_fingerprint(c, names)), "") << "values are not structure";
+
+  MemoryStateArchive saved;
+  saved.start_writing();
+  a.visit_state(saved);
+  saved.start_reading();
+  EXPECT_THROW(b.visit_state(saved), cosim::state::StateArchiveError);
+}
