@@ -1,0 +1,240 @@
+// `cosim run --restart` end to end (src/studies/scene_run.cpp, src/io/checkpoint.cpp):
+// a run restarted from its checkpoint writes the time history of the uninterrupted run
+// bit for bit and the same summary (apart from wall time and paths); a run killed with
+// SIGKILL after its first checkpoint resumes from it to the same result, and the next
+// run in its directory names the checkpoint; a structural --set, a file that is not a
+// checkpoint, a truncated one, another version and another thread count are refused
+// with one line, exit 1 and no files.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "src/io/hdf5_support.hpp"
+#include "tests/support/run_command.hpp"
+
+namespace fs = std::filesystem;
+using namespace cosim::app;
+using cosim::test::CommandResult;
+using cosim::test::describe;
+using cosim::test::run_cosim;
+using cosim::test::TempDir;
+
+namespace {
+
+// A rubber cube carried by a kinematic pallet (friction sticking under gravity tilted
+// by atan 0.1), a dynamic ball resting on it; checkpoints every 10 ms.
+const char* kScene = R"(simulation: {end_time_s: 0.05, gravity: [0.981, -9.81, 0]}
+fe_bodies:
+  - name: cube
+    mesh: {box: {lengths_m: [0.01, 0.01, 0.01], divisions: [2, 2, 2], origin_m: [-0.005, 0, -0.005]}}
+    material: {model: neo-hookean, E: 6.1e6, nu: 0.49, rho: 1000}
+    damping: {alpha: 300}
+rigid_bodies:
+  - name: pallet
+    type: kinematic
+    shape: {box: {half_extents_m: [0.02, 0.002, 0.02]}}
+    pose: {translation_m: [0, -0.002, 0]}
+    motion: {translation: {direction: [1, 0, 0], profile: {kind: step, levels: [[0, 0.002]]}}}
+  - name: ball
+    type: dynamic
+    shape: {ellipsoid: {semi_axes_m: [0.003, 0.003, 0.003]}}
+    mass_kg: 0.0002
+    pose: {translation_m: [0, 0.0130, 0]}
+contacts:
+  - {name: floor, pair: [cube, pallet], damping_ratio: 1.0}
+  - {name: ball, pair: [cube, ball], damping_ratio: 1.0}
+probes:
+  - {name: cube_center, kind: body_center, body: cube}
+  - {name: ball_center, kind: body_center, body: ball}
+  - {name: floor_force, kind: contact_force, pair: [cube, pallet]}
+  - {name: energy, kind: energies}
+analysis: {lift: {body: ball, rest_time_s: 0.001, threshold_m: 1.0e-5}}
+output: {every_s: 1.0e-4, plots: false, checkpoint_every_s: 0.01}
+)";
+
+fs::path write_scene(const TempDir& dir) {
+  const fs::path path = dir.path() / "cube.yaml";
+  std::ofstream(path) << kScene;
+  return path;
+}
+
+// The datasets of a time history, by path.
+std::vector<std::pair<std::string, std::vector<double>>> datasets(const fs::path& file) {
+  const h5::Handle f = h5::open_file_read(file);
+  std::vector<std::pair<std::string, std::vector<double>>> out;
+  for (const char* p :
+       {"/time", "/energies", "/probes/cube_center", "/probes/ball_center", "/probes/floor_force", "/probes/energy"})
+    out.emplace_back(p, h5::read_doubles(f.get(), p));
+  return out;
+}
+
+// Every dataset equal to the last bit (EXPECT_EQ on the vectors of doubles).
+void expect_same_history(const fs::path& a, const fs::path& b) {
+  const auto da = datasets(a), db = datasets(b);
+  ASSERT_EQ(da.size(), db.size());
+  for (std::size_t i = 0; i < da.size(); ++i) {
+    EXPECT_EQ(da[i].second.size(), db[i].second.size()) << da[i].first;
+    EXPECT_TRUE(da[i].second == db[i].second) << da[i].first << " differs";
+  }
+}
+
+// The summary without what differs between runs by design (wall time, paths).
+std::string comparable_summary(std::string json) {
+  for (const char* key : {"\"wall_s\": ", "\"out\": ", "\"file\": "}) {
+    const std::size_t at = json.find(key);
+    if (at == std::string::npos) continue;
+    const std::size_t end = json.find_first_of(",}", at);
+    json.erase(at, end - at);
+  }
+  return json;
+}
+
+double checkpoint_time(const fs::path& file) {
+  const h5::Handle f = h5::open_file_read(file);
+  const h5::Handle root(H5Gopen2(f.get(), "/", H5P_DEFAULT), H5Gclose);
+  return h5::read_number_attribute(root.get(), "time_s");
+}
+
+std::size_t files_in(const fs::path& dir) {
+  if (!fs::exists(dir)) return 0;
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+void expect_refused(const CommandResult& r, const std::string& text, const fs::path& out) {
+  EXPECT_EQ(r.exit_code, 1) << describe(r);
+  EXPECT_NE(r.err.find(text), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(files_in(out), 0u) << out;
+}
+
+}  // namespace
+
+// Uninterrupted 0.05 s against the same run restarted from its checkpoint at 0.04 s
+// (the 0.05 s step is cut short: no checkpoint there): every dataset bit for bit, the
+// same summary; checkpointing itself changes nothing.
+TEST(CmdRunRestart, RestartedRunEqualsUninterrupted) {
+  TempDir dir("cosim-restart");
+  const fs::path scene = write_scene(dir);
+  const fs::path a = dir.path() / "a", b = dir.path() / "b", c = dir.path() / "c";
+  const CommandResult plain = run_cosim(
+      {"run", scene.string(), "--out", a.string(), "--quiet", "--json", "--set", "output.checkpoint_every_s=0"});
+  ASSERT_EQ(plain.exit_code, 0) << describe(plain);
+  const CommandResult checkpointed = run_cosim({"run", scene.string(), "--out", b.string(), "--quiet", "--json"});
+  ASSERT_EQ(checkpointed.exit_code, 0) << describe(checkpointed);
+  const fs::path checkpoint = b / "cube.checkpoint.h5";
+  ASSERT_TRUE(fs::exists(checkpoint));
+  EXPECT_NEAR(checkpoint_time(checkpoint), 0.04, 2e-5);
+  EXPECT_FALSE(fs::exists(b / "cube.checkpoint.h5.partial"));
+  expect_same_history(a / "cube.h5", b / "cube.h5");
+
+  const CommandResult restarted =
+      run_cosim({"run", scene.string(), "--out", c.string(), "--quiet", "--json", "--restart", checkpoint.string()});
+  ASSERT_EQ(restarted.exit_code, 0) << describe(restarted);
+  expect_same_history(a / "cube.h5", c / "cube.h5");
+  EXPECT_EQ(comparable_summary(plain.out), comparable_summary(restarted.out));
+}
+
+// SIGKILL after the first checkpoint appeared (end time 50 s: it would run on): the
+// next run in that directory removes the stale .partial and names the checkpoint; the
+// run resumed from it to 0.2 s equals an uninterrupted 0.2 s run bit for bit.
+TEST(CmdRunRestart, KilledRunResumesFromItsCheckpoint) {
+  TempDir dir("cosim-restart");
+  const fs::path scene = write_scene(dir);
+  const fs::path killed = dir.path() / "killed", reference = dir.path() / "reference";
+  fs::create_directories(killed);
+  const fs::path checkpoint = killed / "cube.checkpoint.h5";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    const std::string out = killed.string(), path = scene.string();
+    ::execl(COSIM_BINARY, COSIM_BINARY, "run", path.c_str(), "--out", out.c_str(), "--quiet", "--set",
+            "simulation.end_time_s=50", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  bool appeared = false;
+  for (int k = 0; k < 6000 && !appeared; ++k) {
+    appeared = fs::exists(checkpoint);
+    if (!appeared) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(appeared) << "no checkpoint within 12 s";
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_TRUE(fs::exists(killed / "cube.h5.partial"));
+  const double t = checkpoint_time(checkpoint);
+  ASSERT_LT(t, 0.19) << "killed too late to resume before 0.2 s";
+
+  const CommandResult resumed = run_cosim({"run", scene.string(), "--out", killed.string(), "--quiet", "--json",
+                                           "--set", "simulation.end_time_s=0.2", "--restart", checkpoint.string()});
+  ASSERT_EQ(resumed.exit_code, 0) << describe(resumed);
+  EXPECT_NE(resumed.err.find("removed " + (killed / "cube.h5.partial").string()), std::string::npos) << resumed.err;
+  EXPECT_NE(resumed.err.find("--restart " + checkpoint.string()), std::string::npos) << resumed.err;
+  const CommandResult uninterrupted = run_cosim(
+      {"run", scene.string(), "--out", reference.string(), "--quiet", "--json", "--set", "simulation.end_time_s=0.2"});
+  ASSERT_EQ(uninterrupted.exit_code, 0) << describe(uninterrupted);
+  expect_same_history(reference / "cube.h5", killed / "cube.h5");
+  EXPECT_EQ(comparable_summary(uninterrupted.out), comparable_summary(resumed.out));
+  RecordProperty("checkpoint_time_s", std::to_string(t));
+}
+
+// Refusals: one error line naming the file, exit 1, nothing written.
+TEST(CmdRunRestart, BadRestartsAreRefused) {
+  TempDir dir("cosim-restart");
+  const fs::path scene = write_scene(dir);
+  const fs::path first = dir.path() / "first";
+  ASSERT_EQ(run_cosim({"run", scene.string(), "--out", first.string(), "--quiet"}).exit_code, 0);
+  const fs::path checkpoint = first / "cube.checkpoint.h5";
+  const fs::path out = dir.path() / "out";
+  auto restart = [&](const fs::path& file, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"run", scene.string(), "--out", out.string(), "--quiet", "--restart", file.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_cosim(args);
+  };
+  expect_refused(restart(checkpoint, {"--set", "fe_bodies.0.mesh.box.divisions=[3,2,2]"}),
+                 checkpoint.string() +
+                     ": --set fe_bodies.0.mesh.box.divisions=[3,2,2] changes the model's structure (fe body cube: 27 "
+                     "nodes, 8 elements in the checkpoint, 36 nodes, 12 elements now)",
+                 out);
+  expect_refused(restart(checkpoint, {"--set", "simulation.threads=2"}), "--allow-thread-change", out);
+  expect_refused(restart(first / "cube.h5"), "not a cosim checkpoint", out);
+  const fs::path garbage = dir.path() / "garbage.h5";
+  std::ofstream(garbage) << "not HDF5 at all";
+  expect_refused(restart(garbage), garbage.string() + ": not a cosim checkpoint", out);
+  expect_refused(restart(dir.path() / "missing.h5"), "no such checkpoint file", out);
+  // Truncated to half its size.
+  const fs::path truncated = dir.path() / "truncated.h5";
+  fs::copy_file(checkpoint, truncated);
+  fs::resize_file(truncated, fs::file_size(checkpoint) / 2);
+  expect_refused(restart(truncated), truncated.string() + ": ", out);
+  // Another layout version.
+  const fs::path version = dir.path() / "version.h5";
+  fs::copy_file(checkpoint, version);
+  {
+    h5::silence_errors();
+    h5::Handle f(H5Fopen(version.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    ASSERT_TRUE(f);
+    h5::Handle root(H5Gopen2(f.get(), "/", H5P_DEFAULT), H5Gclose);
+    h5::write_attribute(root.get(), "checkpoint_version", std::int64_t{2}, version.string());
+  }
+  expect_refused(restart(version), "checkpoint version 2, this cosim reads version 1", out);
+
+  // Values may change (a material, the end time); another thread count with the flag.
+  EXPECT_EQ(
+      restart(checkpoint, {"--set", "fe_bodies.0.material.E=7e6", "--set", "simulation.end_time_s=0.042"}).exit_code,
+      0);
+  const CommandResult threads = restart(
+      checkpoint, {"--set", "simulation.threads=2", "--allow-thread-change", "--set", "simulation.end_time_s=0.041"});
+  EXPECT_EQ(threads.exit_code, 0) << describe(threads);
+}
