@@ -83,6 +83,7 @@ cosim_app_test_suite(run cosim_run
 )
 cosim_app_test_suite(io cosim_io
   io/test_calculix.cpp
+  io/test_checkpoint.cpp
   io/test_field_output.cpp
   io/test_hdf5_output.cpp
   io/test_output_files.cpp
