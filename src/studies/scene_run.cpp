@@ -234,8 +234,11 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
     ErrorContext c;
     c.step = r.statistics.steps;
     c.time_s = r.sim_time_s;
-    const std::string files = r.files_kept ? "kept " + file.string() + " up to the stop, marked complete = 0"
-                                           : "removed the partial output (output.keep_partial: true keeps it)";
+    std::string files = r.files_kept ? "kept " + file.string() + " up to the stop, marked complete = 0"
+                                     : "removed the partial output (output.keep_partial: true keeps it)";
+    if (checkpoint_observer && checkpoint_observer->written() > 0)
+      files +=
+          "; " + checkpoint_file.string() + " resumes the run: cosim run SCENE --restart " + checkpoint_file.string();
     throw RunStoppedError(c, std::string("stopped by ") + signal_name(signal) + "; " + files, std::move(r),
                           signal_exit_code(signal));
   }
