@@ -69,8 +69,9 @@ void CheckpointObserver::on_start(const SceneModel& model, StopToken&) { clock_.
 void CheckpointObserver::on_resume(const SceneModel& model, StopToken&) { clock_.taken(model.time()); }
 
 void CheckpointObserver::on_step(const SceneModel& model, StopToken& stop) {
+  if (stop.reason() == StopReason::Guard) return;  // the state that went wrong, even when due
   const double t = model.time();
-  const bool stopping = stop.stop_requested() && stop.reason() != StopReason::Guard;
+  const bool stopping = stop.stop_requested();
   // The step that reaches end_time was cut short to land on it: not a state of a longer
   // run, so the checkpoint before it stays the latest.
   const bool at_end = t >= end_time_ * (1.0 - 1e-12);  // run_loop's end test

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "src/run/checkpoint.hpp"
+#include "src/run/run_loop.hpp"
 #include "src/run/statistics.hpp"
 #include "src/scene/parser.hpp"
 #include "tests/support/memory_state_archive.hpp"
@@ -172,4 +173,52 @@ TEST(Checkpoint, FingerprintNamesStructuralDifferences) {
   a.visit_state(saved);
   saved.start_reading();
   EXPECT_THROW(b.visit_state(saved), cosim::state::StateArchiveError);
+}
+
+namespace {
+
+class RecordingSink : public CheckpointSink {
+ public:
+  void write(SceneModel& model, std::span<const StatefulObserver>) override { times.push_back(model.time()); }
+  std::vector<double> times;
+};
+
+class StopAfter : public RunObserver {
+ public:
+  explicit StopAfter(int steps) : steps_(steps) {}
+  void on_step(const SceneModel&, StopToken& stop) override {
+    if (--steps_ == 0) stop.request();
+  }
+
+ private:
+  int steps_;
+};
+
+}  // namespace
+
+// Checkpoints at the first step end at or after each k * every (1 and 2 ms, steps of
+// about 10 us), not at the step that reaches the end (3 ms, cut short), and at a stop.
+TEST(Checkpoint, ObserverWritesPeriodicallyAndAtAStopButNotAtTheEnd) {
+  SceneModel model(scene());
+  RecordingSink sink;
+  CheckpointObserver checkpoints(model, 1e-3, 3e-3, sink, {});
+  RunObserver* observers[] = {&checkpoints};
+  StopToken stop;
+  run_loop(model, 3e-3, observers, stop);
+  ASSERT_EQ(sink.times.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_GE(sink.times[k], 1e-3 * static_cast<double>(k + 1) * (1 - 1e-9));
+    EXPECT_LT(sink.times[k], 1e-3 * static_cast<double>(k + 1) + 2e-5);
+  }
+
+  SceneModel stopped(scene());
+  RecordingSink at_stop;
+  StopAfter stop_after(50);
+  CheckpointObserver on_stop(stopped, 1.0, 1.0, at_stop, {});
+  RunObserver* both[] = {&stop_after, &on_stop};
+  StopToken token;
+  run_loop(stopped, 1.0, both, token);
+  ASSERT_EQ(at_stop.times.size(), 1u);
+  EXPECT_EQ(at_stop.times[0], stopped.time());
+  EXPECT_EQ(stopped.simulation().step_count(), 50);
 }
