@@ -105,7 +105,8 @@ void register_run_command(CLI::App& app) {
                   "resume from a checkpoint (output.checkpoint_every_s): the scene (with --set) must have its "
                   "structure; the run goes on to simulation.end_time_s");
   cmd->add_flag("--allow-thread-change", o->allow_thread_change,
-                "with --restart: accept a checkpoint written with another simulation.threads (not bit for bit)");
+                "with --restart: accept a checkpoint written with another simulation.threads (bit for bit only where "
+                "results do not depend on the thread count)");
   cmd->add_flag("--json", o->json, "print the summary as JSON on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->callback([o]() { run_command(*o); });
