@@ -59,7 +59,7 @@ struct SceneRunOptions {
   // A signal flag (src/run/signal_stop.hpp) that stops the run at the next step; null: none.
   const std::atomic<int>* signal_flag = nullptr;
   std::string restart;                      // a checkpoint file to resume from ("" = a fresh run)
-  bool allow_thread_change = false;         // restart with another simulation.threads (not bit for bit)
+  bool allow_thread_change = false;         // restart with another simulation.threads (bit for bit not promised)
   std::string restart_setting = "restart";  // what names `restart` in errors (the flag, "--restart")
 };
 
