@@ -297,6 +297,8 @@ class ContactSolver {
   int num_fe_bodies() const { return static_cast<int>(fe_.size()); }
   // The method a rigid-rigid definition resolved to at initialize() (Auto resolved).
   RigidRigidMethod rigid_rigid_method(int pair) const { return methods_.at(static_cast<std::size_t>(pair)); }
+  // The slave's surface samples of a sampled rigid-rigid definition (0 for any other).
+  std::size_t rigid_rigid_samples(int pair) const { return samples_.at(static_cast<std::size_t>(pair)).points.size(); }
 
   // Checkpoint state (state/state_archive.hpp; coupling/contact_state.cpp): the last
   // step's active contacts with their friction history (stick spring force and

@@ -1,5 +1,7 @@
 #include "src/run/checkpoint.hpp"
 
+#include <cstdint>
+#include <cstdio>
 #include <map>
 
 namespace cosim::app {
@@ -25,17 +27,53 @@ std::vector<StructureEntry> structure_fingerprint(const SceneModel& model,
     out.push_back({"fe body " + model.fe_name(b),
                    std::to_string(m.num_nodes()) + " nodes, " + std::to_string(m.num_elements()) + " elements"});
   }
+  // The constraint node sets: a restored velocity or displacement on a node that is
+  // now free (or the reverse) would step on from a state no run of this scene reaches.
+  for (int b = 0; b < model.num_fe_bodies(); ++b) {
+    const fe::Model& m = model.fe_model(b);
+    std::size_t fixed = 0, prescribed = 0;
+    for (fe::Index i = 0; i < m.num_nodes(); ++i) {
+      fixed += m.fixed_mask()[static_cast<std::size_t>(i)] != 0;
+      prescribed += m.is_prescribed(i);
+    }
+    out.push_back(
+        {"constraints of fe body " + model.fe_name(b),
+         std::to_string(fixed) + " fixed nodes, " + std::to_string(prescribed) + " prescribed or attached nodes"});
+  }
   for (const RigidBodySpec& r : spec.rigid_bodies) out.push_back({"rigid body " + r.name, to_string(r.type)});
+  // The slave side of each pair: its boundary nodes (FE) or surface samples (rigid-rigid,
+  // set by sample_spacing_m), whose friction history the checkpoint holds by index.
+  const coupling::ContactSolver& solver = model.simulation().contact();
   for (std::size_t c = 0; c < spec.contacts.size(); ++c) {
     const ContactSpec& cs = spec.contacts[c];
-    out.push_back(
-        {"contact " + std::to_string(c), (cs.name.empty() ? "" : cs.name + " ") + cs.pair[0] + "-" + cs.pair[1]});
+    std::string slaves;
+    if (c < solver.pairs().size()) {
+      const coupling::ContactPairDefinition& d = solver.pairs()[c];
+      const auto boundary_nodes = [&](const coupling::BodyRef& body) {
+        return std::to_string(solver.surface(body.index).boundary().nodes.size());
+      };
+      if (d.rigid_rigid_pair())
+        slaves = ", " + std::to_string(solver.rigid_rigid_samples(static_cast<int>(c))) + " slave samples";
+      else if (d.a.kind == coupling::BodyRef::Kind::Fe)
+        slaves = ", " + boundary_nodes(d.a) + " slave nodes" +
+                 (d.two_way && d.b.kind == coupling::BodyRef::Kind::Fe ? " + " + boundary_nodes(d.b) : "");
+    }
+    out.push_back({"contact " + std::to_string(c),
+                   (cs.name.empty() ? "" : cs.name + " ") + cs.pair[0] + "-" + cs.pair[1] + slaves});
   }
   for (std::size_t p = 0; p < spec.probes.size(); ++p) {
     const ProbeDefinition& d = model.probes()[p];
-    out.push_back({"probe " + spec.probes[p].name, std::string(to_string(d.kind)) + ", " +
-                                                       std::to_string(d.columns.size()) + " columns, " +
-                                                       std::to_string(d.nodes.size()) + " nodes"});
+    // The node ids as a 64-bit FNV-1a hash: which nodes a probe reads, not only how many.
+    std::uint64_t hash = 14695981039346656037ull;
+    for (const fe::Index node : d.nodes) {
+      hash ^= static_cast<std::uint64_t>(node);
+      hash *= 1099511628211ull;
+    }
+    char ids[32];
+    std::snprintf(ids, sizeof ids, "%016llx", static_cast<unsigned long long>(hash));
+    out.push_back({"probe " + spec.probes[p].name,
+                   std::string(to_string(d.kind)) + ", " + std::to_string(d.columns.size()) + " columns, " +
+                       std::to_string(d.nodes.size()) + " nodes (ids hash " + ids + ")"});
   }
   out.push_back({"analysis.lift", spec.analysis.lift ? spec.analysis.lift->body : "none"});
   out.push_back({"analysis.release_contacts", std::to_string(spec.analysis.release_contacts.size()) + " contacts"});

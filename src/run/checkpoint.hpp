@@ -10,10 +10,11 @@
 // is the same visit with a reading archive.
 //
 // The structure fingerprint lists what must be the same for a restore to make sense:
-// the FE bodies with their node and element counts, the rigid bodies with their kind,
-// the contact pairs, the probes with their columns, the analysis bodies and the
-// observers. A --set that changes any of them is refused by name; values (materials,
-// damping, end time, output keys) may change.
+// the FE bodies with their node and element counts and constraint node sets (fixed,
+// prescribed or attached), the rigid bodies with their kind, the contact pairs with
+// their slave side (boundary nodes, or rigid-rigid surface samples), the probes with
+// their columns and node ids, the analysis bodies and the observers. A --set that changes any of them is refused by
+// name; values (materials, damping, end time, output keys) may change.
 #include <span>
 #include <string>
 #include <vector>

@@ -168,6 +168,19 @@ TEST(Checkpoint, FingerprintNamesStructuralDifferences) {
   SceneModel c(parse_scene(kScene, "checkpoint.yaml", {"contacts.0.mu_static=0.5", "simulation.end_time_s=2"}));
   EXPECT_EQ(fingerprint_difference(fa, structure_fingerprint(c, names)), "") << "values are not structure";
 
+  // Constraint node sets and the nodes a probe reads are structure too.
+  SceneModel fixed(parse_scene(kScene, "checkpoint.yaml", {"fe_bodies.0.constraints.fixed=[ymin]"}));
+  EXPECT_EQ(fingerprint_difference(fa, structure_fingerprint(fixed, names)),
+            "constraints of fe body cube: 0 fixed nodes, 0 prescribed or attached nodes in the checkpoint, 9 fixed "
+            "nodes, 0 prescribed or attached nodes now");
+  std::string with_point(kScene);
+  with_point.insert(with_point.find("probes:\n") + 8,
+                    "  - {name: corner, kind: point, body: cube, nearest_to_m: [0, 0, 0]}\n");
+  SceneModel p0(parse_scene(with_point, "checkpoint.yaml"));
+  SceneModel p1(parse_scene(with_point, "checkpoint.yaml", {"probes.0.nearest_to_m=[0.005, 0.01, 0.005]"}));
+  const std::string moved = fingerprint_difference(structure_fingerprint(p0, names), structure_fingerprint(p1, names));
+  EXPECT_EQ(moved.rfind("probe corner: point, 3 columns, 1 nodes (ids hash ", 0), 0u) << moved;
+
   MemoryStateArchive saved;
   saved.start_writing();
   a.visit_state(saved);
