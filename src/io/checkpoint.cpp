@@ -249,6 +249,7 @@ CheckpointFile::CheckpointFile(fs::path path) : path_(std::move(path)), impl_(st
     step_ = static_cast<std::int64_t>(h5::read_number_attribute(root.get(), "step"));
     threads_ = static_cast<int>(h5::read_number_attribute(root.get(), "threads"));
     scene_file_ = h5::read_string_attribute(root.get(), "scene_file");
+    if (H5Aexists(root.get(), "fields_file") > 0) fields_file_ = h5::read_string_attribute(root.get(), "fields_file");
     const std::vector<std::string> what = h5::read_string_list_attribute(root.get(), "structure_what");
     const std::vector<std::string> value = h5::read_string_list_attribute(root.get(), "structure_value");
     if (what.size() != value.size()) throw CheckpointError(path_, "damaged structure fingerprint");

@@ -6,9 +6,10 @@
 //   root attributes  format = "cosim checkpoint", checkpoint_version (1), cosim_version,
 //                    created (UTC), scene_file, scene_text, overrides, scene_json (the
 //                    effective scene), threads, time_s, step, structure_what /
-//                    structure_value (the structure fingerprint), history_file
+//                    structure_value (the structure fingerprint), history_file,
+//                    fields_file (with output.fields)
 //   /state/model/...      fe/<body>, rigid, coupling/contact, rng (SceneModel::visit_state)
-//   /state/observers/...  statistics, history, guards
+//   /state/observers/...  statistics, history, fields (with output.fields), guards
 //   /history/time, /history/probes/<name>, /history/energies: the time history so far
 // Written atomically: <path>.partial, fsync, rename over <path> (the latest checkpoint
 // replaces the one before), fsync of the directory.
@@ -52,6 +53,11 @@ class CheckpointFileWriter : public CheckpointSink {
                        std::vector<StructureEntry> structure);
   void write(SceneModel& model, std::span<const StatefulObserver> observers) override;
   const std::filesystem::path& path() const { return path_; }
+  // Names the run's field snapshots (attribute fields_file), for a restart to copy the
+  // snapshots before the checkpoint from. Before the first write.
+  void name_fields_file(const std::filesystem::path& fields) {
+    attributes_.emplace_back("fields_file", fields.string());
+  }
 
  private:
   std::filesystem::path path_;
@@ -73,6 +79,8 @@ class CheckpointFile {
   int threads() const { return threads_; }
   const std::string& scene_file() const { return scene_file_; }
   const std::vector<StructureEntry>& structure() const { return structure_; }
+  // The fields output of the run that wrote it ("" when it had none).
+  const std::string& fields_file() const { return fields_file_; }
 
   // Restores the model (unless null) and the observers given (visit_run_state with a
   // reading archive). Throws CheckpointError naming the entry that does not fit.
@@ -88,6 +96,7 @@ class CheckpointFile {
   std::int64_t step_ = 0;
   int threads_ = 1;
   std::string scene_file_;
+  std::string fields_file_;
   std::vector<StructureEntry> structure_;
 };
 

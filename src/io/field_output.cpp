@@ -72,6 +72,7 @@ struct FieldWriter::Impl {
     std::vector<Field> fields;
   };
   struct Snapshot {
+    std::size_t index = 0;  // the k of /snapshots/<k>
     double time = 0.0;
     std::vector<Written> bodies;
   };
@@ -83,6 +84,7 @@ struct FieldWriter::Impl {
   std::vector<Body> bodies;
   std::vector<Snapshot> snapshots;
   bool open = false, in_snapshot = false;
+  std::size_t next_index = 0;  // of the next snapshot (a restart starts past the copied ones)
 
   void require_open(const char* what) const {
     if (!open) throw OutputError(name + ": " + what + " on a closed field writer");
@@ -180,10 +182,10 @@ void FieldWriter::begin_snapshot(double time) {
   Impl& m = *impl_;
   m.require_open("begin_snapshot");
   if (m.in_snapshot) throw OutputError(m.name + ": begin_snapshot without end_snapshot");
-  const std::string group = "snapshots/" + snapshot_name(m.snapshots.size());
+  const std::string group = "snapshots/" + snapshot_name(m.next_index);
   m.snapshot_group = h5::require_group(m.file.get(), group, m.name);
   h5::write_attribute(m.snapshot_group.get(), "time", time, m.name);
-  m.snapshots.push_back({time, {}});
+  m.snapshots.push_back({m.next_index++, time, {}});
   m.in_snapshot = true;
 }
 
@@ -290,8 +292,8 @@ void FieldWriter::close() {
     << "    <Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (std::size_t k = 0; k < m.snapshots.size(); ++k) {
     const Impl::Snapshot& snap = m.snapshots[k];
-    const std::string snap_path = "/snapshots/" + snapshot_name(k);
-    x << "      <Grid Name=\"snapshot_" << snapshot_name(k)
+    const std::string snap_path = "/snapshots/" + snapshot_name(snap.index);
+    x << "      <Grid Name=\"snapshot_" << snapshot_name(snap.index)
       << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
       << "        <Time Value=\"" << time_text(snap.time) << "\"/>\n";
     for (const auto& w : snap.bodies) {
@@ -323,6 +325,48 @@ void FieldWriter::close() {
   } catch (const std::exception& e) {
     throw OutputError(m.xdmf.string() + ": " + e.what());
   }
+}
+
+std::size_t FieldWriter::copy_snapshots(const fs::path& source, std::span<const double> times) {
+  Impl& m = *impl_;
+  m.require_open("copy_snapshots");
+  if (!m.snapshots.empty() || m.in_snapshot) throw OutputError(m.name + ": copy_snapshots after a snapshot");
+  m.next_index = times.size();
+  std::error_code ec;
+  if (source.empty() || !fs::exists(source, ec)) return 0;
+  h5::silence_errors();
+  const hid_t opened = H5Fopen(source.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (opened < 0) return 0;  // not an HDF5 file (a run killed before its first flush)
+  h5::Handle from(opened, H5Fclose);
+  h5::Handle link_options(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(link_options.get(), 1);
+  std::size_t copied = 0;
+  for (; copied < times.size(); ++copied) {
+    const std::string path = "snapshots/" + snapshot_name(copied);
+    if (H5Lexists(from.get(), "snapshots", H5P_DEFAULT) <= 0 || H5Lexists(from.get(), path.c_str(), H5P_DEFAULT) <= 0)
+      break;
+    h5::Handle group(H5Gopen2(from.get(), path.c_str(), H5P_DEFAULT), H5Gclose);
+    if (group.get() < 0 || H5Aexists(group.get(), "time") <= 0 ||
+        h5::read_number_attribute(group.get(), "time") != times[copied])
+      break;
+    bool complete = true;
+    for (const Impl::Body& b : m.bodies) complete = complete && H5Lexists(group.get(), b.name.c_str(), H5P_DEFAULT) > 0;
+    if (!complete) break;
+    h5::check(H5Ocopy(from.get(), path.c_str(), m.file.get(), path.c_str(), H5P_DEFAULT, link_options.get()), m.name,
+              "copying " + path + " from " + source.string());
+    // The XDMF of the copied snapshot: write_model's fields for every body.
+    Impl::Snapshot snap{copied, times[copied], {}};
+    for (std::size_t id = 0; id < m.bodies.size(); ++id) {
+      const Impl::Body& b = m.bodies[id];
+      snap.bodies.push_back({static_cast<BodyId>(id),
+                             {{"displacement", false, {b.nodes, 3}},
+                              {"velocity", false, {b.nodes, 3}},
+                              {"von_mises", true, {b.elements}}}});
+    }
+    m.snapshots.push_back(std::move(snap));
+  }
+  h5::check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.name, "flushing");
+  return copied;
 }
 
 std::size_t FieldWriter::snapshots() const { return impl_->snapshots.size(); }

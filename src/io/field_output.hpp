@@ -69,6 +69,14 @@ class FieldWriter {
   void write_model(BodyId body, const fe::Model& model);
   void end_snapshot();
 
+  // A restarted run's first snapshots: copies /snapshots/<k> for k < times.size() from
+  // `source` (a field file whose snapshots write_model wrote for every body added
+  // here) as they are, bit for bit, stopping at the first one that is missing or whose
+  // time differs from times[k]. The next snapshot is number times.size() either way,
+  // as in the run that was not interrupted. Before the first snapshot; returns the
+  // number copied.
+  std::size_t copy_snapshots(const std::filesystem::path& source, std::span<const double> times);
+
   // Writes /times, closes and renames the HDF5 file, and writes the XDMF file.
   void close();
 

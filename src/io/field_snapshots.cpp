@@ -58,6 +58,32 @@ class FieldSnapshots::VtuSeries {
     }
     ++count_;
   }
+  // A restart: snapshots 0..times.size()-1 are the first run's; those present in
+  // `source` (its directory) are copied here when it is another one, and listed.
+  std::size_t resume(const SceneModel& model, const std::vector<int>& bodies, const fs::path& source,
+                     const std::vector<double>& times) {
+    const fs::path sub = dir_ / (stem_ + "_fields");
+    fs::create_directories(sub);
+    std::size_t present = 0;
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      bool all = true;
+      for (int b : bodies) {
+        char name[256];
+        std::snprintf(name, sizeof name, "%s_%05zu.vtu", model.fe_name(b).c_str(), k);
+        std::error_code ec;
+        if (!fs::exists(source / name, ec)) {
+          all = false;
+          continue;
+        }
+        if (!fs::equivalent(source / name, sub / name, ec))
+          fs::copy_file(source / name, sub / name, fs::copy_options::overwrite_existing);
+        series_[b].emplace_back(times[k], stem_ + "_fields/" + name);
+      }
+      present += all;
+    }
+    count_ = times.size();
+    return present;
+  }
   void close(const SceneModel& model) {
     for (auto& [b, s] : series_) fe::write_pvd((dir_ / (stem_ + "_" + model.fe_name(b) + ".pvd")).string(), s);
     done_ = true;
@@ -73,7 +99,7 @@ class FieldSnapshots::VtuSeries {
 
 FieldSnapshots::FieldSnapshots(const SceneModel& model, std::vector<int> bodies, const fs::path& dir,
                                const std::string& stem, const Attributes& attributes)
-    : SampledObserver(model.spec().output.fields.every_s), bodies_(std::move(bodies)) {
+    : SampledObserver(model.spec().output.fields.every_s), bodies_(std::move(bodies)), dir_(dir), stem_(stem) {
   const OutputSpec& output = model.spec().output;
   if (output.fields.format == FieldFormat::Xdmf) {
     FieldWriterOptions options;
@@ -87,7 +113,25 @@ FieldSnapshots::FieldSnapshots(const SceneModel& model, std::vector<int> bodies,
 
 FieldSnapshots::~FieldSnapshots() = default;
 
+void FieldSnapshots::visit_state(state::StateArchive& archive) {
+  SampledObserver::visit_state(archive);
+  times_.resize(archive.size("times", times_.size()));
+  archive.vector("times", times_);
+}
+
+fs::path FieldSnapshots::source_path() const { return xdmf_ ? xdmf_->hdf5_path() : dir_ / (stem_ + "_fields"); }
+
+std::string FieldSnapshots::resume_from(const SceneModel& model, const fs::path& source) {
+  const std::size_t present =
+      xdmf_ ? xdmf_->copy_snapshots(source, times_) : vtu_->resume(model, bodies_, source, times_);
+  if (present >= times_.size()) return "";
+  return std::to_string(times_.size() - present) + " of the " + std::to_string(times_.size()) +
+         " field snapshots before the restart are not in " + source.string() +
+         " (missing, or of another run): the fields output lacks them";
+}
+
 void FieldSnapshots::sample(const SceneModel& model, StopToken& /*stop*/) {
+  times_.push_back(model.time());
   if (xdmf_) {
     xdmf_->begin_snapshot(model.time());
     for (std::size_t k = 0; k < bodies_.size(); ++k) xdmf_->write_model(xdmf_ids_[k], model.fe_model(bodies_[k]));

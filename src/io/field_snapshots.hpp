@@ -28,6 +28,17 @@ class FieldSnapshots : public SampledObserver {
   // Completes the files (PVD / XDMF); call after the run.
   void finish(const SceneModel& model);
 
+  // Checkpoint state: the sample clock and the times of the snapshots taken.
+  void visit_state(state::StateArchive& archive) override;
+  // The fields file (xdmf: its HDF5 file; vtu: its directory) of this run: the one a
+  // checkpoint names for a restart to take the earlier snapshots from.
+  std::filesystem::path source_path() const;
+  // After the restore of a restart: puts the snapshots before the checkpoint into this
+  // run's output, copied from `source` (the first run's source_path(), or an .h5 that
+  // holds them), numbered as the uninterrupted run numbers them. Returns "" or a line
+  // saying which snapshots are not there.
+  std::string resume_from(const SceneModel& model, const std::filesystem::path& source);
+
  protected:
   void sample(const SceneModel& model, StopToken& stop) override;
 
@@ -37,6 +48,9 @@ class FieldSnapshots : public SampledObserver {
   std::unique_ptr<FieldWriter> xdmf_;
   std::vector<FieldWriter::BodyId> xdmf_ids_;
   std::unique_ptr<VtuSeries> vtu_;
+  std::filesystem::path dir_;
+  std::string stem_;
+  std::vector<double> times_;  // of the snapshots taken, this run's and the restored ones
 };
 
 }  // namespace cosim::app

@@ -100,9 +100,6 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   const double end_time = spec.simulation.end_time_s;
   check_sampling(end_time, spec.output.every_s, first_step, spec.output.max_samples, "output.every_s",
                  "output.max_samples", r.notes);
-  if (!field_bodies.empty())
-    check_sampling(end_time, spec.output.fields.every_s, first_step, spec.output.fields.max_snapshots,
-                   "output.fields.every_s", "output.fields.max_snapshots", r.notes);
   for (const std::string& note : r.notes) std::fprintf(stderr, "cosim run: %s\n", note.c_str());
   RunGuardObserver guards(rt.model());
   // The observers whose state checkpoints hold; "history" is the recorder, which exists
@@ -111,16 +108,21 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   stateful.push_back({"guards", &guards});
   std::vector<StatefulObserver> named = stateful;
   named.insert(named.begin() + 1, StatefulObserver{"history", nullptr});
+  if (!field_bodies.empty()) named.insert(named.begin() + 2, StatefulObserver{"fields", nullptr});
   std::unique_ptr<CheckpointFile> restart;
   TimeHistoryWriter::Samples restored_history;
   if (!o.restart.empty()) {
-    if (!field_bodies.empty())
-      throw SceneRuntimeError(
-          "output.fields.every_s",
-          "field snapshots do not carry over a restart: set output.fields.every_s=0 with " + o.restart_setting);
     restart = open_restart(spec, o, rt.model(), named);
     restored_history = restart->history();
     restart->restore(&rt.model(), stateful);
+  }
+  // The snapshots this run writes: from the restart on (the earlier ones are copied).
+  if (!field_bodies.empty()) {
+    std::vector<std::string> notes;
+    check_sampling(end_time - (restart ? restart->time_s() : 0.0), spec.output.fields.every_s, first_step,
+                   spec.output.fields.max_snapshots, "output.fields.every_s", "output.fields.max_snapshots", notes);
+    for (const std::string& note : notes) std::fprintf(stderr, "cosim run: %s\n", note.c_str());
+    r.notes.insert(r.notes.end(), notes.begin(), notes.end());
   }
 
   // 2. Output files.
@@ -135,6 +137,19 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   const fs::path checkpoint_file = checkpoint_path_for(file);
   remove_stale_partial(fs::path(file.string() + ".partial"), checkpoint_file);
   remove_stale_partial(fs::path(checkpoint_file.string() + ".partial"));
+  // The first run's field snapshots, for the restart to copy: a killed run's .partial
+  // (moved aside, this run writes its own), else its finished file.
+  fs::path fields_source;
+  if (restart && !field_bodies.empty()) {
+    fields_source = restart->fields_file();
+    const fs::path killed = fields_source.string() + ".partial";
+    std::error_code ec;
+    if (spec.output.fields.format == FieldFormat::Xdmf && fs::exists(killed, ec)) {
+      fields_source = killed.string() + ".before_restart";
+      fs::rename(killed, fields_source, ec);
+      if (ec) fields_source = killed;
+    }
+  }
   if (!field_bodies.empty() && spec.output.fields.format == FieldFormat::Xdmf)
     remove_stale_partial(dir / (stem + "_fields.h5.partial"));
   Attributes attributes = scene_attributes(spec);
@@ -151,20 +166,32 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
     const std::vector<StatefulObserver> all = rt.stateful_observers();
     restart->restore(nullptr, std::span(all).subspan(1));  // the recorder's clock
     history->append_samples(restored_history);
-    restart.reset();  // read in full: the run may write a checkpoint of the same name
   }
+  std::unique_ptr<FieldSnapshots> fields;
+  if (!field_bodies.empty()) fields = std::make_unique<FieldSnapshots>(rt.model(), field_bodies, dir, stem, attributes);
+  if (fields && restart) {
+    const StatefulObserver field_state[] = {{"fields", fields.get()}};
+    restart->restore(nullptr, field_state);
+    const std::string note = fields->resume_from(rt.model(), fields_source);
+    if (!note.empty()) std::fprintf(stderr, "cosim run: %s\n", note.c_str());
+    if (fields_source.string().ends_with(".before_restart")) {
+      std::error_code ignored;
+      fs::remove(fields_source, ignored);
+    }
+  }
+  restart.reset();  // read in full: the run may write a checkpoint of the same name
   std::unique_ptr<CheckpointFileWriter> checkpoints;
   std::unique_ptr<CheckpointObserver> checkpoint_observer;
   if (spec.output.checkpoint_every_s > 0.0) {
     std::vector<StatefulObserver> saved = rt.stateful_observers();
+    if (fields) saved.push_back({"fields", fields.get()});
     saved.push_back({"guards", &guards});
     checkpoints = std::make_unique<CheckpointFileWriter>(checkpoint_file, spec, history.get(),
                                                          structure_fingerprint(rt.model(), saved));
+    if (fields) checkpoints->name_fields_file(fields->source_path());
     checkpoint_observer =
         std::make_unique<CheckpointObserver>(rt.model(), spec.output.checkpoint_every_s, end_time, *checkpoints, saved);
   }
-  std::unique_ptr<FieldSnapshots> fields;
-  if (!field_bodies.empty()) fields = std::make_unique<FieldSnapshots>(rt.model(), field_bodies, dir, stem, attributes);
 
   // 3. The run.
   ProgressOptions po;

@@ -238,3 +238,69 @@ TEST(CmdRunRestart, BadRestartsAreRefused) {
       checkpoint, {"--set", "simulation.threads=2", "--allow-thread-change", "--set", "simulation.end_time_s=0.041"});
   EXPECT_EQ(threads.exit_code, 0) << describe(threads);
 }
+
+namespace {
+
+// Every snapshot of a field file: its time and the datasets of the cube, by path.
+std::vector<std::pair<std::string, std::vector<double>>> field_datasets(const fs::path& file) {
+  const h5::Handle f = h5::open_file_read(file);
+  std::vector<std::pair<std::string, std::vector<double>>> out;
+  const std::vector<double> times = h5::read_doubles(f.get(), "/times");
+  out.emplace_back("/times", times);
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/snapshots/%06zu/cube/", k);
+    for (const char* d : {"coordinates", "displacement", "velocity", "von_mises"})
+      out.emplace_back(name + std::string(d), h5::read_doubles(f.get(), name + std::string(d)));
+  }
+  return out;
+}
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+// Field snapshots every 5 ms: a run restarted at 0.04 s in the first run's directory
+// holds the snapshots of the uninterrupted run, the earlier ones copied from the first
+// run's file: the same times, every dataset bit for bit, the same XDMF; with vtu the
+// same .vtu files byte for byte and the same PVD.
+TEST(CmdRunRestart, FieldSnapshotsCarryOverARestart) {
+  TempDir dir("cosim-restart");
+  const fs::path scene = write_scene(dir);
+  for (const char* format : {"xdmf", "vtu"}) {
+    const std::vector<std::string> fields{"--set", "output.fields.every_s=0.005", "--set",
+                                          std::string("output.fields.format=") + format};
+    const fs::path a = dir.path() / (std::string("a_") + format), b = dir.path() / (std::string("b_") + format);
+    std::vector<std::string> plain{"run", scene.string(), "--out", a.string(), "--quiet"};
+    plain.insert(plain.end(), fields.begin(), fields.end());
+    ASSERT_EQ(run_cosim(plain).exit_code, 0);
+    std::vector<std::string> first{"run", scene.string(), "--out", b.string(), "--quiet"};
+    first.insert(first.end(), fields.begin(), fields.end());
+    ASSERT_EQ(run_cosim(first).exit_code, 0);
+    std::vector<std::string> restart = first;
+    restart.insert(restart.end(), {"--restart", (b / "cube.checkpoint.h5").string()});
+    const CommandResult r = run_cosim(restart);
+    ASSERT_EQ(r.exit_code, 0) << describe(r);
+    EXPECT_EQ(r.err.find("field snapshots before the restart"), std::string::npos) << r.err;
+    if (std::string(format) == "xdmf") {
+      const auto fa = field_datasets(a / "cube_fields.h5"), fb = field_datasets(b / "cube_fields.h5");
+      ASSERT_EQ(fa.size(), fb.size());
+      EXPECT_EQ(fa[0].second.size(), 11u) << "0, 5, ..., 50 ms";
+      for (std::size_t i = 0; i < fa.size(); ++i) EXPECT_TRUE(fa[i].second == fb[i].second) << fa[i].first;
+      EXPECT_EQ(file_text(a / "cube.xdmf"), file_text(b / "cube.xdmf"));
+    } else {
+      std::size_t compared = 0;
+      for (const auto& entry : fs::directory_iterator(a / "cube_fields")) {
+        const fs::path other = b / "cube_fields" / entry.path().filename();
+        ASSERT_TRUE(fs::exists(other)) << other;
+        EXPECT_EQ(file_text(entry.path()), file_text(other)) << other;
+        ++compared;
+      }
+      EXPECT_EQ(compared, 11u);
+      EXPECT_EQ(file_text(a / "cube_cube.pvd"), file_text(b / "cube_cube.pvd"));
+    }
+  }
+}
