@@ -10,6 +10,7 @@
 #include "fe/frequency_range_damping.hpp"
 #include "fe/geometry.hpp"
 #include "fe/mesh_quality.hpp"
+#include "state/state_archive.hpp"
 
 namespace cosim::fe {
 
@@ -764,6 +765,45 @@ void Model::compute_step_end_forces(double dt) {
   // next step it reads it at the time it was stored (no further relaxation).
   viscoelastic_commit_ = false;
   viscoelastic_dt_ = 0.0;
+}
+
+void Model::visit_state(state::StateArchive& a) {
+  require(initialized_, "model", "initialize() must be called before its state is saved or restored");
+  a.components("x", x_);
+  a.components("v", v_);
+  a.components("f_applied", f_applied_);
+  a.components("f_coupling", f_coupling_);
+  a.value("time", time_);
+  a.value("step_count", step_count_);
+  a.value("previous_dt", previous_dt_);
+  a.value("work_external", work_external_);
+  a.value("work_damping", work_damping_);
+  a.value("work_hourglass", work_hourglass_);
+  a.value("energy_time", energies_.time);
+  a.value("energy_kinetic", energies_.kinetic);
+  a.value("energy_internal", energies_.internal);
+  a.value("energy_hourglass", energies_.hourglass);
+  a.value("energy_damping", energies_.damping);
+  a.value("energy_external_work", energies_.external_work);
+  a.value("energy_initial_total", energies_.initial_total);
+  a.value("energy_peak", energies_.peak);
+  a.value("stability_factor", stability_factor_);
+  a.value("max_frequency", max_frequency_);
+  a.vector("power_iteration_vector", power_u_);  // the warm start of the next re-estimate
+  // The Prony series' internal variables (fe/viscoelastic.hpp), per block; their
+  // length is fixed by the series, which the checkpoint's structure pins.
+  for (std::size_t b = 0; b < block_data_.size(); ++b)
+    if (!block_data_[b].viscoelastic_state.empty())
+      a.vector("viscoelastic_state_" + std::to_string(b), block_data_[b].viscoelastic_state);
+  // The dissipation power of the last step's end: with a Prony series it depends on the
+  // step just taken (its trapezoidal form), which the evaluation below cannot see.
+  double viscous_power = viscous_power_;
+  a.value("viscous_power", viscous_power);
+  if (a.reading()) {
+    compute_internal_forces();
+    viscous_power_ = viscous_power;
+    require_usable_step();
+  }
 }
 
 void Model::require_usable_step() const {

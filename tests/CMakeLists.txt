@@ -77,6 +77,7 @@ cosim_app_test_suite(model cosim_model
   model/test_scene_model.cpp
 )
 cosim_app_test_suite(run cosim_run
+  run/test_checkpoint.cpp
   run/test_progress.cpp
   run/test_run_guards.cpp
   run/test_run_loop.cpp
@@ -84,6 +85,7 @@ cosim_app_test_suite(run cosim_run
 )
 cosim_app_test_suite(io cosim_io
   io/test_calculix.cpp
+  io/test_checkpoint.cpp
   io/test_field_output.cpp
   io/test_hdf5_output.cpp
   io/test_output_files.cpp
@@ -98,6 +100,7 @@ cosim_app_test_suite(studies cosim_studies
 cosim_app_test_suite(cli cosim_cli
   cli/test_cmd_modal.cpp
   cli/test_cmd_run.cpp
+  cli/test_cmd_run_restart.cpp
   cli/test_cmd_run_stops.cpp
   cli/test_cmd_timestep.cpp
   cli/test_cmd_timing.cpp
