@@ -17,6 +17,7 @@
 #include "src/run/run_loop.hpp"
 #include "src/run/statistics.hpp"
 #include "src/scene/parser.hpp"
+#include "tests/support/carried_cube_scene.hpp"
 #include "tests/support/memory_state_archive.hpp"
 
 using namespace cosim::app;
@@ -24,34 +25,11 @@ using cosim::test::MemoryStateArchive;
 
 namespace {
 
-const char* kScene = R"(
+const std::string kScene = cosim::test::carried_cube_scene(R"(
 simulation: {end_time_s: 1.0, gravity: [0.981, -9.81, 0]}
-fe_bodies:
-  - name: cube
-    mesh: {box: {lengths_m: [0.01, 0.01, 0.01], divisions: [2, 2, 2], origin_m: [-0.005, 0, -0.005]}}
-    material: {model: neo-hookean, E: 6.1e6, nu: 0.49, rho: 1000}
-    damping: {alpha: 300}
-rigid_bodies:
-  - name: pallet
-    type: kinematic
-    shape: {box: {half_extents_m: [0.02, 0.002, 0.02]}}
-    pose: {translation_m: [0, -0.002, 0]}
-    motion: {translation: {direction: [1, 0, 0], profile: {kind: step, levels: [[0, 0.002]]}}}
-  - name: ball
-    type: dynamic
-    shape: {ellipsoid: {semi_axes_m: [0.003, 0.003, 0.003]}}
-    mass_kg: 0.0002
-    pose: {translation_m: [0, 0.0130, 0]}
-contacts:
-  - {name: floor, pair: [cube, pallet], damping_ratio: 1.0}
-  - {name: ball, pair: [cube, ball], damping_ratio: 1.0}
-probes:
-  - {name: cube_center, kind: body_center, body: cube}
-  - {name: ball_center, kind: body_center, body: ball}
-  - {name: floor_force, kind: contact_force, pair: [cube, pallet]}
-  - {name: energy, kind: energies}
-output: {every_s: 1.0e-4, plots: false}
-)";
+)",
+                                                           R"(output: {every_s: 1.0e-4, plots: false}
+)");
 
 SceneSpec scene() { return parse_scene(kScene, "checkpoint.yaml"); }
 
