@@ -24,10 +24,12 @@
 //   sum g_k (w tau_k + 2 zeta) / (1 + (w tau_k)^2) = 2 zeta,
 // solved for g >= 0 by non-negative least squares (Lawson & Hanson 1974, ch. 23) on 48
 // frequencies log-spaced over the band. The moduli are then scaled so that the storage
-// modulus at the band's geometric centre is the material's: the modes in the band keep
-// their frequencies (to the dispersion S(w) / S(w_c) that any causal damping has:
-// +-1.3% over a 30:1 band at zeta 0.05). Cost: the instantaneous modulus is 1 / S(w_c)
-// times the material's, so the stable step shrinks by sqrt(S(w_c)).
+// modulus at the band's geometric centre is the material's: a mode at the centre keeps
+// its frequency, and the others move by the dispersion S(w) / S(w_c) that any causal
+// damping of constant loss has (Kramers-Kronig: about (2 / pi) 2 zeta ln(w / w_c)):
+// 0.90 to 1.12 over a 4-120 Hz band at zeta 0.05, so frequencies within -5% / +6% at
+// the band's ends. Cost: the instantaneous modulus is 1 / S(w_c) times the material's,
+// so the stable step shrinks by sqrt(S(w_c)): 0.88 for that band (sum g = 0.40).
 #include <string>
 #include <vector>
 
