@@ -88,11 +88,17 @@ def main():
         # its first sample is its vertical displacement to within the frame's 6.7 deg
         # tilt (cos = 0.993); the rigid frame fit of `cosim damping fit` does it exactly.
         data = np.genfromtxt(record, delimiter=",", names=True)
-        ax.plot(data["t_s"] - data["t_s"][0], (data["m0_x_m"] - data["m0_x_m"][0]) * 1e3, color="k", lw=1.0,
-                label="measured m0 (%s, capture x)" % os.path.basename(record))
+        d = data["m0_x_m"] - data["m0_x_m"][0]
+        # The record starts with the beam held: its release is where m0 has moved 0.3 mm,
+        # less one 10 ms sample (the simulation releases at t = 0).
+        moved = np.nonzero(np.abs(d) > 3e-4)[0]
+        t_release = data["t_s"][max(moved[0] - 1, 0)] if len(moved) else data["t_s"][0]
+        ax.plot(data["t_s"] - t_release, d * 1e3, color="k", lw=1.0,
+                label="measured m0 (%s, capture x, release at t = 0)" % os.path.basename(record))
     for label, tt, z in curves:
         ax.plot(tt, z * 1e3, lw=1.0, label=label)
-    ax.set_xlabel("time (s)")
+    ax.set_xlim(left=-0.1)
+    ax.set_xlabel("time from release (s)")
     ax.set_ylabel("m0 vertical displacement (mm)")
     ax.set_title("Real beam released under gravity%s: ring-down with each damping effect" %
                  (", 52 g load" if args.load > 0 else ""))

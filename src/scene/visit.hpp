@@ -284,10 +284,13 @@ void visit(A& a, fe::FrequencyRangeDamping& s) {
               .le(0.25));
   const bool on = s.enabled();
   const std::string who = "a frequency range with zeta > 0";
-  a.field("f_low_hz", s.f_low_hz, Meta("Hz", "lower end of the band").gt(0).required_for(on, who));
+  // The band may stay in a file while zeta = 0 switches the damping off (an effect
+  // library's baseline), so 0 is read; zeta > 0 needs a band above 0.
+  a.field("f_low_hz", s.f_low_hz, Meta("Hz", "lower end of the band (> 0 when zeta > 0)").ge(0).required_for(on, who));
   a.field("f_high_hz", s.f_high_hz,
-          Meta("Hz", "upper end of the band (at most 1000 f_low_hz)").gt(0).required_for(on, who));
+          Meta("Hz", "upper end of the band (at most 1000 f_low_hz)").ge(0).required_for(on, who));
   a.check([&](const Check& c) {
+    if (on && !(s.f_low_hz > 0.0)) c.fail("f_low_hz", "must be > 0 Hz when zeta > 0");
     if (on && !(s.f_high_hz > s.f_low_hz)) c.fail("f_high_hz", "must be above f_low_hz");
     if (on && s.f_high_hz > 1000.0 * s.f_low_hz) c.fail("f_high_hz", "the band may span at most 1000:1");
   });

@@ -30,6 +30,7 @@ SceneSpec default_spec() {
   body.name = "a";
   body.constraints.symmetry_planes.emplace_back();
   body.point_masses.emplace_back();
+  body.material.prony.emplace_back();  // a Prony term prints its keys
   body.loads.emplace_back();
   body.loads.back().duration_s = 0.0;
   body.attach_to = AttachSpec{"r", NodeSelector{}};
