@@ -125,15 +125,6 @@ class HdfStateReader final : public HdfArchiveBase {
   }
 };
 
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 // fsync of a file or directory: the rename that publishes a checkpoint must not reach
 // the disk before its contents.
 void sync_path(const fs::path& path, const std::string& name) {
@@ -197,7 +188,7 @@ void CheckpointFileWriter::write(SceneModel& model, std::span<const StatefulObse
       h5::write_root_attributes(file.get(), attributes_, name);
       {
         h5::Handle root(H5Gopen2(file.get(), "/", H5P_DEFAULT), H5Gclose);
-        h5::write_attribute(root.get(), "created", utc_now(), name);
+        h5::write_attribute(root.get(), "created", h5::utc_now(), name);
         h5::write_attribute(root.get(), "time_s", model.time(), name);
         h5::write_attribute(root.get(), "step", static_cast<std::int64_t>(model.simulation().step_count()), name);
       }

@@ -315,8 +315,7 @@ Attributes scene_attributes(const SceneSpec& spec) {
 
 // ---- the writer ----------------------------------------------------------------------------
 
-namespace {
-std::string utc_now() {
+std::string h5::utc_now() {
   const std::time_t now = std::time(nullptr);
   std::tm tm{};
   gmtime_r(&now, &tm);
@@ -324,7 +323,6 @@ std::string utc_now() {
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
-}  // namespace
 
 struct TimeHistoryWriter::Impl {
   struct Series {
@@ -423,7 +421,7 @@ TimeHistoryWriter::TimeHistoryWriter(fs::path path, const Attributes& attributes
   try {
     h5::write_root_attributes(m.file.get(), attributes, m.name);
     h5::Handle root(H5Gopen2(m.file.get(), "/", H5P_DEFAULT), H5Gclose);
-    h5::write_attribute(root.get(), "created", utc_now(), m.name);
+    h5::write_attribute(root.get(), "created", h5::utc_now(), m.name);
     m.time_dataset = m.create_extendible("/time", 0);
     h5::write_attribute(m.time_dataset.get(), "units", std::string("s"), m.name);
     m.time_buffer.assign(options.chunk_rows, 0.0);

@@ -89,6 +89,8 @@ double read_number_attribute(hid_t object, const std::string& name);
 // Shape and float64 contents of a dataset.
 std::vector<hsize_t> dataset_shape(hid_t file, const std::string& path);
 std::vector<double> read_doubles(hid_t file, const std::string& path);
+// The time now in ISO 8601 UTC ("2026-12-18T02:19:43Z"): a file's `created` attribute.
+std::string utc_now();
 
 }  // namespace h5
 
