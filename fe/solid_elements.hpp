@@ -319,8 +319,9 @@ template <MaterialModel Model>
         q[i][j] += xa * ref.gamma_t[a][j];
       }
     }
-  // Hourglass rates only matter with viscous hourglass control or beta damping.
-  const bool hourglass_rates = k.hourglass_damping != 0.0 || k.beta != 0.0;
+  // Hourglass rates only matter with viscous hourglass control, beta damping or a
+  // relaxing stabilisation (a Prony series).
+  const bool hourglass_rates = k.hourglass_damping != 0.0 || k.beta != 0.0 || visco != nullptr;
   if (hourglass_rates)
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i)
@@ -358,16 +359,14 @@ template <MaterialModel Model>
     const double d_total = k.hourglass_damping + k.beta * k.hourglass_stiffness;
     if (visco != nullptr) {
       // The springs relax with the material (apply_prony_to_hourglass).
-      double spring[3][4], rate[3][4];
+      double spring[3][4];
       for (int i = 0; i < 3; ++i)
         for (int m = 0; m < 4; ++m) {
           stored += q[i][m] * q[i][m];
           spring[i][m] = k.hourglass_stiffness * q[i][m];
-          rate[i][m] = 0.0;
-          for (int a = 0; a < 8; ++a) rate[i][m] += v[i][a] * ref.gamma_t[a][m];
         }
       double energy = 0.5 * k.hourglass_stiffness * stored;
-      out.viscous_power += apply_prony_to_hourglass(spring, rate, energy, *visco);
+      out.viscous_power += apply_prony_to_hourglass(spring, qd, energy, *visco);
       for (int i = 0; i < 3; ++i) {
         double r[4];
         for (int m = 0; m < 4; ++m) {
@@ -412,31 +411,21 @@ template <MaterialModel Model>
         Q[i][r] = 0.125 * (ref.axes[i][0] * pr[0] + ref.axes[i][1] * pr[1] + ref.axes[i][2] * pr[2]);
     }
     out.hourglass_energy = assumed_strain_hourglass_gradient(Q, ref.half_length, ref.volume, k, g);
-    if (visco != nullptr) {
-      // The stabilisation relaxes with the material (apply_prony_to_hourglass), at the
-      // rate of its amplitudes Qdot = A^T F^-1 qdot / 8 (the pull-back's own rate left out).
-      double rate[3][4];
-      for (int r = 0; r < 4; ++r) {
-        Eigen::Vector3d qdr = Eigen::Vector3d::Zero();
-        for (int a = 0; a < 8; ++a)
-          for (int i = 0; i < 3; ++i) qdr[i] += v[i][a] * ref.gamma_t[a][r];
-        const Eigen::Vector3d pr = Finv * qdr;
-        for (int i = 0; i < 3; ++i)
-          rate[i][r] = 0.125 * (ref.axes[i][0] * pr[0] + ref.axes[i][1] * pr[1] + ref.axes[i][2] * pr[2]);
-      }
-      out.viscous_power += apply_prony_to_hourglass(g, rate, out.hourglass_energy, *visco);
-    }
-    double gd[3][4] = {};
-    double beta_power = 0.0;
-    if (k.beta != 0.0) {
-      double Qd[3][4];
+    // Amplitude rates Qdot = A^T F^-1 qdot / 8 (the pull-back's own rate left out), for
+    // beta damping and for a relaxing stabilisation.
+    double Qd[3][4];
+    if (k.beta != 0.0 || visco != nullptr)
       for (int r = 0; r < 4; ++r) {
         const Eigen::Vector3d pr = Finv * Eigen::Vector3d(qd[0][r], qd[1][r], qd[2][r]);
         for (int i = 0; i < 3; ++i)
           Qd[i][r] = 0.125 * (ref.axes[i][0] * pr[0] + ref.axes[i][1] * pr[1] + ref.axes[i][2] * pr[2]);
       }
+    // The stabilisation relaxes with the material (apply_prony_to_hourglass).
+    if (visco != nullptr) out.viscous_power += apply_prony_to_hourglass(g, Qd, out.hourglass_energy, *visco);
+    double gd[3][4] = {};
+    double beta_power = 0.0;
+    if (k.beta != 0.0)
       beta_power = 2.0 * k.beta * assumed_strain_hourglass_gradient(Qd, ref.half_length, ref.volume, k, gd);
-    }
     for (int r = 0; r < 4; ++r) {
       Eigen::Vector3d dUdp = Eigen::Vector3d::Zero(), dDdp = Eigen::Vector3d::Zero();
       for (int i = 0; i < 3; ++i) {
