@@ -66,6 +66,7 @@ cosim_app_test_suite(scene cosim_scene
   scene/test_overrides.cpp
   scene/test_parameters.cpp
   scene/test_parser.cpp
+  scene/test_records_file.cpp
   scene/test_schema.cpp
   scene/test_selectors.cpp
   scene/test_validator.cpp
@@ -97,7 +98,11 @@ cosim_app_test_suite(studies cosim_studies
   studies/test_ring_down.cpp
   studies/test_timestep.cpp
 )
+cosim_app_test_suite(diagnosis cosim_diagnosis
+  diagnosis/test_gap.cpp
+)
 cosim_app_test_suite(cli cosim_cli
+  cli/test_cmd_diagnose.cpp
   cli/test_cmd_modal.cpp
   cli/test_cmd_run.cpp
   cli/test_cmd_run_restart.cpp

@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -120,19 +119,6 @@ Json ring_down_pair(const ComparedRecord& c) {
   return j;
 }
 
-std::string compared_csv(const ComparedRecord& c) {
-  std::ostringstream csv;
-  csv << "t_s,meas_x_m,meas_y_m,meas_z_m,sim_x_m,sim_y_m,sim_z_m\n";
-  char line[256];
-  for (std::size_t k = 0; k < c.time_s.size(); ++k) {
-    std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", c.time_s[k], c.measured_m[k][0],
-                  c.measured_m[k][1], c.measured_m[k][2], c.simulated_m[k][0], c.simulated_m[k][1],
-                  c.simulated_m[k][2]);
-    csv << line;
-  }
-  return csv.str();
-}
-
 void run_fit(FitCommand& c) {
   // 1. Every input, before the first run.
   c.options.parameters = parse_fit_parameters(c.fit);
@@ -223,7 +209,8 @@ void run_fit(FitCommand& c) {
         .set("release_time_s", validation_record->release_time_s);
     out.set("validation", v);
   }
-  out.set("evaluations", r.evaluations);
+  out.set("evaluations", r.evaluations).set("failed_evaluations", r.failed_evaluations);
+  if (r.failed_evaluations > 0) out.set("last_failure", r.last_failure);
 
   if (!dir.empty()) {
     write_file_atomically(dir / "fit.csv", compared_csv(r.fit));

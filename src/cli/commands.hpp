@@ -13,5 +13,6 @@ void register_scene_commands(CLI::App& app);  // check-scene, scene-schema
 void register_run_command(CLI::App& app);
 void register_damping_command(CLI::App& app);  // damping critical, damping fit
 void register_timing_command(CLI::App& app);
+void register_diagnose_command(CLI::App& app);  // diagnose evaluate
 
 }  // namespace cosim::app

@@ -10,6 +10,7 @@ add_library(cosim_scene STATIC
   parameters.cpp
   parser.cpp
   read_scene.cpp
+  records_file.cpp
   scene_error.cpp
   scene_parameters.cpp
   schema.cpp
@@ -17,6 +18,7 @@ add_library(cosim_scene STATIC
   selectors.cpp
   spec.cpp
   validator.cpp
+  yaml_file_reader.cpp
   yaml_tree.cpp
 )
 target_include_directories(cosim_scene PUBLIC ${PROJECT_SOURCE_DIR})

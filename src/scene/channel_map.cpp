@@ -2,84 +2,15 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <set>
 
 #include "src/common/error.hpp"
-#include "src/scene/yaml_tree.hpp"
+#include "src/scene/yaml_file_reader.hpp"
 
 namespace cosim::app {
 
-namespace {
-
-std::string location(const std::string& file, int line, int column) {
-  std::string s = file;
-  if (line > 0) s.append(":").append(std::to_string(line));
-  if (column > 0) s.append(":").append(std::to_string(column));
-  return s;
-}
-
-// An error at FILE:LINE:COLUMN (1-based, 0 = unknown) about `key`.
-Error map_error(const std::string& file, int line, int column, const std::string& key, const std::string& message) {
-  ErrorContext context;
-  context.file = file;
-  context.line = line;
-  context.column = column;
-  context.key = key;
-  return Error(context, message);
-}
-
-// ---- map file ------------------------------------------------------------------------
-struct MapReader {
-  std::string file;
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& message) const {
-    const YAML::Mark m = node.Mark();
-    throw map_error(file, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0, key, message);
-  }
-  std::string where(const YAML::Node& node) const {
-    const YAML::Mark m = node.Mark();
-    return location(file, m.line + 1, m.column + 1);
-  }
-  void only_keys(const YAML::Node& map, const std::string& key, const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(map, key, "must be a mapping");
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, key.empty() ? k : key + "." + k, "unknown key (allowed: " + list + ")");
-      }
-    }
-  }
-  YAML::Node required(const YAML::Node& map, const std::string& parent, const std::string& k) const {
-    const YAML::Node n = map[k];
-    if (!n) fail(map, parent.empty() ? k : parent + "." + k, "missing");
-    return n;
-  }
-  std::string string(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "must be a string");
-    return n.as<std::string>();
-  }
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "must be a number");
-    const std::string text = n.as<std::string>();
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-      fail(n, key, "must be a finite number, got \"" + text + "\"");
-    return v;
-  }
-  std::array<double, 3> vec3(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsSequence() || n.size() != 3) fail(n, key, "must be a list of 3 numbers");
-    return {number(n[0], key + ".0"), number(n[1], key + ".1"), number(n[2], key + ".2")};
-  }
-};
-
-}  // namespace
+using scene_detail::file_error;
+using MapReader = scene_detail::YamlFileReader;
 
 const MarkerColumns* ChannelMap::find_marker(const std::string& name) const {
   for (const auto& m : markers)
@@ -89,17 +20,7 @@ const MarkerColumns* ChannelMap::find_marker(const std::string& name) const {
 
 ChannelMap load_channel_map(const std::string& path) {
   MapReader r{path};
-  YAML::Node root;
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw map_error(path, 0, 0, "", "is a directory, not a channel map");
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw map_error(path, 0, 0, "", "cannot read the file");
-  } catch (const YAML::Exception& e) {
-    throw map_error(path, e.mark.line + 1, e.mark.column + 1, "", e.msg);
-  }
-  scene_detail::check_tree_limits(root, path, "the channel map");  // the scene's alias and depth limits
+  const YAML::Node root = scene_detail::load_yaml_file(path, "channel map");
   ChannelMap m;
   m.file = path;
   r.only_keys(root, "", {"time_column", "markers", "channel", "frame", "release"});

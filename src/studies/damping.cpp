@@ -11,9 +11,12 @@
 
 #include "fe/modal.hpp"
 #include "src/common/text.hpp"
+#include "src/model/model_error.hpp"
 #include "src/run/probe_sampler.hpp"
+#include "src/run/run_guards.hpp"
 #include "src/run/scene_runtime.hpp"
 #include "src/run/stop_token.hpp"
+#include "src/studies/record_comparison.hpp"
 #include "src/studies/study_input.hpp"
 
 namespace cosim::app {
@@ -31,19 +34,6 @@ std::string fe_body_names(const SceneSpec& spec) {
 bool is_displacement_probe(const ProbeSpec& p) { return p.kind == ProbeKind::Point || p.kind == ProbeKind::FingerTip; }
 
 double norm3(const std::array<double, 3>& u) { return std::hypot(u[0], u[1], u[2]); }
-
-// Linear interpolation of a sampled history at time t (before the first sample: the
-// state at rest, 0; after the last: the last sample).
-std::array<double, 3> displacement_at(const ProbeHistory& h, double t) {
-  if (t <= h.time_s.front()) return t < 0.0 ? std::array<double, 3>{0.0, 0.0, 0.0} : h.displacement_m.front();
-  if (t >= h.time_s.back()) return h.displacement_m.back();
-  const auto it = std::upper_bound(h.time_s.begin(), h.time_s.end(), t);
-  const std::size_t k = static_cast<std::size_t>(it - h.time_s.begin());
-  const double w = (t - h.time_s[k - 1]) / (h.time_s[k] - h.time_s[k - 1]);
-  std::array<double, 3> u;
-  for (int c = 0; c < 3; ++c) u[c] = (1.0 - w) * h.displacement_m[k - 1][c] + w * h.displacement_m[k][c];
-  return u;
-}
 
 // Two-sided standard normal quantile z with P(|Z| <= z) = p, by bisection on erf
 // (P(|Z| <= z) = erf(z / sqrt 2)); the chi-square(1) quantile is z^2.
@@ -116,10 +106,15 @@ ProbeHistory simulate_probe(SceneSpec spec, std::size_t probe, double end_time_s
   // The run layer's probe record: the first step end at or after each multiple of
   // every_s (src/run/sample_clock.hpp); `keep_going` false stops after that step.
   ProbeSampler sampler(probe, every_s, end_time_s, keep_going);
-  RunObserver* const observers[] = {&sampler};
+  // The run guards (src/run/run_guards.hpp) as in `cosim run`: a run that goes wrong
+  // is an error, never a record to compare.
+  check_added_mass(runtime.model());
+  RunGuardObserver guards(runtime.model());
+  RunObserver* const observers[] = {&guards, &sampler};
   StopToken stop;
   const auto wall_start = std::chrono::steady_clock::now();
   runtime.run(observers, stop);
+  if (const RunGuardError* error = guards.error()) throw *error;
   ProbeHistory h;
   ProbeRecord record = sampler.take_record();
   h.time_s = std::move(record.time_s);
@@ -276,104 +271,6 @@ void apply(SceneSpec& spec, int body, const PhysicalValues& v) {
   b.material.youngs_modulus = v.E;
 }
 
-// Misfit of a simulated history against a measured channel, with the optional search
-// for the time offset t0 (simulated time = measured time + t0).
-class Misfit {
- public:
-  Misfit(const MeasuredChannel& record, double before_release_s) : components_(record.components) {
-    for (std::size_t k = 0; k < record.time_s.size(); ++k)
-      if (record.time_s[k] >= -before_release_s) {
-        time_.push_back(record.time_s[k]);
-        measured_.push_back(record.displacement_m[k]);
-      }
-  }
-  std::size_t samples() const { return time_.size(); }
-  double end_time() const { return time_.back(); }
-
-  double rss(const ProbeHistory& h, double t0) const {
-    double sum = 0.0;
-    for (std::size_t k = 0; k < time_.size(); ++k) {
-      const std::array<double, 3> s = simulated(h, time_[k] + t0);
-      for (int c = 0; c < 3; ++c) sum += (s[c] - measured_[k][c]) * (s[c] - measured_[k][c]);
-    }
-    return sum;
-  }
-  // Best t0 in [-t0_max, t0_max]: a grid at `step` (the misfit of an oscillation has a
-  // local minimum every period, so a local search alone could lock onto the wrong one),
-  // then golden-section search in the best grid cell.
-  std::pair<double, double> best_offset(const ProbeHistory& h, double t0_max, double step) const {
-    if (t0_max <= 0.0) return {0.0, rss(h, 0.0)};
-    double best_t = 0.0, best = rss(h, 0.0);
-    const int n = static_cast<int>(std::ceil(t0_max / step));
-    for (int i = -n; i <= n; ++i) {
-      const double t = std::clamp(i * step, -t0_max, t0_max);
-      if (const double f = rss(h, t); f < best) {
-        best = f;
-        best_t = t;
-      }
-    }
-    double a = std::max(-t0_max, best_t - step), b = std::min(t0_max, best_t + step);
-    const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
-    double c = b - ratio * (b - a), d = a + ratio * (b - a);
-    double fc = rss(h, c), fd = rss(h, d);
-    for (int i = 0; i < 30; ++i) {
-      if (fc < fd) {
-        b = d;
-        d = c;
-        fd = fc;
-        c = b - ratio * (b - a);
-        fc = rss(h, c);
-      } else {
-        a = c;
-        c = d;
-        fc = fd;
-        d = a + ratio * (b - a);
-        fd = rss(h, d);
-      }
-    }
-    const double t = fc < fd ? c : d, f = std::min(fc, fd);
-    return f < best ? std::pair{t, f} : std::pair{best_t, best};
-  }
-  ComparedRecord compare(const ProbeHistory& h, double t0, const RingDownOptions& ring) const {
-    ComparedRecord r;
-    r.time_s = time_;
-    r.measured_m = measured_;
-    r.t0_s = t0;
-    r.simulated_m.reserve(time_.size());
-    for (double t : time_) r.simulated_m.push_back(simulated(h, t + t0));
-    r.rms_m = std::sqrt(rss(h, t0) / static_cast<double>(time_.size()));
-    r.measured_ring_down = analyse_ring_down(r.time_s, r.measured_m, ring);
-    r.simulated_ring_down = analyse_ring_down(r.time_s, r.simulated_m, ring);
-    return r;
-  }
-  // Lag-1 autocorrelation of the residual vectors, sum r_k . r_{k+1} / sum |r_k|^2.
-  double lag1_autocorrelation(const ProbeHistory& h, double t0) const {
-    double num = 0.0, den = 0.0;
-    std::array<double, 3> previous{};
-    for (std::size_t k = 0; k < time_.size(); ++k) {
-      const std::array<double, 3> s = simulated(h, time_[k] + t0);
-      std::array<double, 3> r;
-      for (int c = 0; c < 3; ++c) r[c] = s[c] - measured_[k][c];
-      den += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-      if (k > 0) num += r[0] * previous[0] + r[1] * previous[1] + r[2] * previous[2];
-      previous = r;
-    }
-    return den > 0.0 ? num / den : 0.0;
-  }
-
- private:
-  // The simulated displacement in the compared components (0 in the others, as measured).
-  std::array<double, 3> simulated(const ProbeHistory& h, double t) const {
-    std::array<double, 3> u = displacement_at(h, t);
-    for (std::size_t c = 0; c < 3; ++c)
-      if (!components_[c]) u[c] = 0.0;
-    return u;
-  }
-  std::array<bool, 3> components_;
-  std::vector<double> time_;
-  std::vector<std::array<double, 3>> measured_;
-};
-
 }  // namespace
 
 FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredChannel& record, const FitOptions& o,
@@ -419,7 +316,7 @@ FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredCh
                                                    " fitted parameter" + (axes.size() == 1 ? "" : "s") + " takes " +
                                                    std::to_string(simplex_runs) + " runs), got " +
                                                    std::to_string(o.max_evaluations));
-  const Misfit misfit(record, o.before_release_s);
+  const RecordComparison misfit(record, o.before_release_s);
   if (misfit.samples() < 8) {
     ErrorContext where;
     where.file = record.file;
@@ -435,8 +332,20 @@ FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredCh
     if (const auto it = cache.find(v); it != cache.end()) return it->second;
     SceneSpec s = spec;
     apply(s, body, v);
-    ProbeHistory h = simulate_probe(s, probe, end_time, o.sample_every_s);
-    const auto offset = misfit.best_offset(h, t0_max, o.sample_every_s);
+    ProbeHistory h;
+    std::pair<double, double> offset{0.0, std::numeric_limits<double>::infinity()};
+    try {
+      h = simulate_probe(s, probe, end_time, o.sample_every_s);
+      offset = misfit.best_offset(h, t0_max, o.sample_every_s);
+    } catch (const RunGuardError& e) {
+      // A run the guards stopped, or whose FE state failed, is a failed evaluation
+      // (infinite misfit), never data.
+      ++result.failed_evaluations;
+      result.last_failure = e.what();
+    } catch (const FeStateError& e) {
+      ++result.failed_evaluations;
+      result.last_failure = e.what();
+    }
     ++result.evaluations;
     if (on_evaluation)
       on_evaluation({result.evaluations, v.alpha, v.beta, v.E, offset.first,
@@ -542,6 +451,8 @@ FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredCh
   const std::size_t best = static_cast<std::size_t>(std::min_element(fx.begin(), fx.end()) - fx.begin());
   const PhysicalValues fit = to_values(simplex[best]);
   const auto& [history, offset] = evaluate(fit);
+  if (!std::isfinite(offset.second))
+    throw StudyError("every fit evaluation was stopped by a run guard; the last: " + result.last_failure);
   result.alpha = fit.alpha;
   result.beta = fit.beta;
   result.E = fit.E;
@@ -606,7 +517,7 @@ FitResult fit_damping(const SceneSpec& spec, std::size_t probe, const MeasuredCh
     const ProbeChoice vc = choose_probe(*validation_spec, o.body, spec.probes[probe].name);
     SceneSpec v = *validation_spec;
     apply(v, vc.body, fit);
-    const Misfit vm(*validation_record, o.before_release_s);
+    const RecordComparison vm(*validation_record, o.before_release_s);
     const ProbeHistory h = simulate_probe(v, vc.probe, vm.end_time() + t0_max + o.sample_every_s, o.sample_every_s);
     ++result.evaluations;
     // The validation record's own release time is aligned the same way (t0 is a time

@@ -19,6 +19,7 @@
 
 #include "src/scene/spec.hpp"
 #include "src/studies/measured_record.hpp"
+#include "src/studies/record_comparison.hpp"
 #include "src/studies/ring_down.hpp"
 
 namespace cosim::app {
@@ -34,15 +35,8 @@ struct ProbeChoice {
 ProbeChoice choose_probe(const SceneSpec& spec, const std::string& body, const std::string& probe,
                          const std::string& probe_where = "probe");
 
-// A probe's displacement (m, scene frame) sampled at the first step end at or after
-// each multiple of `every_s`.
-struct ProbeHistory {
-  std::vector<double> time_s;
-  std::vector<std::array<double, 3>> displacement_m;
-  std::int64_t steps = 0;
-  double wall_s = 0.0;
-};
-// Runs `spec` (its end_time_s replaced by `end_time_s`). `keep_going(t, u)`, when
+// Runs `spec` (its end_time_s replaced by `end_time_s`) with the run guards of
+// `cosim run` (src/run/run_guards.hpp): a guard that fires throws its RunGuardError. `keep_going(t, u)`, when
 // given, is called at each sample and stops the run when it returns false. The one
 // place where the studies sample a simulated run (every damping evaluation goes
 // through it), with the run layer's ProbeSampler (src/run/probe_sampler.hpp).
@@ -124,16 +118,6 @@ struct FitOptions {
   RingDownOptions ring_down;
 };
 
-// A compared pair: measured and simulated displacement on the measured times
-// (t = 0 at the release, simulated time = t + t0).
-struct ComparedRecord {
-  std::vector<double> time_s;
-  std::vector<std::array<double, 3>> measured_m, simulated_m;
-  double rms_m = 0.0;  // sqrt(mean |d_sim - d_meas|^2)
-  double t0_s = 0.0;
-  RingDown measured_ring_down, simulated_ring_down;
-};
-
 struct FitResult {
   double alpha = 0.0, beta = 0.0, E = 0.0, t0_s = 0.0;
   std::vector<FitParameter> fitted;
@@ -146,6 +130,10 @@ struct FitResult {
   double omega1 = 0.0;  // fitted model's first bending mode (rad/s)
   double zeta1 = 0.0;   // (alpha / omega1 + beta omega1) / 2
   int evaluations = 0;  // explicit runs in all
+  // Runs a guard stopped (src/run/run_guards.hpp) or whose FE state failed (an
+  // inverted element): counted as an infinite misfit, and the last one's message.
+  int failed_evaluations = 0;
+  std::string last_failure;
   ComparedRecord fit;
   std::optional<ComparedRecord> validation;
 };

@@ -1,0 +1,178 @@
+// `cosim diagnose evaluate`: the gap of a scene on every record of a records file
+// (src/diagnosis/evaluate.hpp), each record aligned as its channel map says and no
+// model parameter fitted, so that anyone can check a correction on records it never saw.
+//
+//   cosim diagnose evaluate RECORDS.yaml [--set k=v ...] [--out DIR] [--json]
+//
+// Every input (records file, map, CSVs, scenes with their overrides) is read and
+// checked before the first run and before --out is touched; the files under --out are
+// written whole at the end (evaluate.json and one <role>_<index>.csv per record).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "src/cli/commands.hpp"
+#include "src/cli/study_flags.hpp"
+#include "src/common/json.hpp"
+#include "src/diagnosis/evaluate.hpp"
+#include "src/io/output_files.hpp"
+
+namespace cosim::app {
+namespace {
+
+namespace fs = std::filesystem;
+using diagnosis::Gap;
+using diagnosis::GapPart;
+using diagnosis::RecordEvaluation;
+
+struct EvaluateCommand {
+  std::string records, out;
+  std::vector<std::string> overrides;
+  bool json = false;
+};
+
+Json optional_number(const std::optional<double>& v) { return v ? Json(*v) : Json(); }
+
+Json parts_json(const std::vector<GapPart>& parts, const char* lo, const char* hi) {
+  Json::Array list;
+  for (const GapPart& p : parts) {
+    Json j = Json::object();
+    j.set("name", p.name).set(lo, p.start_s).set(hi, p.end_s).set("rms_m", p.rms_m).set("share", p.share);
+    list.push_back(j);
+  }
+  return Json(std::move(list));
+}
+
+Json gap_json(const Gap& g) {
+  Json::Array features;
+  for (const auto& f : g.features) {
+    Json j = Json::object();
+    j.set("name", f.name)
+        .set("unit", f.unit)
+        .set("measured", optional_number(f.measured))
+        .set("simulated", optional_number(f.simulated))
+        .set("difference", optional_number(f.difference()))
+        .set("relative", optional_number(f.relative()));
+    if (!f.not_readable.empty()) j.set("not_readable", f.not_readable);
+    features.push_back(j);
+  }
+  Json largest = Json::object();
+  largest.set("window", g.largest_window).set("band", g.largest_band).set("feature", g.largest_feature);
+  Json j = Json::object();
+  j.set("rms_m", g.rms_m)
+      .set("noise_m", g.noise_m)
+      .set("noise_source", g.noise_source)
+      .set("within_noise", g.within_noise)
+      .set("onset_s", optional_number(g.onset_s))
+      .set("f1_hz", g.f1_hz)
+      .set("peak_frequency_hz", g.peak_frequency_hz)
+      .set("largest", largest)
+      .set("windows", parts_json(g.windows, "start_s", "end_s"))
+      .set("bands", parts_json(g.bands, "low_hz", "high_hz"))
+      .set("features", Json(std::move(features)));
+  return j;
+}
+
+Json record_json(const RecordEvaluation& r) {
+  Json j = Json::object();
+  j.set("role", r.entry.role)
+      .set("file", r.entry.file)
+      .set("overrides", Json::array_of(r.overrides))
+      .set("probe", r.probe)
+      .set("release_time_s", r.record.release_time_s)
+      .set("frame_fit_rms_m", r.record.frame_fit_rms_m)
+      .set("completed", r.failure.empty())
+      .set("steps", static_cast<long>(r.steps))
+      .set("wall_s", r.wall_s);
+  if (!r.failure.empty()) {
+    j.set("failure", r.failure);
+    return j;
+  }
+  j.set("t0_s", r.compared.t0_s).set("rms_m", r.compared.rms_m).set("gap", gap_json(r.gap));
+  return j;
+}
+
+void run_evaluate(const EvaluateCommand& c) {
+  // 1. Every input, before the first run and before --out is made.
+  const RecordsFile file = load_records_file(c.records);
+  diagnosis::EvaluateOptions options;
+  options.overrides = c.overrides;
+  diagnosis::prepare_records(file, c.overrides);  // throws the reading errors now
+  fs::path dir;
+  if (!c.out.empty()) dir = prepare_out_dir(c.out, "--out");
+
+  // 2. The runs.
+  const diagnosis::EvaluationResult result = diagnosis::evaluate_records(file, options, [&](const RecordEvaluation& r) {
+    if (c.json) return;
+    if (!r.failure.empty()) {
+      std::fprintf(stderr, "  %-9s %s: run failed: %s\n", r.entry.role.c_str(), r.entry.file.c_str(),
+                   r.failure.c_str());
+      return;
+    }
+    std::fprintf(stderr, "  %-9s %s: rms %.3f mm (noise %.3f mm), t0 %+.4f s, most in %s / %s / %s%s\n",
+                 r.entry.role.c_str(), r.entry.file.c_str(), r.compared.rms_m * 1e3, r.gap.noise_m * 1e3,
+                 r.compared.t0_s, r.gap.largest_window.c_str(), r.gap.largest_band.c_str(),
+                 r.gap.largest_feature.c_str(), r.gap.within_noise ? " (within noise)" : "");
+  });
+
+  // 3. Report.
+  Json::Array records;
+  for (const RecordEvaluation& r : result.records) records.push_back(record_json(r));
+  Json out = Json::object();
+  out.set("records_file", c.records)
+      .set("scene", file.scene)
+      .set("map", file.map)
+      .set("overrides", Json::array_of(c.overrides))
+      .set("t0_max_s", file.t0_max_s)
+      .set("sample_every_s", file.sample_every_s)
+      .set("records", Json(std::move(records)))
+      .set("runs", result.runs)
+      .set("failed_runs", result.failed_runs)
+      .set("wall_s", result.wall_s);
+  if (!dir.empty()) {
+    out.set("out", dir.string());
+    int index = 0;
+    std::string role;
+    for (const RecordEvaluation& r : result.records) {
+      index = r.entry.role == role ? index + 1 : 0;
+      role = r.entry.role;
+      if (r.failure.empty())
+        write_file_atomically(dir / (role + "_" + std::to_string(index) + ".csv"), compared_csv(r.compared));
+    }
+    write_file_atomically(dir / "evaluate.json", out.dump() + "\n");
+  }
+  if (c.json) {
+    std::printf("%s\n", out.dump().c_str());
+  } else {
+    std::printf("%d records, %d runs failed, %.1f s\n", result.runs, result.failed_runs, result.wall_s);
+  }
+  // A run that failed leaves a record without a gap: the evaluation is not whole.
+  if (result.failed_runs > 0)
+    throw Error({}, std::to_string(result.failed_runs) + " of " + std::to_string(result.runs) +
+                        " record runs failed (see \"failure\" per record)" + (c.json ? "" : "; rerun with --json"));
+}
+
+}  // namespace
+
+void register_diagnose_command(CLI::App& app) {
+  CLI::App* diagnose =
+      app.add_subcommand("diagnose", "Sim-to-real gap diagnosis on measured records (records file, YAML)");
+  diagnose->require_subcommand(1);
+  auto ev = std::make_shared<EvaluateCommand>();
+  CLI::App* evaluate = diagnose->add_subcommand(
+      "evaluate",
+      "The gap of the scene (with --set overrides) on every record of the records file: each aligned (frame, "
+      "release, time offset), no model parameter fitted; gap by window, feature and band, noise, onset");
+  evaluate->add_option("records", ev->records, "records file (YAML): scene, map, calibrate/diagnose/heldout records")
+      ->required();
+  evaluate->add_option("--set", ev->overrides, "override a scene key on every record: dotted.key=value (repeatable)")
+      ->allow_extra_args(false);
+  evaluate->add_option("--out", ev->out, "write evaluate.json and <role>_<index>.csv (t, measured, simulated) here");
+  evaluate->add_flag("--json", ev->json, "print only JSON on stdout");
+  evaluate->callback([ev]() { with_flag_names([&] { run_evaluate(*ev); }); });
+}
+
+}  // namespace cosim::app
