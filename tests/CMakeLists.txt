@@ -69,6 +69,7 @@ cosim_app_test_suite(scene cosim_scene
   scene/test_records_file.cpp
   scene/test_schema.cpp
   scene/test_selectors.cpp
+  scene/test_sweep_grid.cpp
   scene/test_validator.cpp
 )
 # test_schema reads the JSON writer's output back as YAML.
@@ -79,6 +80,7 @@ cosim_app_test_suite(model cosim_model
 )
 cosim_app_test_suite(run cosim_run
   run/test_checkpoint.cpp
+  run/test_executor.cpp
   run/test_progress.cpp
   run/test_run_guards.cpp
   run/test_run_loop.cpp
@@ -107,6 +109,7 @@ cosim_app_test_suite(cli cosim_cli
   cli/test_cmd_run.cpp
   cli/test_cmd_run_restart.cpp
   cli/test_cmd_run_stops.cpp
+  cli/test_cmd_sweep.cpp
   cli/test_cmd_timestep.cpp
   cli/test_cmd_timing.cpp
 )

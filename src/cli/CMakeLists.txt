@@ -6,6 +6,7 @@ add_library(cosim_cli STATIC
   cmd_modal.cpp
   cmd_run.cpp
   cmd_scene.cpp
+  cmd_sweep.cpp
   cmd_timestep.cpp
   cmd_timing.cpp
 )

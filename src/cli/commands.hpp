@@ -14,5 +14,6 @@ void register_run_command(CLI::App& app);
 void register_damping_command(CLI::App& app);  // damping critical, damping fit
 void register_timing_command(CLI::App& app);
 void register_diagnose_command(CLI::App& app);  // diagnose evaluate
+void register_sweep_command(CLI::App& app);
 
 }  // namespace cosim::app

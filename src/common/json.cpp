@@ -47,6 +47,13 @@ void newline(std::string& out, int indent, int depth) {
 }
 }  // namespace
 
+std::optional<std::string> Json::scalar_text() const {
+  if (std::holds_alternative<Array>(value_) || std::holds_alternative<Object>(value_)) return std::nullopt;
+  if (const auto* text = std::get_if<std::string>(&value_)) return *text;
+  if (std::holds_alternative<std::nullptr_t>(value_)) return std::string();
+  return dump(0);
+}
+
 void Json::dump_to(std::string& out, int indent, int depth) const {
   if (std::holds_alternative<std::nullptr_t>(value_)) {
     out += "null";

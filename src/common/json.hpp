@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -42,6 +43,11 @@ class Json {
   // Appends (or replaces) a key of an object value.
   Json& set(const std::string& key, Json value);
   std::string dump(int indent = 2) const;
+  // The members of an object value, in order (null for the other kinds).
+  const Object* members() const { return std::get_if<Object>(&value_); }
+  // A number, boolean or string as the text of one table cell (numbers as dump() writes
+  // them, strings unquoted, null ""); nullopt for arrays and objects.
+  std::optional<std::string> scalar_text() const;
 
  private:
   void dump_to(std::string& out, int indent, int depth) const;

@@ -2,6 +2,7 @@
 # outputs), the stop token, progress. Writes through the TimeHistorySink interface.
 add_library(cosim_run STATIC
   checkpoint.cpp
+  executor.cpp
   probe_recorder.cpp
   probe_sampler.cpp
   progress.cpp

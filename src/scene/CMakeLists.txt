@@ -17,6 +17,7 @@ add_library(cosim_scene STATIC
   schema_doc.cpp
   selectors.cpp
   spec.cpp
+  sweep_grid.cpp
   validator.cpp
   yaml_file_reader.cpp
   yaml_tree.cpp
