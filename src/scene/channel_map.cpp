@@ -18,35 +18,67 @@ const MarkerColumns* ChannelMap::find_marker(const std::string& name) const {
   return nullptr;
 }
 
+const MarkerColumns* ChannelMap::find_displacement(const std::string& name) const {
+  for (const auto& d : displacements)
+    if (d.name == name) return &d;
+  return nullptr;
+}
+
 ChannelMap load_channel_map(const std::string& path) {
   MapReader r{path};
   const YAML::Node root = scene_detail::load_yaml_file(path, "channel map");
   ChannelMap m;
   m.file = path;
-  r.only_keys(root, "", {"time_column", "markers", "channel", "frame", "release"});
+  r.only_keys(root, "", {"time_column", "markers", "displacements", "channel", "frame", "release"});
   if (const YAML::Node n = root["time_column"]) {
     m.time_column = r.string(n, "time_column");
     m.time_where = r.where(n);
   } else {
     m.time_where = path + " (default time_column)";
   }
-  const YAML::Node markers = r.required(root, "", "markers");
-  if (!markers.IsMap() || markers.size() == 0)
-    r.fail(markers, "markers", "must be a mapping of marker names to [x, y, z] columns");
-  for (const auto& kv : markers) {
-    const std::string name = kv.first.as<std::string>();
-    const std::string key = "markers." + name;
-    if (!kv.second.IsSequence() || kv.second.size() != 3) r.fail(kv.second, key, "must be a list of 3 column names");
-    MarkerColumns mc{name, {}, r.where(kv.second)};
-    for (int c = 0; c < 3; ++c) mc.columns[c] = r.string(kv.second[c], key + "." + std::to_string(c));
-    m.markers.push_back(mc);
+  if (!root["markers"] && !root["displacements"]) r.fail(root, "markers", "missing (or give displacements)");
+  if (const YAML::Node markers = root["markers"]) {
+    if (!markers.IsMap() || markers.size() == 0)
+      r.fail(markers, "markers", "must be a mapping of marker names to [x, y, z] columns");
+    for (const auto& kv : markers) {
+      const std::string name = kv.first.as<std::string>();
+      const std::string key = "markers." + name;
+      if (!kv.second.IsSequence() || kv.second.size() != 3) r.fail(kv.second, key, "must be a list of 3 column names");
+      MarkerColumns mc{name, {}, r.where(kv.second)};
+      for (int c = 0; c < 3; ++c) mc.columns[c] = r.string(kv.second[c], key + "." + std::to_string(c));
+      m.markers.push_back(mc);
+    }
+  }
+  if (const YAML::Node displacements = root["displacements"]) {
+    if (!displacements.IsMap() || displacements.size() == 0)
+      r.fail(displacements, "displacements", "must map names to {x: column, y: column, z: column} (any of them)");
+    for (const auto& kv : displacements) {
+      const std::string name = kv.first.as<std::string>();
+      const std::string key = "displacements." + name;
+      r.only_keys(kv.second, key, {"x", "y", "z"});
+      if (kv.second.size() == 0) r.fail(kv.second, key, "names no column (give x, y or z)");
+      MarkerColumns dc{name, {}, r.where(kv.second)};
+      for (int c = 0; c < 3; ++c)
+        if (const YAML::Node col = kv.second[std::string(1, static_cast<char>('x' + c))])
+          dc.columns[c] = r.string(col, key + "." + static_cast<char>('x' + c));
+      m.displacements.push_back(dc);
+    }
   }
   const YAML::Node channel = r.required(root, "", "channel");
-  r.only_keys(channel, "channel", {"marker", "probe", "components"});
-  const YAML::Node marker = r.required(channel, "channel", "marker");
-  m.channel_marker = r.string(marker, "channel.marker");
-  if (!m.find_marker(m.channel_marker))
-    r.fail(marker, "channel.marker", "no marker \"" + m.channel_marker + "\" under markers");
+  r.only_keys(channel, "channel", {"marker", "displacement", "probe", "components"});
+  if (channel["marker"] && channel["displacement"])
+    r.fail(channel, "channel", "give marker or displacement, not both");
+  if (const YAML::Node displacement = channel["displacement"]) {
+    m.channel_is_displacement = true;
+    m.channel_marker = r.string(displacement, "channel.displacement");
+    if (!m.find_displacement(m.channel_marker))
+      r.fail(displacement, "channel.displacement", "no entry \"" + m.channel_marker + "\" under displacements");
+  } else {
+    const YAML::Node marker = r.required(channel, "channel", "marker");
+    m.channel_marker = r.string(marker, "channel.marker");
+    if (!m.find_marker(m.channel_marker))
+      r.fail(marker, "channel.marker", "no marker \"" + m.channel_marker + "\" under markers");
+  }
   const YAML::Node probe = r.required(channel, "channel", "probe");
   m.channel_probe = r.string(probe, "channel.probe");
   m.channel_probe_where = r.where(probe);
@@ -59,6 +91,17 @@ ChannelMap load_channel_map(const std::string& path) {
         r.fail(list[i], "channel.components." + std::to_string(i), "\"" + c + "\" is not one of: x, y, z");
       m.components[static_cast<std::size_t>(c[0] - 'x')] = true;
     }
+  }
+  if (m.channel_is_displacement) {
+    // Only the components the record holds can be compared.
+    const MarkerColumns& d = *m.find_displacement(m.channel_marker);
+    if (!channel["components"])
+      for (int c = 0; c < 3; ++c) m.components[static_cast<std::size_t>(c)] = !d.columns[c].empty();
+    for (int c = 0; c < 3; ++c)
+      if (m.components[static_cast<std::size_t>(c)] && d.columns[c].empty())
+        r.fail(channel["components"], "channel.components",
+               std::string("component ") + static_cast<char>('x' + c) + " is compared but displacements." +
+                   m.channel_marker + " has no " + static_cast<char>('x' + c) + " column");
   }
 
   const YAML::Node frame = r.required(root, "", "frame");
@@ -118,7 +161,7 @@ ChannelMap load_channel_map(const std::string& path) {
   }
   if (const YAML::Node n = release["baseline_s"]) {
     m.baseline_s = r.number(n, "release.baseline_s");
-    if (m.baseline_s <= 0.0) r.fail(n, "release.baseline_s", "must be > 0 s");
+    if (m.baseline_s < 0.0) r.fail(n, "release.baseline_s", "must be >= 0 s (0: the first frame is the rest)");
   }
   return m;
 }

@@ -9,9 +9,13 @@
 //   markers:                       # measured points: their x, y, z columns (m)
 //     m0: [m0_x_m, m0_y_m, m0_z_m]
 //     ...
+//   displacements:                 # optional (instead of or beside markers): columns that
+//     tip: {y: tip_y_m}            # hold a displacement, any of x, y, z (m)
 //   channel: {marker: m0, probe: m0, components: [z]}   # the compared marker, the scene
 //                                  # probe it matches, and the compared scene-frame
-//                                  # components of its displacement (default [x, y, z])
+//                                  # components of its displacement (default [x, y, z]);
+//                                  # or {displacement: tip, probe: ...} (default: the
+//                                  # components it has)
 //   frame:                         # measurement frame -> scene frame
 //     fit: rigid                   # rigid: Kabsch fit of `markers` at rest onto `nominal`;
 //                                  # identity: the CSV is already in the scene frame
@@ -24,7 +28,8 @@
 //     detect: displacement         # displacement: first frame whose channel is more than
 //                                  # threshold_m from its rest position; time: at time_s
 //     threshold_m: 0.0005
-//     baseline_s: 0.3              # rest position = mean over the first baseline_s
+//     baseline_s: 0.3              # rest position = mean over the first baseline_s (0:
+//                                  # the first frame)
 //     time_s: 0.72                 # detect: time
 //
 // Errors are app::Error with `file:line:column`, the key and what is wrong (a missing
@@ -47,7 +52,11 @@ struct ChannelMap {
   std::string time_column = "t_s";
   std::string time_where;
   std::vector<MarkerColumns> markers;
-  std::string channel_marker, channel_probe;
+  // Columns that hold a displacement directly (scene frame after the frame fit, m):
+  // an empty column name is a component the record does not have.
+  std::vector<MarkerColumns> displacements;
+  bool channel_is_displacement = false;  // channel.displacement rather than channel.marker
+  std::string channel_marker, channel_probe;  // channel_marker: the marker or displacement name
   std::string channel_probe_where;                   // file:line:col of channel.probe
   std::array<bool, 3> components{true, true, true};  // compared x, y, z (scene frame)
   enum class Frame { Rigid, Identity } frame = Frame::Rigid;
@@ -62,6 +71,7 @@ struct ChannelMap {
   double release_time_s = 0.0;
 
   const MarkerColumns* find_marker(const std::string& name) const;
+  const MarkerColumns* find_displacement(const std::string& name) const;
 };
 
 // Reads and checks a map file (app::Error with file:line:column and the key).

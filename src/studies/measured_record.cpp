@@ -113,9 +113,11 @@ MeasuredChannel read_measured_channel(const std::string& csv_path, const Channel
       throw DataError(csv_path, static_cast<int>(k + 2), static_cast<int>(table.column(map.time_column, "") + 1),
                       map.time_column + " = " + std::to_string(time[k]) +
                           " does not increase (previous row: " + std::to_string(time[k - 1]) + ")");
+  const std::vector<double> zeros(table.rows(), 0.0);  // a displacement component the record lacks
   auto marker_series = [&](const MarkerColumns& mc) {
     std::array<const std::vector<double>*, 3> cols;
-    for (int c = 0; c < 3; ++c) cols[c] = &table.values[table.column(mc.columns[c], mc.where)];
+    for (int c = 0; c < 3; ++c)
+      cols[c] = mc.columns[c].empty() ? &zeros : &table.values[table.column(mc.columns[c], mc.where)];
     return cols;
   };
   auto position = [](const std::array<const std::vector<double>*, 3>& cols, std::size_t k) {
@@ -155,7 +157,8 @@ MeasuredChannel read_measured_channel(const std::string& csv_path, const Channel
   }
 
   // Rest position, release, displacement in the scene frame.
-  const auto cols = marker_series(*map.find_marker(map.channel_marker));
+  const auto cols = marker_series(map.channel_is_displacement ? *map.find_displacement(map.channel_marker)
+                                                               : *map.find_marker(map.channel_marker));
   const double baseline_end = time.front() + map.baseline_s;
   Eigen::Vector3d rest = Eigen::Vector3d::Zero();
   std::size_t rest_count = 0;
@@ -168,7 +171,8 @@ MeasuredChannel read_measured_channel(const std::string& csv_path, const Channel
     while (k < rows && (position(cols, k) - rest).norm() <= map.release_threshold_m) ++k;
     if (k == rows)
       throw DataError(csv_path, 0, 0,
-                      "release not found: marker " + map.channel_marker + " never moves more than " +
+                      "release not found: " + std::string(map.channel_is_displacement ? "displacement " : "marker ") +
+                          map.channel_marker + " never moves more than " +
                           std::to_string(map.release_threshold_m) + " m from its rest position");
     // The last frame still within the threshold: the release happened after it.
     out.release_time_s = time[k > 0 ? k - 1 : 0];

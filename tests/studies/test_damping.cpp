@@ -94,6 +94,40 @@ TEST(DampingCritical, SdofDetectableZeta) {
   EXPECT_NEAR(sdof_detectable_zeta(1e-30, 2.0), std::sqrt(1 - 1.0 / 16.0), 1e-12);
 }
 
+// A finger rig's record: the tip's y displacement against time, already in the scene
+// frame (no markers, no frame fit), released at t = 0 with no rest baseline.
+TEST(MeasuredRecord, ADisplacementColumnIsTheChannelInTheSceneFrame) {
+  TempDir dir("cosim-record");
+  std::ofstream(dir.path() / "tip.csv") << "t_s,tip_y_m\n0,0\n0.001,-0.0004\n0.002,-0.0011\n0.003,-0.0015\n";
+  auto write_map = [&](const std::string& channel) {
+    std::ofstream(dir.path() / "map.yaml") << "time_column: t_s\n"
+                                              "displacements:\n  tip: {y: tip_y_m}\n"
+                                           << channel
+                                           << "frame: {fit: identity}\n"
+                                              "release: {detect: time, time_s: 0, baseline_s: 0}\n";
+    return (dir.path() / "map.yaml").string();
+  };
+  const ChannelMap map = load_channel_map(write_map("channel: {displacement: tip, probe: finger_tip}\n"));
+  EXPECT_TRUE(map.channel_is_displacement);
+  EXPECT_EQ(map.components, (std::array<bool, 3>{false, true, false})) << "the components the record has";
+  const MeasuredChannel record = read_measured_channel((dir.path() / "tip.csv").string(), map);
+  ASSERT_EQ(record.time_s.size(), 4u);
+  EXPECT_DOUBLE_EQ(record.time_s[2], 0.002);
+  EXPECT_DOUBLE_EQ(record.displacement_m[2][1], -0.0011);
+  EXPECT_DOUBLE_EQ(record.displacement_m[2][0], 0.0);
+  EXPECT_DOUBLE_EQ(record.displacement_m[2][2], 0.0);
+  // Comparing a component the record lacks, or naming no entry, is refused with the line.
+  try {
+    load_channel_map(write_map("channel: {displacement: tip, probe: finger_tip, components: [x, y]}\n"));
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("map.yaml:4:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("has no x column"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_channel_map(write_map("channel: {displacement: tap, probe: finger_tip}\n")), Error);
+  EXPECT_THROW(load_channel_map(write_map("channel: {displacement: tip, marker: tip, probe: finger_tip}\n")), Error);
+}
+
 TEST(RigidFrameFit, RecoversARotationAndTranslation) {
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())).toRotationMatrix();
   const Eigen::Vector3d t(0.1, -0.2, 0.3);
