@@ -30,6 +30,7 @@ description: clamped 30 x 30 x 100 mm Dragon Skin 10 beam released under gravity
 
 parameters:
   load.mass_kg: 0.0        # weight on the free end (kg): 0 gravity case, 0.052 load52
+  load.mass_factor: 1.0    # true / stated load mass (the diagnosis's load_mass effect, scenes/effects/beam.yaml)
 
 simulation:
   end_time_s: 4.5
@@ -44,7 +45,7 @@ fe_bodies:
     constraints:
       fixed: ["x<=-0.1"]
     point_masses:
-      - {node_set: "x>=0", mass_kg: "${load.mass_kg}"}
+      - {node_set: "x>=0", mass_kg: "${load.mass_kg * load.mass_factor}"}
 
 # The markers' nominal positions (m, beam frame); each probe is the mesh node nearest
 # to its marker (markers stand a few mm off the surface).

@@ -101,6 +101,7 @@ cosim_app_test_suite(studies cosim_studies
   studies/test_timestep.cpp
 )
 cosim_app_test_suite(diagnosis cosim_diagnosis
+  diagnosis/test_diagnose.cpp
   diagnosis/test_gap.cpp
 )
 cosim_app_test_suite(cli cosim_cli

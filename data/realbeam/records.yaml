@@ -9,3 +9,4 @@ diagnose:
 heldout:
   - {file: gravity_b.csv, set: {load.mass_kg: 0}}
   - {file: load52_b.csv, set: {load.mass_kg: 0.052}}
+effects: ../../scenes/effects/beam.yaml

@@ -17,8 +17,11 @@
 #include "src/cli/commands.hpp"
 #include "src/cli/study_flags.hpp"
 #include "src/common/json.hpp"
+#include "src/common/text.hpp"
+#include "src/diagnosis/diagnose.hpp"
 #include "src/diagnosis/evaluate.hpp"
 #include "src/io/output_files.hpp"
+#include "src/run/signal_stop.hpp"
 
 namespace cosim::app {
 namespace {
@@ -30,7 +33,7 @@ using diagnosis::RecordEvaluation;
 
 struct EvaluateCommand {
   std::string records, out;
-  std::vector<std::string> overrides;
+  std::vector<std::string> overrides, roles;
   bool json = false;
 };
 
@@ -91,7 +94,10 @@ Json record_json(const RecordEvaluation& r) {
     j.set("failure", r.failure);
     return j;
   }
-  j.set("t0_s", r.compared.t0_s).set("rms_m", r.compared.rms_m).set("gap", gap_json(r.gap));
+  j.set("t0_s", r.compared.t0_s)
+      .set("rms_m", r.compared.rms_m)
+      .set("samples", static_cast<long>(r.compared.time_s.size()))
+      .set("gap", gap_json(r.gap));
   return j;
 }
 
@@ -100,7 +106,8 @@ void run_evaluate(const EvaluateCommand& c) {
   const RecordsFile file = load_records_file(c.records);
   diagnosis::EvaluateOptions options;
   options.overrides = c.overrides;
-  diagnosis::prepare_records(file, c.overrides);  // throws the reading errors now
+  options.roles = c.roles;
+  diagnosis::prepare_records(file, c.overrides, c.roles);  // throws the reading errors now
   fs::path dir;
   if (!c.out.empty()) dir = prepare_out_dir(c.out, "--out");
 
@@ -155,12 +162,100 @@ void run_evaluate(const EvaluateCommand& c) {
                         " record runs failed (see \"failure\" per record)" + (c.json ? "" : "; rerun with --json"));
 }
 
+struct DiagnoseCommand {
+  diagnosis::DiagnoseOptions options;
+  bool json = false;
+};
+
+// report.md: the verdict, where, the ranking and the gap before and after, in words.
+std::string markdown_report(const Json& r) {
+  auto text = [&](const Json* j) { return j ? j->scalar_text().value_or(j->dump(0)) : std::string(); };
+  auto mm = [&](const Json* j) {
+    const auto v = j ? j->number() : std::nullopt;
+    return v ? format_number(*v * 1e3, 4) + " mm" : std::string("-");
+  };
+  auto percent = [&](const Json* j) {
+    const auto v = j ? j->number() : std::nullopt;
+    return v ? format_number(100.0 * *v, 3) + "%" : std::string("-");
+  };
+  std::string md = "# Sim-to-real diagnosis\n\n";
+  md += "Records: `" + text(r.find("records")) + "`; effects: `" + text(r.find("effects")) + "`.\n\n";
+  md += "**Verdict: " + text(r.find("verdict")) + "**";
+  if (const Json* b = r.find("best"); b && b->scalar_text() && !b->scalar_text()->empty())
+    md += " (best: `" + text(b) + "`)";
+  md += "\n\n";
+  if (const Json* d = r.find("description"); d && !text(d).empty()) md += "Residual: " + text(d) + ".\n\n";
+  const Json* where = r.find("where");
+  if (where && where->members())
+    md += "Where (first diagnosed record, calibrated baseline): window `" + text(where->find("window")) + "`, band `" +
+          text(where->find("band")) + "`, feature `" + text(where->find("feature")) + "`, onset " +
+          text(where->find("onset_s")) + " s.\n\n";
+  md += "Calibrated: `" + text(r.find("calibrated")) + "` (calibration RMS " + mm(r.find("calibration_rms_m")) +
+        ").\n\n| effect | value | interval | screen | shrinkage (diagnosed) | shrinkage (held out) "
+        "|\n|---|---|---|---|---|---|\n";
+  if (const Json* ranking = r.find("ranking"); ranking && ranking->items())
+    for (const Json& e : *ranking->items())
+      md += "| " + text(e.find("effect")) + " | " + text(e.find("value")) + " | " + e.find("interval")->dump(0) +
+            " | " + format_number(e.find("screen_score")->number().value_or(0.0), 3) + " | " +
+            percent(e.find("shrinkage")) + " | " + percent(e.find("heldout_shrinkage")) + " |\n";
+  const Json* before = r.find("gap_before");
+  const Json* after = r.find("gap_after");
+  md += "\nGap (RMS): diagnosed " + mm(before->find("diagnose_rms_m")) + " -> " + mm(after->find("diagnose_rms_m")) +
+        ", held out " + mm(before->find("heldout_rms_m")) + " -> " + mm(after->find("heldout_rms_m")) + " (with `" +
+        text(after->find("effect")) + "`).\n";
+  if (const Json* c = r.find("collinear"); c && c->items() && !c->items()->empty())
+    md += "\nIndistinguishable on these records (|cos| of the signatures): " + c->dump(0) + "\n";
+  md += "\n" + text(r.find("runs")) + " runs (" + text(r.find("failed_runs")) + " failed), " +
+        format_number(r.find("wall_s")->number().value_or(0.0), 3) + " s.\n";
+  return md;
+}
+
+void run_diagnose(DiagnoseCommand& c) {
+  if (c.options.jobs < 1) throw InvalidStudyInput("jobs", "must be >= 1, got " + std::to_string(c.options.jobs));
+  const fs::path dir = prepare_out_dir(c.options.out, "--out");
+  c.options.out = dir.string();
+  SignalStopScope signals;
+  c.options.stop = SignalStopScope::token_flag();
+  if (!c.json) c.options.log = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
+  const Json report = diagnosis::diagnose(c.options);
+  write_file_atomically(dir / "diagnosis.json", report.dump() + "\n");
+  write_file_atomically(dir / "report.md", markdown_report(report));
+  if (c.json) {
+    std::printf("%s\n", report.dump().c_str());
+  } else {
+    std::printf("%s", markdown_report(report).c_str());
+  }
+}
+
 }  // namespace
 
 void register_diagnose_command(CLI::App& app) {
   CLI::App* diagnose =
       app.add_subcommand("diagnose", "Sim-to-real gap diagnosis on measured records (records file, YAML)");
-  diagnose->require_subcommand(1);
+  diagnose->require_subcommand(0, 1);
+  auto dc = std::make_shared<DiagnoseCommand>();
+  diagnose->add_option("records", dc->options.records, "records file (YAML)");
+  diagnose->add_option("--effects", dc->options.effects, "effect library (YAML; default: the records file's effects)");
+  diagnose->add_option("--set", dc->options.overrides, "override a scene key in every run: dotted.key=value")
+      ->allow_extra_args(false);
+  diagnose->add_option("--jobs", dc->options.jobs, "worker processes")->capture_default_str();
+  diagnose->add_option("--out", dc->options.out, "output directory: diagnosis.json, report.md, runs/");
+  diagnose->add_option("--max-calibration-runs", dc->options.max_calibration_runs, "runs of the calibration")
+      ->capture_default_str();
+  diagnose->add_option("--fit-top", dc->options.fit_top, "effects fitted with the full simulator")
+      ->capture_default_str();
+  diagnose->add_option("--fit-runs", dc->options.fit_runs, "candidates per fitted effect")->capture_default_str();
+  diagnose
+      ->add_option("--explained-shrinkage", dc->options.explained_shrinkage,
+                   "held-out shrinkage from which a gap is explained")
+      ->capture_default_str();
+  diagnose->add_flag("--json", dc->json, "print only JSON on stdout");
+  diagnose->callback([diagnose, dc]() {
+    if (!diagnose->get_subcommands().empty()) return;
+    if (dc->options.records.empty()) throw Error({}, "diagnose: give a records file (or a subcommand: evaluate)");
+    if (dc->options.out.empty()) throw Error({}, "--out: required");
+    with_flag_names([&] { run_diagnose(*dc); }, {{"max_calibration_runs", "--max-calibration-runs"}});
+  });
   auto ev = std::make_shared<EvaluateCommand>();
   CLI::App* evaluate = diagnose->add_subcommand(
       "evaluate",
@@ -170,9 +265,11 @@ void register_diagnose_command(CLI::App& app) {
       ->required();
   evaluate->add_option("--set", ev->overrides, "override a scene key on every record: dotted.key=value (repeatable)")
       ->allow_extra_args(false);
+  evaluate->add_option("--role", ev->roles, "only the records of this role: calibrate, diagnose, heldout (repeatable)")
+      ->allow_extra_args(false);
   evaluate->add_option("--out", ev->out, "write evaluate.json and <role>_<index>.csv (t, measured, simulated) here");
   evaluate->add_flag("--json", ev->json, "print only JSON on stdout");
-  evaluate->callback([ev]() { with_flag_names([&] { run_evaluate(*ev); }); });
+  evaluate->callback([ev]() { with_flag_names([&] { run_evaluate(*ev); }, {{"roles", "--role"}}); });
 }
 
 }  // namespace cosim::app

@@ -47,6 +47,19 @@ void newline(std::string& out, int indent, int depth) {
 }
 }  // namespace
 
+const Json* Json::find(const std::string& key) const {
+  if (const Object* o = members())
+    for (const auto& [k, v] : *o)
+      if (k == key) return &v;
+  return nullptr;
+}
+
+std::optional<double> Json::number() const {
+  if (const auto* i = std::get_if<std::int64_t>(&value_)) return static_cast<double>(*i);
+  if (const double* d = std::get_if<double>(&value_)) return *d;
+  return std::nullopt;
+}
+
 std::optional<std::string> Json::scalar_text() const {
   if (std::holds_alternative<Array>(value_) || std::holds_alternative<Object>(value_)) return std::nullopt;
   if (const auto* text = std::get_if<std::string>(&value_)) return *text;

@@ -45,6 +45,12 @@ class Json {
   std::string dump(int indent = 2) const;
   // The members of an object value, in order (null for the other kinds).
   const Object* members() const { return std::get_if<Object>(&value_); }
+  // The elements of an array value (null for the other kinds).
+  const Array* items() const { return std::get_if<Array>(&value_); }
+  // The member `key` of an object value (null when absent or not an object).
+  const Json* find(const std::string& key) const;
+  // A number value (an integer converted), nullopt for the other kinds.
+  std::optional<double> number() const;
   // A number, boolean or string as the text of one table cell (numbers as dump() writes
   // them, strings unquoted, null ""); nullopt for arrays and objects.
   std::optional<std::string> scalar_text() const;

@@ -1,5 +1,6 @@
 #include "src/diagnosis/evaluate.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "src/model/model_error.hpp"
@@ -7,13 +8,19 @@
 #include "src/scene/channel_map.hpp"
 #include "src/scene/parser.hpp"
 #include "src/studies/damping.hpp"
+#include "src/studies/study_input.hpp"
 
 namespace cosim::app::diagnosis {
 
-std::vector<PreparedRecord> prepare_records(const RecordsFile& file, const std::vector<std::string>& overrides) {
+std::vector<PreparedRecord> prepare_records(const RecordsFile& file, const std::vector<std::string>& overrides,
+                                            const std::vector<std::string>& roles) {
+  for (const std::string& role : roles)
+    if (role != "calibrate" && role != "diagnose" && role != "heldout")
+      throw InvalidStudyInput("roles", "\"" + role + "\" is not one of: calibrate, diagnose, heldout");
   const ChannelMap map = load_channel_map(file.map);
   std::vector<PreparedRecord> out;
   for (const RecordEntry* e : file.all()) {
+    if (!roles.empty() && std::find(roles.begin(), roles.end(), e->role) == roles.end()) continue;
     PreparedRecord p;
     p.entry = *e;
     p.overrides = e->overrides;
@@ -61,7 +68,7 @@ RecordEvaluation evaluate_record(const PreparedRecord& p, double t0_max_s, doubl
 EvaluationResult evaluate_records(const RecordsFile& file, const EvaluateOptions& o,
                                   const std::function<void(const RecordEvaluation&)>& on_record) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<PreparedRecord> prepared = prepare_records(file, o.overrides);
+  const std::vector<PreparedRecord> prepared = prepare_records(file, o.overrides, o.roles);
   EvaluationResult result;
   for (const PreparedRecord& p : prepared) {
     result.records.push_back(evaluate_record(p, file.t0_max_s, file.sample_every_s, o));

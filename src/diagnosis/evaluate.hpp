@@ -24,6 +24,7 @@ namespace cosim::app::diagnosis {
 
 struct EvaluateOptions {
   std::vector<std::string> overrides;  // "k=v", after each record's own
+  std::vector<std::string> roles;      // the roles evaluated ("calibrate", ...); empty = all
   GapOptions gap;
   RingDownOptions ring_down;
 };
@@ -55,7 +56,10 @@ struct PreparedRecord {
   std::size_t probe = 0;
   MeasuredChannel record;
 };
-std::vector<PreparedRecord> prepare_records(const RecordsFile& file, const std::vector<std::string>& overrides);
+// `roles` empty = every record; a role that is not one of calibrate, diagnose, heldout
+// is an InvalidStudyInput ("roles").
+std::vector<PreparedRecord> prepare_records(const RecordsFile& file, const std::vector<std::string>& overrides,
+                                            const std::vector<std::string>& roles = {});
 
 // Runs and compares one prepared record.
 RecordEvaluation evaluate_record(const PreparedRecord& prepared, double t0_max_s, double sample_every_s,

@@ -4,6 +4,7 @@ add_library(cosim_scene STATIC
   archive.cpp
   channel_map.cpp
   conditions.cpp
+  effect_library.cpp
   finger_recipe.cpp
   json_writer.cpp
   overrides.cpp

@@ -77,7 +77,7 @@ std::vector<const RecordEntry*> RecordsFile::all() const {
 RecordsFile load_records_file(const std::string& path) {
   const scene_detail::YamlFileReader r{path};
   const YAML::Node root = scene_detail::load_yaml_file(path, "records file");
-  r.only_keys(root, "", {"scene", "map", "calibrate", "diagnose", "heldout", "align", "sample_every_s"});
+  r.only_keys(root, "", {"scene", "map", "effects", "calibrate", "diagnose", "heldout", "align", "sample_every_s"});
   RecordsFile f;
   f.file = path;
   const YAML::Node scene = r.required(root, "", "scene");
@@ -86,6 +86,7 @@ RecordsFile load_records_file(const std::string& path) {
   const YAML::Node map = r.required(root, "", "map");
   f.map = resolve_file(r, map, "map", "the channel map");
   f.map_where = r.where(map);
+  if (const YAML::Node effects = root["effects"]) f.effects = resolve_file(r, effects, "effects", "the effect library");
   f.calibrate = read_role(r, root, "calibrate");
   f.diagnose = read_role(r, root, "diagnose");
   f.heldout = read_role(r, root, "heldout");

@@ -9,6 +9,7 @@
 //   calibrate: [{file: realbeam/gravity_a.csv, set: {load.mass_kg: 0}}]
 //   diagnose:  [{file: realbeam/load52_a.csv,  set: {load.mass_kg: 0.052}}]
 //   heldout:   [{file: realbeam/load52_b.csv,  set: {load.mass_kg: 0.052}}]
+//   effects: ../../scenes/effects/beam.yaml  # optional: the rig's effect library
 //   align: {t0_max_s: 0.05}              # optional: the time-offset search (s)
 //   sample_every_s: 1.0e-3               # optional: the simulated probe's sampling (s)
 //
@@ -35,6 +36,7 @@ struct RecordsFile {
   std::string file;
   std::string scene, scene_where;  // resolved path, and where the records file names it
   std::string map, map_where;
+  std::string effects;  // resolved path of the effect library ("" = not named)
   std::vector<RecordEntry> calibrate, diagnose, heldout;
   double t0_max_s = 0.05;        // |t0| bound of the alignment's time offset (s), >= 0
   double sample_every_s = 1e-3;  // simulated probe sampling (s), > 0
