@@ -12,9 +12,12 @@ add_library(cosim_fe STATIC
   mesh_io_msh.cpp
   mesh_quality.cpp
   modal.cpp
+  model_step.cpp
   model.cpp
   solid_elements.cpp
   stable_time_step.cpp
-  stiffness.cpp)
+  stiffness.cpp
+  supports.cpp
+  time_history.cpp)
 target_include_directories(cosim_fe PUBLIC ${PROJECT_SOURCE_DIR} ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(cosim_fe PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX cosim_state)

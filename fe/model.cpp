@@ -298,6 +298,7 @@ void Model::initialize() {
     require(mass_[i] > 0.0, "mesh", "node " + std::to_string(i) + " belongs to no element and has no mass");
     inverse_mass_[i] = 1.0 / mass_[i];
   }
+  check_supports();
 
   // Multi-threaded loops write per-corner forces and gather them per node in
   // element order, so the sum order, and hence the result, equals the serial one.
@@ -344,6 +345,7 @@ void Model::initialize() {
   energies_ = EnergyReport{};
   energies_.kinetic = kinetic;
   energies_.internal = elastic_energy_ + nodal_volumetric_energy_;
+  if (!elastic_supports_.empty()) energies_.internal += evaluate_support_forces();
   energies_.hourglass = hourglass_stored_;
   energies_.initial_total = kinetic + energies_.internal + energies_.hourglass;
   energies_.peak = std::max({std::abs(kinetic), std::abs(energies_.internal), std::abs(energies_.hourglass)});
@@ -558,7 +560,7 @@ void Model::compute_internal_forces() {
     const double xi = beta / dt_c;
     dt = dt_c * (std::sqrt(1.0 + xi * xi) - xi);
   }
-  stable_step_ = options_.time_step_scale * dt;
+  stable_step_ = options_.time_step_scale * with_support_frequency(dt);
 }
 
 void Model::update_global_estimate(bool warm) {
@@ -672,91 +674,6 @@ double Model::estimate_max_frequency(bool warm) {
   return quotient > 0.0 ? std::sqrt(quotient) : 0.0;
 }
 
-void Model::step(double dt) {
-  require(initialized_, "model", "initialize() must be called before step()");
-  require(dt > 0.0 && std::isfinite(dt), "dt", [dt] { return "time step must be > 0 s, got " + std::to_string(dt); });
-  const double dt_avg = 0.5 * (previous_dt_ + dt);
-  const double alpha = options_.rayleigh.alpha;
-  const double damp_minus = 1.0 - 0.5 * alpha * dt_avg;
-  const double inv_damp_plus = 1.0 / (1.0 + 0.5 * alpha * dt_avg);  // divisions hoisted out of the node loop
-  const Index n = num_nodes();
-  const double t_next = time_ + dt;
-
-  std::vector<RigidPose>& poses = pose_scratch_;
-  poses.resize(prescribed_.size());
-  for (std::size_t k = 0; k < prescribed_.size(); ++k) poses[k] = prescribed_[k].pose(t_next);
-
-  // Work of step n uses the mid-velocity (v_{n-1/2} + v_{n+1/2}) / 2 over dt_avg: with
-  // it, 1/2 m (v_{n+1/2}^2 - v_{n-1/2}^2) = (f - alpha m v_mid) . v_mid dt_avg holds
-  // exactly, so only the elastic energy's quadrature error shows in the balance.
-  // Relative damping: the reference velocity at the node, mid-step.
-  const bool relative = alpha > 0.0 && static_cast<bool>(damping_reference_);
-  const RigidVelocity reference = relative ? damping_reference_(time_ + 0.5 * dt) : RigidVelocity{};
-  double kinetic = 0.0, external = 0.0, alpha_work = 0.0, finite_probe = 0.0;
-  for (Index i = 0; i < n; ++i) {
-    const double m = mass_[i], inv_m = inverse_mass_[i];
-    const int pi = prescribed_index_[i];
-    Vec3 target;
-    if (pi >= 0) target = poses[pi].rotation * Vec3(mesh_.x[i], mesh_.y[i], mesh_.z[i]) + poses[pi].translation;
-    Vec3 v_ref = Vec3::Zero();
-    if (relative) v_ref = reference.at(Vec3(x_[0][i], x_[1][i], x_[2][i]));
-    for (int c = 0; c < 3; ++c) {
-      const double v_old = v_[c][i];
-      const double f_ext = f_applied_[c][i] + f_coupling_[c][i] + m * options_.gravity[c];
-      double v_new;
-      if (pi < 0 && !(fixed_mask_[i] >> c & 1u)) {
-        // m (v_new - v_old) / dt_avg = f - alpha m (v_mid - v_ref)
-        v_new = (damp_minus * v_old + dt_avg * ((f_ext - f_int_[c][i]) * inv_m + alpha * v_ref[c])) * inv_damp_plus;
-        const double v_mid = 0.5 * (v_old + v_new);
-        external += f_ext * v_mid * dt_avg;
-        alpha_work += alpha * m * (v_mid - v_ref[c]) * v_mid * dt_avg;
-        x_[c][i] += dt * v_new;
-      } else {
-        // Constraint: v_{n+1/2} from the prescribed position (0 when fixed). Its
-        // reaction r = m (v_new - v_old) / dt_avg - f_ext + f_int is external work.
-        v_new = pi >= 0 ? (target[c] - x_[c][i]) / dt : 0.0;
-        const double v_mid = 0.5 * (v_old + v_new);
-        external += (m * (v_new - v_old) / dt_avg + f_int_[c][i]) * v_mid * dt_avg;
-        if (pi >= 0) x_[c][i] = target[c];
-      }
-      v_[c][i] = v_new;
-      kinetic += 0.5 * m * v_old * v_new;
-      finite_probe += v_new;
-    }
-  }
-  if (!std::isfinite(finite_probe)) check_finite();
-
-  // Report energies at t_n: stored energies at x_n (from the last force evaluation),
-  // works accumulated through step n-1 plus half of step n.
-  const double damping_n = alpha_work + viscous_power_ * dt_avg;
-  const double hourglass_n = hourglass_power_ * dt_avg;
-  const double half = step_count_ == 0 ? 0.0 : 0.5;  // KE_0 is exact: no work yet
-  EnergyReport& E = energies_;
-  E.time = time_;
-  E.kinetic = step_count_ == 0 ? E.kinetic : kinetic;
-  E.internal = elastic_energy_ + nodal_volumetric_energy_;
-  E.hourglass = hourglass_stored_ + work_hourglass_ + half * hourglass_n;
-  E.damping = work_damping_ + half * damping_n;
-  E.external_work = work_external_ + half * external;
-  E.peak = std::max({E.peak, std::abs(E.kinetic), std::abs(E.internal), std::abs(E.hourglass), std::abs(E.damping),
-                     std::abs(E.external_work)});
-  work_external_ += external;
-  work_damping_ += damping_n;
-  work_hourglass_ += hourglass_n;
-
-  previous_dt_ = dt;
-  time_ = t_next;
-  ++step_count_;
-  for (int c = 0; c < 3; ++c) std::fill(f_coupling_[c].begin(), f_coupling_[c].end(), 0.0);
-  // Re-estimate the global factor as the mesh deforms (ModelOptions), then the
-  // forces at the actual state (the estimate's evaluations overwrote them).
-  // The estimate's evaluations see the state advanced over this step without storing it.
-  viscoelastic_dt_ = dt;
-  if (options_.global_step_estimate && step_count_ % options_.global_step_interval == 0) update_global_estimate(true);
-  compute_step_end_forces(dt);
-  require_usable_step();
-}
-
 void Model::compute_step_end_forces(double dt) {
   viscoelastic_dt_ = dt;
   viscoelastic_commit_ = true;
@@ -797,6 +714,14 @@ void Model::visit_state(state::StateArchive& a) {
       a.vector("viscoelastic_state_" + std::to_string(b), block_data_[b].viscoelastic_state);
   // The dissipation power of the last step's end: with a Prony series it depends on the
   // step just taken (its trapezoidal form), which the evaluation below cannot see.
+  // A release's held reactions drive its fade (fe/model_step.cpp).
+  if (!releases_.empty()) {
+    a.components("release_node_reaction", release_node_reaction_);
+    for (std::size_t r = 0; r < releases_.size(); ++r) {
+      a.dense("release_reaction_" + std::to_string(r), releases_[r].reaction);
+      a.dense("release_reaction_at_start_" + std::to_string(r), releases_[r].reaction_at_start);
+    }
+  }
   double viscous_power = viscous_power_;
   a.value("viscous_power", viscous_power);
   if (a.reading()) {

@@ -22,6 +22,7 @@
 #include "fe/mesh.hpp"
 #include "fe/solid_elements.hpp"
 #include "fe/stable_time_step.hpp"
+#include "fe/supports.hpp"
 
 namespace cosim::state {
 class StateArchive;
@@ -181,6 +182,16 @@ class Model {
   // Adds a concentrated mass (kg), e.g. a tip magnet; gravity acts on it too.
   void add_point_mass(Index node, double mass);
   void set_initial_velocity(Index node, const Vec3& velocity);
+  // Holds `nodes` in place (velocity zero) until start_time (s), then releases them
+  // over `duration` (s, 0 = at once): the held reaction fades out as the half-cosine of
+  // fe/supports.hpp (see fe/model_step.cpp).
+  // `name` prefixes errors (the scene key). A node may be in one release only and
+  // neither fixed nor driven (checked by initialize()). Returns the release's index.
+  int release_nodes(const std::vector<Index>& nodes, double start_time, double duration,
+                    const std::string& name = "release");
+  // Ties a node set to the ground through springs and dashpots (fe/supports.hpp);
+  // their stiffness enters the stable step. Returns the support's index.
+  int add_elastic_support(ElasticSupport support);
   // Computes lumped masses, mass scaling, and the forces and stable step at t = 0.
   void initialize();
 
@@ -193,6 +204,21 @@ class Model {
   void step(double dt);
   // Steps until `end_time` with the stable step (last step shortened to land on it).
   void run_until(double end_time);
+  // Scales ModelOptions::gravity from the next step on (a gravity history sets it
+  // before each step); 1 until set.
+  void set_gravity_scale(double scale);
+  double gravity_scale() const { return gravity_scale_; }
+
+  // --- rig supports --------------------------------------------------------------
+  int num_releases() const { return static_cast<int>(releases_.size()); }
+  // Total reaction (N) of release r on the body in the last step, and in the last step
+  // it still held fully (the reaction at its start; zero before the first step).
+  Vec3 release_reaction(int r) const { return releases_.at(static_cast<std::size_t>(r)).reaction; }
+  Vec3 release_reaction_at_start(int r) const { return releases_.at(static_cast<std::size_t>(r)).reaction_at_start; }
+  Index num_released_nodes() const;
+  const std::vector<ElasticSupport>& elastic_supports() const { return elastic_supports_; }
+  // The supports' highest frequency folded into the stable step (rad/s), 0 without.
+  double support_frequency() const { return support_frequency_; }
 
   double time() const { return time_; }
   std::int64_t step_count() const { return step_count_; }
@@ -292,6 +318,14 @@ class Model {
   // compute_internal_forces() as the evaluation that ends a step of `dt` (0 at t = 0):
   // the only one that advances the viscoelastic state.
   void compute_step_end_forces(double dt);
+  // Checks the releases against the constraints and sizes the supports' scratch and
+  // frequency (initialize(), after the masses); fe/model_step.cpp.
+  void check_supports();
+  // The elastic supports' forces at the current state into the scratch; their stored
+  // energy (J).
+  double evaluate_support_forces();
+  // The undamped-and-damped critical step dt_c with the supports' frequency added.
+  double with_support_frequency(double dt_c) const;
   // Appends the frequency-range series to a block's material and scales its moduli.
   void add_frequency_range_series(MaterialParameters& material);
 
@@ -309,6 +343,20 @@ class Model {
   };
   std::vector<Prescribed> prescribed_;
   RigidVelocityFunction damping_reference_;
+  struct Release {
+    double start = 0.0, duration = 0.0;
+    std::string name;
+    Vec3 reaction = Vec3::Zero(), reaction_at_start = Vec3::Zero();
+    double hold = 1.0;  // s(t_n) of the current step
+  };
+  std::vector<Release> releases_;
+  std::vector<int> release_index_;  // per node: -1 or index into releases_ (empty without releases)
+  // Per node: the release's reaction (N) in the last step it held (with releases only).
+  std::array<std::vector<double>, 3> release_node_reaction_;
+  std::vector<ElasticSupport> elastic_supports_;
+  std::array<std::vector<double>, 3> support_spring_force_, support_damper_force_;  // scratch (with supports)
+  double support_frequency_ = 0.0;
+  double gravity_scale_ = 1.0;
   std::vector<int> prescribed_index_;  // -1 or index into prescribed_
 
   // Nodal-pressure tets: nodal reference volume and current volume scratch.

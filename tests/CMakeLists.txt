@@ -43,6 +43,8 @@ cosim_test_suite(fe cosim_fe
   fe/test_stable_time_step.cpp
   fe/test_step_stability.cpp
   fe/test_stiffness.cpp
+  fe/test_supports.cpp
+  fe/test_time_history.cpp
 )
 cosim_test_suite(rigid cosim_rigid
   rigid/test_motion_profile.cpp
