@@ -6,7 +6,7 @@
 
 namespace cosim::fe {
 
-double HistoryView::at(double t) const {
+double TimeHistory::at(double t) const {
   const double tau = t - start;
   if (shape == HistoryShape::Tabulated) {
     if (table.empty()) return 0.0;
@@ -34,7 +34,7 @@ double HistoryView::at(double t) const {
   return 0.0;
 }
 
-double HistoryView::integral() const {
+double TimeHistory::integral() const {
   constexpr double never_ends = std::numeric_limits<double>::infinity();
   switch (shape) {
     case HistoryShape::Constant: return duration > 0.0 ? duration : never_ends;

@@ -10,7 +10,7 @@
 //   tabulated: piecewise linear through the table's (tau_k, g_k) points, the first
 //              value before the first point, the last one held after the last point
 // and g = 0 before start for every shape but tabulated (whose table says what it is).
-// No allocation: the table is read through a span.
+// Built once (the table is copied then); at() does not allocate.
 #include <array>
 #include <span>
 #include <string>
@@ -23,11 +23,11 @@ enum class HistoryShape { Constant, HalfSine, Ramp, Cosine, Tabulated };
 // One point of a tabulated history: {tau (s), g (-)}.
 using HistoryPoint = std::array<double, 2>;
 
-struct HistoryView {
+struct TimeHistory {
   HistoryShape shape = HistoryShape::Constant;
-  double start = 0.0;                   // (s)
-  double duration = 0.0;                // (s), >= 0
-  std::span<const HistoryPoint> table;  // tabulated only
+  double start = 0.0;               // (s)
+  double duration = 0.0;            // (s), >= 0
+  std::vector<HistoryPoint> table;  // tabulated only: times relative to start
 
   // g at time t (s).
   double at(double t) const;

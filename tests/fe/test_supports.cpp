@@ -106,7 +106,7 @@ TEST(GravityHistory, RampMatchesTheModalDuhamelSumOfTheBar) {
   model.initialize();
   const double period = 2 * kPi / bar.omega(1);
   const double T = 1.3 * period;  // residual |sin(1.3 pi)| / (1.3 pi) = 0.198 of mode 1
-  const HistoryView ramp{HistoryShape::Ramp, 0.0, T, {}};
+  const TimeHistory ramp{HistoryShape::Ramp, 0.0, T, {}};
   double worst = 0.0, residual_fe = 0.0, residual_cf = 0.0;
   while (model.time() < T + 3 * period) {
     model.set_gravity_scale(ramp.at(model.time()));
@@ -137,7 +137,7 @@ TEST(GravityHistory, ASlowRampDoesNotOvershoot) {
   model.initialize();
   const double period = 2 * kPi / bar.omega(1);
   const double T = 20.5 * period;  // closed-form residual 1 / (20.5 pi) = 1.6% at most
-  const HistoryView ramp{HistoryShape::Ramp, 0.0, T, {}};
+  const TimeHistory ramp{HistoryShape::Ramp, 0.0, T, {}};
   double largest = 0.0;
   while (model.time() < T + 2 * period) {
     model.set_gravity_scale(ramp.at(model.time()));
@@ -162,7 +162,7 @@ TEST(SupportRelease, HalfCosineReleaseIsTheCosineLoadOnTheFreedBar) {
   released.initialize();
   Model loaded = bar.model();
   loaded.initialize();
-  const HistoryView rise{HistoryShape::Cosine, start, T, {}};
+  const TimeHistory rise{HistoryShape::Cosine, start, T, {}};
   const auto tip = nodes_at(released.mesh(), 0, bar.length);
   const double dt = std::min(released.stable_time_step(), loaded.stable_time_step());
   double worst = 0.0, worst_pair = 0.0;

@@ -12,7 +12,7 @@ namespace {
 
 TEST(TimeHistory, ShapesTakeTheirClosedFormValues) {
   const double pi = std::numbers::pi;
-  HistoryView h{HistoryShape::Cosine, 1.0, 2.0, {}};
+  TimeHistory h{HistoryShape::Cosine, 1.0, 2.0, {}};
   EXPECT_EQ(h.at(0.5), 0.0);
   EXPECT_DOUBLE_EQ(h.at(2.0), 0.5);  // (1 - cos(pi / 2)) / 2
   EXPECT_DOUBLE_EQ(h.at(1.5), (1.0 - std::cos(pi / 4)) / 2);
@@ -34,24 +34,23 @@ TEST(TimeHistory, ShapesTakeTheirClosedFormValues) {
 }
 
 TEST(TimeHistory, TableIsPiecewiseLinearAndHeldAtBothEnds) {
-  const HistoryPoint table[] = {{0.1, 2.0}, {0.2, 4.0}, {0.4, 0.0}};
-  HistoryView h{HistoryShape::Tabulated, 1.0, 0.0, table};  // times relative to start = 1 s
-  EXPECT_EQ(h.at(0.0), 2.0);                                // the first value before the table
+  TimeHistory h{
+      HistoryShape::Tabulated, 1.0, 0.0, {{0.1, 2.0}, {0.2, 4.0}, {0.4, 0.0}}};  // times relative to start = 1 s
+  EXPECT_EQ(h.at(0.0), 2.0);                                                     // the first value before the table
   EXPECT_DOUBLE_EQ(h.at(1.15), 3.0);
   EXPECT_DOUBLE_EQ(h.at(1.3), 2.0);
   EXPECT_EQ(h.at(9.0), 0.0);
   // Trapezoids: but the first value (2) is held before the table: never ends.
   EXPECT_TRUE(std::isinf(h.integral()));
-  const HistoryPoint pulse[] = {{0.0, 0.0}, {0.1, 1.0}, {0.3, 0.0}};
-  h.table = pulse;
+  h.table = {{0.0, 0.0}, {0.1, 1.0}, {0.3, 0.0}};
   EXPECT_DOUBLE_EQ(h.integral(), 0.15);
 }
 
 TEST(TimeHistory, IntegralsOfTheEndingShapes) {
-  EXPECT_DOUBLE_EQ((HistoryView{HistoryShape::HalfSine, 0.0, 0.3, {}}).integral(), 0.6 / std::numbers::pi);
-  EXPECT_DOUBLE_EQ((HistoryView{HistoryShape::Constant, 5.0, 0.3, {}}).integral(), 0.3);
-  EXPECT_TRUE(std::isinf((HistoryView{HistoryShape::Ramp, 0.0, 0.3, {}}).integral()));
-  EXPECT_TRUE(std::isinf((HistoryView{HistoryShape::Cosine, 0.0, 0.3, {}}).integral()));
+  EXPECT_DOUBLE_EQ((TimeHistory{HistoryShape::HalfSine, 0.0, 0.3, {}}).integral(), 0.6 / std::numbers::pi);
+  EXPECT_DOUBLE_EQ((TimeHistory{HistoryShape::Constant, 5.0, 0.3, {}}).integral(), 0.3);
+  EXPECT_TRUE(std::isinf((TimeHistory{HistoryShape::Ramp, 0.0, 0.3, {}}).integral()));
+  EXPECT_TRUE(std::isinf((TimeHistory{HistoryShape::Cosine, 0.0, 0.3, {}}).integral()));
 }
 
 TEST(TimeHistory, BadTablesAreNamed) {
