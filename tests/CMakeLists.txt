@@ -103,6 +103,7 @@ cosim_app_test_suite(cli cosim_cli
   cli/test_cmd_modal.cpp
   cli/test_cmd_run.cpp
   cli/test_cmd_run_restart.cpp
+  cli/test_cmd_run_rig.cpp
   cli/test_cmd_run_stops.cpp
   cli/test_cmd_timestep.cpp
   cli/test_cmd_timing.cpp

@@ -30,6 +30,16 @@ std::string list_key(const std::string& list, std::size_t index, const std::stri
 SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
   const SimulationSpec& sim_spec = spec_.simulation;
 
+  // ---- gravity history (FE bodies; the rigid world's gravity stays constant) ----
+  if (sim_spec.gravity_history) {
+    for (const RigidBodySpec& r : spec_.rigid_bodies)
+      if (r.type == RigidBodyType::Dynamic)
+        throw SceneRuntimeError("simulation.gravity_history", "scales the FE bodies' gravity only, and rigid body \"" +
+                                                                  r.name +
+                                                                  "\" is dynamic (its gravity would stay constant)");
+    gravity_history_ = sim_spec.gravity_history->history();
+  }
+
   // ---- rigid world ----
   rigid::WorldOptions wo;
   wo.gravity = to_vector(sim_spec.gravity);
@@ -143,7 +153,14 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     for (std::size_t s = 0; s < b.loads.size(); ++s)
       loads_.push_back({static_cast<int>(f),
                         select_nodes(mesh, local, b.loads[s].node_set, k + ".loads." + std::to_string(s) + ".node_set"),
-                        b.loads[s]});
+                        b.loads[s], b.loads[s].history(), b.loads[s].amplitude()});
+    std::vector<std::vector<fe::Index>> released, elastic;
+    for (std::size_t s = 0; s < b.constraints.release.size(); ++s)
+      released.push_back(select_nodes(mesh, local, b.constraints.release[s].node_set,
+                                      k + ".constraints.release." + std::to_string(s) + ".node_set"));
+    for (std::size_t s = 0; s < b.constraints.elastic.size(); ++s)
+      elastic.push_back(select_nodes(mesh, local, b.constraints.elastic[s].node_set,
+                                     k + ".constraints.elastic." + std::to_string(s) + ".node_set"));
 
     fe::ModelOptions options;
     options.time_step_scale = sim_spec.dt_scale;
@@ -182,7 +199,11 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
       model.fix_nodes(nodes, m);
       for (fe::Index i : nodes) mask[i] |= static_cast<unsigned char>(m);
     }
+    add_rig_supports(b, k, model, fixed, released, elastic);
     for (fe::Index i : attached) mask[i] = 7;
+    for (std::size_t s = 0; s < released.size(); ++s)
+      if (b.constraints.release[s].start_s > 0.0)
+        for (fe::Index i : released[s]) mask[i] = 7;  // held at the start: no initial velocity
     for (const auto& [nodes, m] : masses)
       for (fe::Index i : nodes) model.add_point_mass(i, m / static_cast<double>(nodes.size()));
     // Initial velocity on the free components only (fixed and attached nodes start at rest).
@@ -477,7 +498,54 @@ void SceneModel::visit_state(state::StateArchive& a) {
   state::StateGroup rng(a, "rng");
 }
 
+void SceneModel::add_rig_supports(const FeBodySpec& b, const std::string& k, fe::Model& model,
+                                  const std::vector<std::vector<fe::Index>>& fixed,
+                                  const std::vector<std::vector<fe::Index>>& released,
+                                  const std::vector<std::vector<fe::Index>>& elastic) {
+  if (released.empty() && elastic.empty()) return;
+  // Which key holds each node first: a node held by a fixed set and a release (or by
+  // two releases) is refused naming both.
+  std::vector<std::string> holder(static_cast<std::size_t>(model.num_nodes()));
+  for (std::size_t s = 0; s < fixed.size(); ++s)
+    for (fe::Index i : fixed[s]) holder[static_cast<std::size_t>(i)] = k + ".constraints.fixed." + std::to_string(s);
+  for (std::size_t s = 0; s < released.size(); ++s) {
+    const std::string key = k + ".constraints.release." + std::to_string(s);
+    if (released[s].empty()) throw SceneRuntimeError(key + ".node_set", "selects no node");
+    for (fe::Index i : released[s]) {
+      std::string& h = holder[static_cast<std::size_t>(i)];
+      if (!h.empty() && h != key)
+        throw SceneRuntimeError(key + ".node_set", "node " + std::to_string(i) + " is also held by " + h +
+                                                       " (a node is fixed or released, and by one release only)");
+      h = key;
+    }
+    const ReleaseSpec& r = b.constraints.release[s];
+    try {
+      model.release_nodes(released[s], r.start_s, r.duration_s, key);
+    } catch (const fe::InvalidParameter& e) {
+      throw SceneRuntimeError(e.parameter(), std::string(e.what()).substr(e.parameter().size() + 2));
+    }
+  }
+  for (std::size_t s = 0; s < elastic.size(); ++s) {
+    const std::string key = k + ".constraints.elastic." + std::to_string(s);
+    const ElasticSupportSpec& e = b.constraints.elastic[s];
+    if (!e.body.empty())
+      throw SceneRuntimeError(
+          key + ".body", "elastic supports tie to the ground only (rigid body \"" + e.body + "\" is not supported)");
+    try {
+      model.add_elastic_support(fe::ElasticSupport(model.mesh(), elastic[s],
+                                                   fe::support_weights(model.mesh(), elastic[s]),
+                                                   {e.k_N_m, e.k_rot_N_m_rad, e.c_N_s_m, e.c_rot_N_m_s_rad}, key));
+    } catch (const fe::InvalidParameter& error) {
+      throw SceneRuntimeError(error.parameter(), std::string(error.what()).substr(error.parameter().size() + 2));
+    }
+  }
+}
+
 void SceneModel::apply_loads(double time) {
+  if (gravity_history_) {
+    const double g = gravity_history_->at(time);
+    for (auto& model : models_) model->set_gravity_scale(g);
+  }
   if (loads_.empty()) return;
   for (const AppliedLoad& load : loads_) {
     auto& f = models_[static_cast<std::size_t>(load.body)]->applied_forces();
@@ -486,7 +554,8 @@ void SceneModel::apply_loads(double time) {
   }
   for (const AppliedLoad& load : loads_) {
     auto& f = models_[static_cast<std::size_t>(load.body)]->applied_forces();
-    const Vec3d total = load.spec.force_at(time);
+    const double g = load.history.at(time), a = load.amplitude;  // LoadSpec::force_at's arithmetic
+    const Vec3d total{load.spec.vector[0] * a * g, load.spec.vector[1] * a * g, load.spec.vector[2] * a * g};
     const double share = 1.0 / static_cast<double>(load.nodes.size());
     for (fe::Index i : load.nodes)
       for (int c = 0; c < 3; ++c) f[c][i] += total[static_cast<std::size_t>(c)] * share;

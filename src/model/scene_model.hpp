@@ -85,8 +85,17 @@ class SceneModel {
     int body;                      // FE body index
     std::vector<fe::Index> nodes;  // the load is split equally over them
     LoadSpec spec;
+    fe::TimeHistory history;  // spec.history(), built once
+    double amplitude = 1.0;   // spec.amplitude()
   };
   void apply_loads(double time);
+  // The FE bodies' rig supports (constraints.release, constraints.elastic): node sets
+  // checked against the fixed ones and each other, then handed to the model.
+  void add_rig_supports(const FeBodySpec& b, const std::string& key, fe::Model& model,
+                        const std::vector<std::vector<fe::Index>>& fixed,
+                        const std::vector<std::vector<fe::Index>>& released,
+                        const std::vector<std::vector<fe::Index>>& elastic);
+  std::optional<fe::TimeHistory> gravity_history_;
 
   SceneSpec spec_;
   std::vector<std::unique_ptr<fe::Model>> models_;

@@ -45,22 +45,45 @@ LoadSpec::Shape LoadSpec::effective_shape() const {
   return impulse ? Shape::HalfSine : Shape::Constant;
 }
 
-Vec3d LoadSpec::force_at(double t) const {
-  const Shape history = effective_shape();
-  const double tau = t - start_s;
-  double g = 0.0;
-  if (tau >= 0.0) {
-    const double T = duration_s;
-    switch (history) {
-      case Shape::Auto:  // effective_shape() never gives Auto
-      case Shape::Constant: g = (T <= 0.0 || tau <= T) ? 1.0 : 0.0; break;
-      case Shape::HalfSine: g = tau <= T ? std::sin(std::numbers::pi * tau / T) : 0.0; break;
-      case Shape::Ramp: g = (T <= 0.0 || tau >= T) ? 1.0 : tau / T; break;
-    }
+namespace {
+std::vector<fe::HistoryPoint> history_points(const std::vector<rigid::ProfileLevel>& table) {
+  std::vector<fe::HistoryPoint> points;
+  points.reserve(table.size());
+  for (const rigid::ProfileLevel& level : table) points.push_back({level.t_start, level.value});
+  return points;
+}
+}  // namespace
+
+fe::TimeHistory HistorySpec::history() const { return {shape, start_s, duration_s, history_points(table)}; }
+
+fe::TimeHistory LoadSpec::history() const {
+  fe::HistoryShape runs = fe::HistoryShape::Constant;
+  switch (effective_shape()) {
+    case Shape::Auto:  // effective_shape() never gives Auto
+    case Shape::Constant: runs = fe::HistoryShape::Constant; break;
+    case Shape::HalfSine: runs = fe::HistoryShape::HalfSine; break;
+    case Shape::Ramp: runs = fe::HistoryShape::Ramp; break;
+    case Shape::Cosine: runs = fe::HistoryShape::Cosine; break;
+    case Shape::Tabulated: runs = fe::HistoryShape::Tabulated; break;
   }
-  double amplitude = 1.0;  // force per unit of `vector`
-  if (impulse) amplitude = history == Shape::HalfSine ? std::numbers::pi / (2.0 * duration_s) : 1.0 / duration_s;
-  return {vector[0] * amplitude * g, vector[1] * amplitude * g, vector[2] * amplitude * g};
+  return {runs, start_s, duration_s, history_points(table)};
+}
+
+// An impulse over the closed-form shapes keeps its closed-form amplitude (pi / 2T, 1 / T),
+// the value runs always had.
+double LoadSpec::amplitude() const {
+  if (!impulse) return 1.0;
+  switch (effective_shape()) {
+    case Shape::HalfSine: return std::numbers::pi / (2.0 * duration_s);
+    case Shape::Auto:
+    case Shape::Constant: return 1.0 / duration_s;
+    default: return 1.0 / history().integral();
+  }
+}
+
+Vec3d LoadSpec::force_at(double t) const {
+  const double g = history().at(t), a = amplitude();
+  return {vector[0] * a * g, vector[1] * a * g, vector[2] * a * g};
 }
 
 }  // namespace cosim::app

@@ -31,6 +31,7 @@
 #include "fe/material.hpp"
 #include "fe/model.hpp"
 #include "fe/stable_time_step.hpp"
+#include "fe/time_history.hpp"
 #include "rigid/motion_profile.hpp"
 #include "src/scene/enum_names.hpp"
 #include "src/scene/finger_recipe.hpp"
@@ -54,6 +55,23 @@ struct RunGuardsSpec {
   double start_time_s = 0.0;  // guards (but the non-finite one) count from here
 };
 
+// ---- rig boundary conditions: the gravity history ---------------------------------
+// A time history in the loads' vocabulary (fe/time_history.hpp): g(t) scales
+// simulation.gravity; absent = today's constant gravity.
+struct HistorySpec {
+  static constexpr NameTable<fe::HistoryShape, 5> kShapeNames{{{fe::HistoryShape::Constant, "constant"},
+                                                               {fe::HistoryShape::HalfSine, "half_sine"},
+                                                               {fe::HistoryShape::Ramp, "ramp"},
+                                                               {fe::HistoryShape::Cosine, "cosine"},
+                                                               {fe::HistoryShape::Tabulated, "tabulated"}}};
+  fe::HistoryShape shape = fe::HistoryShape::Constant;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  std::vector<rigid::ProfileLevel> table;  // tabulated: [[tau_s, factor], ...], tau from start_s
+
+  fe::TimeHistory history() const;  // what runs (copies the table)
+};
+
 struct SimulationSpec {
   double end_time_s = 0.0;
   double dt_scale = 0.9;  // a in dt = a min dt_i (paper eq. 4)
@@ -64,6 +82,7 @@ struct SimulationSpec {
   int global_step_interval = 1000;
   int global_step_iterations = 20;
   Vec3d gravity{0.0, -9.81, 0.0};
+  std::optional<HistorySpec> gravity_history;  // none = constant gravity
   fe::BulkViscosity bulk_viscosity;
   RunGuardsSpec guards;
 };
@@ -181,9 +200,31 @@ struct SymmetryPlaneSpec {
   double tolerance_m = 1e-6;
 };
 
+// ---- rig boundary conditions: released and elastic supports (fe/supports.hpp) ------
+// Nodes held in place until start_s, their reaction then faded out over duration_s
+// with s = (1 + cos(pi tau / T)) / 2 (0 = let go at once).
+struct ReleaseSpec {
+  NodeSelector node_set;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+};
+
+// A node set's weighted mean translation and rotation tied to the ground by isotropic
+// springs and dashpots (a distributing coupling; weights = tributary area on the surface).
+struct ElasticSupportSpec {
+  NodeSelector node_set;
+  double k_N_m = 0.0;
+  double k_rot_N_m_rad = 0.0;
+  double c_N_s_m = 0.0;
+  double c_rot_N_m_s_rad = 0.0;
+  std::string body;  // reserved: tying to a rigid body is not implemented (refused)
+};
+
 struct ConstraintSpec {
   std::vector<NodeSelector> fixed;                 // all displacement components fixed
   std::vector<SymmetryPlaneSpec> symmetry_planes;  // normal component fixed
+  std::vector<ReleaseSpec> release;                // held, then released
+  std::vector<ElasticSupportSpec> elastic;         // compliant supports
 };
 
 // Nodes that follow a rigid body exactly (finger roots on a drum).
@@ -198,26 +239,39 @@ struct PointMassSpec {
 };
 
 // An applied load on FE nodes, split equally over them, in the world frame. Its
-// history g(tau), tau = t - start_s in [0, T] (T = duration_s), scales `vector`:
-//   constant: g = 1;  half_sine: g = sin(pi tau / T);  ramp: g = tau / T, then 1.
-// Outside [start, start + T] the load is 0, except a constant or ramp force with
-// T = 0 (constant from start_s on) and a ramp, which stays at full value after T.
-// An impulse J becomes the force amplitude F = J / integral_0^T g: J / T (constant),
-// J pi / (2 T) (half_sine); a ramp impulse is not allowed (it never ends).
+// history g (fe/time_history.hpp, shared with the gravity history), tau = t - start_s,
+// T = duration_s, scales `vector`:
+//   constant: g = 1;  half_sine: g = sin(pi tau / T);  ramp: g = tau / T, then 1;
+//   cosine: g = (1 - cos(pi tau / T)) / 2, then 1;  tabulated: linear in `table`.
+// Outside [start, start + T] the load is 0, except a constant force with T = 0
+// (constant from start_s on), a ramp or cosine (full value after T) and a table (its
+// first value before it, its last after it).
+// An impulse J becomes the force amplitude F = J / integral g: J / T (constant),
+// J pi / (2 T) (half_sine), J / (the table's integral); a history that never ends
+// (ramp, cosine, a table not ending at 0) is not allowed for an impulse.
 struct LoadSpec {
-  enum class Shape { Auto, Constant, HalfSine, Ramp };
-  static constexpr NameTable<Shape, 4> kShapeNames{
-      {{Shape::Auto, "auto"}, {Shape::Constant, "constant"}, {Shape::HalfSine, "half_sine"}, {Shape::Ramp, "ramp"}}};
+  enum class Shape { Auto, Constant, HalfSine, Ramp, Cosine, Tabulated };
+  static constexpr NameTable<Shape, 6> kShapeNames{{{Shape::Auto, "auto"},
+                                                    {Shape::Constant, "constant"},
+                                                    {Shape::HalfSine, "half_sine"},
+                                                    {Shape::Ramp, "ramp"},
+                                                    {Shape::Cosine, "cosine"},
+                                                    {Shape::Tabulated, "tabulated"}}};
   NodeSelector node_set;
   bool impulse = false;  // vector is impulse_N_s (N s) rather than force_N (N)
   Vec3d vector{0.0, 0.0, 0.0};
   Shape shape = Shape::Auto;  // Auto: effective_shape()
   double start_s = 0.0;
   double duration_s = 0.0;
+  std::vector<rigid::ProfileLevel> table;  // tabulated: [[tau_s, factor], ...]
 
   // The history that runs: `shape`, or for Auto constant (a force) / half_sine (an impulse).
   Shape effective_shape() const;
-  // Total force (N) at time t.
+  // That history (copies the table: build it once), and the force per unit of `vector`
+  // it is scaled by (1, or 1 / its integral for an impulse).
+  fe::TimeHistory history() const;
+  double amplitude() const;
+  // Total force (N) at time t (builds the history: not for a stepping loop).
   Vec3d force_at(double t) const;
 };
 

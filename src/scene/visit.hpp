@@ -6,6 +6,7 @@
 // the same visits into the schema table (validation, --set, the docs), the reader and
 // the JSON writer.
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
@@ -75,6 +76,8 @@ void visit(A& a, SimulationSpec& s) {
   a.field("global_step_iterations", s.global_step_iterations,
           Meta("-", "warm-started power iterations per re-estimate").ge(1).le(100000));
   a.field("gravity", s.gravity, Meta("m/s^2", "gravitational acceleration (y is up)"));
+  a.optional_map("gravity_history", s.gravity_history,
+                 Meta("", "factor on gravity in time (FE bodies), in the loads' history vocabulary; none = constant"));
   a.map("bulk_viscosity", s.bulk_viscosity, Meta("", "bulk viscosity of the solid elements (Table 1 Q)"));
   a.map("guards", s.guards, Meta("", "limits that stop a run going wrong (README: Failure modes)"));
 }
@@ -303,12 +306,64 @@ void visit(A& a, SymmetryPlaneSpec& s) {
   a.field("tolerance_m", s.tolerance_m, Meta("m", "nodes within this distance of the plane are constrained").ge(0));
 }
 
+// ---- rig boundary conditions: gravity history, released and elastic supports -------
+// (fe/time_history.hpp, fe/supports.hpp)
+template <class A>
+void visit(A& a, HistorySpec& h) {
+  a.enumeration("shape", h.shape, HistorySpec::kShapeNames,
+                Meta("",
+                     "history of the factor: constant, half_sine (sin(pi tau / T)), ramp (tau / T, then 1), cosine "
+                     "((1 - cos(pi tau / T)) / 2, then 1), tabulated (linear in table)"));
+  a.field("start_s", h.start_s, Meta("s", "time the history starts (the factor is 0 before, but for tabulated)").ge(0));
+  a.field("duration_s", h.duration_s, Meta("s", "T of the shape (0: a step at start_s)").ge(0));
+  const bool tabulated = h.shape == fe::HistoryShape::Tabulated;
+  a.field("table", h.table,
+          Meta("-",
+               "tabulated: [[tau_s, factor], ...] from start_s, strictly increasing; first value before, last "
+               "value after it")
+              .only_for(tabulated, "shape: tabulated")
+              .required_for(tabulated, "shape: tabulated"));
+  a.check([&](const Check& c) {
+    if (h.shape == fe::HistoryShape::HalfSine && !(h.duration_s > 0.0))
+      c.fail("duration_s", "a half_sine history needs duration_s > 0");
+  });
+}
+
+template <class A>
+void visit(A& a, ReleaseSpec& r) {
+  a.field("node_set", r.node_set, Meta("", "held nodes: set name or predicate").required());
+  a.field("start_s", r.start_s, Meta("s", "the nodes are held (velocity zero) until this time").ge(0));
+  a.field(
+      "duration_s", r.duration_s,
+      Meta("s", "the held reaction fades out as (1 + cos(pi tau / T)) / 2 over this time; 0 = let go at once").ge(0));
+}
+
+template <class A>
+void visit(A& a, ElasticSupportSpec& e) {
+  a.field("node_set", e.node_set, Meta("", "supported nodes: set name or predicate").required());
+  a.field("k_N_m", e.k_N_m, Meta("N/m", "spring on the set's weighted mean translation (isotropic)").ge(0));
+  a.field("k_rot_N_m_rad", e.k_rot_N_m_rad,
+          Meta("N m/rad", "spring on the set's weighted mean small rotation (isotropic)").ge(0));
+  a.field("c_N_s_m", e.c_N_s_m, Meta("N s/m", "dashpot on the mean translation").ge(0));
+  a.field("c_rot_N_m_s_rad", e.c_rot_N_m_s_rad, Meta("N m s/rad", "dashpot on the mean rotation").ge(0));
+  a.field("body", e.body,
+          Meta("", "reserved: tying the support to a rigid body is not implemented (give none: ground)").name());
+  a.check([&](const Check& c) {
+    if (!e.body.empty())
+      c.fail("body", "elastic supports tie to the ground only (a rigid body \"" + e.body + "\" is not supported)");
+  });
+}
+
 template <class A>
 void visit(A& a, ConstraintSpec& s) {
   a.field("fixed", s.fixed,
           Meta("", "nodes with all components fixed: node set names or local-frame predicates like \"x<=0\""));
   a.list("symmetry_planes", s.symmetry_planes,
          Meta("", "world planes whose nodes keep the normal displacement component zero"));
+  a.list("release", s.release,
+         Meta("", "supports held until start_s, then released (their reaction fades out over duration_s)"));
+  a.list("elastic", s.elastic,
+         Meta("", "compliant supports: a node set's mean motion on springs and dashpots to the ground"));
 }
 
 template <class A>
@@ -335,16 +390,30 @@ void visit(A& a, LoadSpec& l) {
   a.enumeration("shape", l.shape, LoadSpec::kShapeNames,
                 Meta("",
                      "time history over [start_s, start_s + duration_s]: constant, half_sine (sin(pi tau / T)), ramp "
-                     "(linear rise, then held); auto = constant for a force, half_sine for an impulse")
+                     "(linear rise, then held), cosine ((1 - cos(pi tau / T)) / 2, then held), tabulated (linear in "
+                     "table); auto = constant for a force, half_sine for an impulse")
                     .json_shows([&l] { return std::optional<Json>(Json(to_string(l.effective_shape()))); }));
   a.field("start_s", l.start_s, Meta("s", "time the load starts").ge(0));
   a.field("duration_s", l.duration_s,
           Meta("s", "length of the history; 0 = a force held to the end (an impulse or half_sine needs > 0)").ge(0));
+  const bool tabulated = l.shape == LoadSpec::Shape::Tabulated;
+  a.field("table", l.table,
+          Meta("-",
+               "tabulated: [[tau_s, factor], ...] from start_s, strictly increasing; first value before, last "
+               "value after it")
+              .only_for(tabulated, "shape: tabulated")
+              .required_for(tabulated, "shape: tabulated"));
   a.check([&](const Check& c) {
     const LoadSpec::Shape history = l.effective_shape();
-    if (l.impulse && history == LoadSpec::Shape::Ramp)
-      c.fail("shape", "an impulse needs a history that ends: constant or half_sine, not ramp");
-    if ((l.impulse || history == LoadSpec::Shape::HalfSine) && !(l.duration_s > 0.0))
+    if (l.impulse && (history == LoadSpec::Shape::Ramp || history == LoadSpec::Shape::Cosine))
+      c.fail("shape", "an impulse needs a history that ends: constant, half_sine or tabulated, not ramp or cosine");
+    if (l.impulse && tabulated && !l.table.empty() && !std::isfinite(l.history().integral()))
+      c.fail("table", "an impulse's table must start and end at 0 (a history that ends)");
+    if (l.impulse && tabulated && !l.table.empty() && std::isfinite(l.history().integral()) &&
+        !(l.history().integral() > 0.0))
+      c.fail("table", "an impulse's table must have a positive integral");
+    if ((history == LoadSpec::Shape::HalfSine || (l.impulse && history == LoadSpec::Shape::Constant)) &&
+        !(l.duration_s > 0.0))
       c.fail("duration_s", std::string(l.impulse ? "an impulse" : "a half_sine force") + " needs duration_s > 0");
   });
 }
