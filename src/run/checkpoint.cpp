@@ -36,9 +36,17 @@ std::vector<StructureEntry> structure_fingerprint(const SceneModel& model,
       fixed += m.fixed_mask()[static_cast<std::size_t>(i)] != 0;
       prescribed += m.is_prescribed(i);
     }
-    out.push_back(
-        {"constraints of fe body " + model.fe_name(b),
-         std::to_string(fixed) + " fixed nodes, " + std::to_string(prescribed) + " prescribed or attached nodes"});
+    // Releases and elastic supports (constraints.release / .elastic) only when there are
+    // any, so that the entry of a body without them reads as it always did.
+    std::string rig;
+    if (m.num_releases() > 0)
+      rig +=
+          ", " + std::to_string(m.num_released_nodes()) + " nodes in " + std::to_string(m.num_releases()) + " releases";
+    for (const fe::ElasticSupport& e : m.elastic_supports())
+      rig += ", elastic support on " + std::to_string(e.nodes().size()) + " nodes";
+    out.push_back({"constraints of fe body " + model.fe_name(b), std::to_string(fixed) + " fixed nodes, " +
+                                                                     std::to_string(prescribed) +
+                                                                     " prescribed or attached nodes" + rig});
   }
   for (const RigidBodySpec& r : spec.rigid_bodies) out.push_back({"rigid body " + r.name, to_string(r.type)});
   // The slave side of each pair: its boundary nodes (FE) or surface samples (rigid-rigid,

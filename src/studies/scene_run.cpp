@@ -226,6 +226,10 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
     r.nodes += rt.fe_model(b).num_nodes();
     r.fe_bodies.push_back(rt.fe_name(b));
     r.added_mass_fraction.push_back(rt.fe_model(b).added_mass_fraction());
+    for (int k = 0; k < rt.fe_model(b).num_releases(); ++k) {
+      const fe::Vec3 f = rt.fe_model(b).release_reaction_at_start(k);
+      r.release_reaction_N.push_back({rt.fe_name(b) + "." + std::to_string(k), {f.x(), f.y(), f.z()}});
+    }
   }
   r.dir = dir;
   r.file = file;
@@ -334,6 +338,12 @@ Json scene_run_summary(const SceneSpec& spec, const SceneRunResult& r, const std
     scaled = scaled || r.added_mass_fraction[b] > 0.0;
   }
   if (scaled) summary.set("added_mass_fraction", std::move(added));
+  if (!r.release_reaction_N.empty()) {
+    Json reactions = Json::object();
+    for (const auto& [name, f] : r.release_reaction_N)
+      reactions.set(name, Json::array_of(std::vector<double>(f.begin(), f.end())));
+    summary.set("release_reaction_N", std::move(reactions));
+  }
   if (!r.notes.empty()) summary.set("notes", Json::array_of(r.notes));
   summary.set("completed", r.completed).set("stop_reason", r.stop_reason);
   summary.set("out", r.dir.string()).set("file", r.file.string());

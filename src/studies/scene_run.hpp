@@ -39,6 +39,7 @@
 // with output.fields.every_s > 0 is refused.
 // `out` is a directory, or FILE.h5: the time history's own path (its directory takes
 // the fields and plots, its stem names them).
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <string>
@@ -72,10 +73,13 @@ struct SceneRunResult {
   std::filesystem::path dir;                // where fields and plots went
   std::filesystem::path file;               // the time history
   std::vector<double> added_mass_fraction;  // per FE body: mass scaling's added mass / physical mass
-  std::vector<std::string> notes;           // said once on stderr (a sampling interval below the step)
-  bool completed = true;                    // reached end_time_s
-  std::string stop_reason;                  // "" | "guard <name>: <message>" | "signal SIGINT"
-  bool files_kept = true;                   // false: a stopped run's files were removed
+  // Each support release's total reaction (N, on the body) in the last step it held
+  // fully, keyed "<body>.<release index>" (constraints.release).
+  std::vector<std::pair<std::string, std::array<double, 3>>> release_reaction_N;
+  std::vector<std::string> notes;  // said once on stderr (a sampling interval below the step)
+  bool completed = true;           // reached end_time_s
+  std::string stop_reason;         // "" | "guard <name>: <message>" | "signal SIGINT"
+  bool files_kept = true;          // false: a stopped run's files were removed
 };
 
 // A run that stopped before end_time_s (a guard or a signal): what() is the one line
@@ -104,7 +108,8 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& options);
 // [{name, pair, contact_impulse_Ns, peak_normal_force_N, in_contact_at_end}],
 // contact_impulse_Ns {name: N s}, max_von_mises_MPa {body: MPa},
 // hourglass_ratio_by_body, lift_* and release_time_s when the scene asks for them,
-// added_mass_fraction {body: -} when mass scaling is on, notes (when any), completed,
+// added_mass_fraction {body: -} when mass scaling is on, release_reaction_N
+// {"<body>.<i>": [x, y, z]} when a body has support releases, notes (when any), completed,
 // stop_reason, out, file. `scene` names the scene file.
 Json scene_run_summary(const SceneSpec& spec, const SceneRunResult& result, const std::string& scene);
 

@@ -135,6 +135,41 @@ TEST(Checkpoint, LeavingOutStateBreaksEquality) {
 
 // A reading archive of another model's state is refused by entry (a 3x2x2 cube has
 // more nodes), and the fingerprint names the difference.
+// A release mid-fade at the checkpoint (held 2 ms, faded over 4 ms: the restored model
+// needs the held reactions) and an elastic support on the bottom face: bit for bit on,
+// and both are structure.
+TEST(Checkpoint, RigSupportsRestoreBitForBitAndAreStructure) {
+  std::string rig(kScene);
+  rig.insert(rig.find("    damping: {alpha: 300}\n") + 26,
+             "    constraints:\n"
+             "      release: [{node_set: \"y>=0.01\", start_s: 0.002, duration_s: 0.004}]\n"
+             "      elastic: [{node_set: \"y<=0\", k_N_m: 50, k_rot_N_m_rad: 0.001, c_N_s_m: 0.01}]\n");
+  const SceneSpec spec = parse_scene(rig, "checkpoint.yaml");
+  SteppedRun original(spec);
+  original.start();
+  original.steps(kStepsBefore);
+  ASSERT_GT(original.model.fe_model(0).time(), 0.002);
+  ASSERT_LT(original.model.fe_model(0).time(), 0.006);
+  MemoryStateArchive saved = original.state();
+  SteppedRun restarted(spec);
+  saved.start_reading();
+  visit_run_state(saved, &restarted.model, restarted.observers());
+  original.steps(kStepsAfter);
+  restarted.steps(kStepsAfter);
+  EXPECT_EQ(MemoryStateArchive::first_difference(original.state(), restarted.state()), "");
+  // Without the held reactions the fade starts from zero: the runs part.
+  SteppedRun forgetful(spec);
+  saved.skip = {"release_node_reaction"};
+  visit_run_state(saved, &forgetful.model, forgetful.observers());
+  forgetful.steps(kStepsAfter);
+  EXPECT_NE(MemoryStateArchive::first_difference(original.state(), forgetful.state()), "");
+  const std::vector<StatefulObserver> names{{"statistics", nullptr}};
+  SceneModel plain(scene());
+  EXPECT_NE(fingerprint_difference(structure_fingerprint(plain, names), structure_fingerprint(original.model, names))
+                .find("9 nodes in 1 releases, elastic support on 9 nodes"),
+            std::string::npos);
+}
+
 TEST(Checkpoint, FingerprintNamesStructuralDifferences) {
   SceneModel a(scene());
   SceneModel b(parse_scene(kScene, "checkpoint.yaml", {"fe_bodies.0.mesh.box.divisions=[3,2,2]"}));
