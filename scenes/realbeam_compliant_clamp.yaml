@@ -1,4 +1,22 @@
-# COMPLIANT_HEADER
+# The real beam of scenes/realbeam.yaml on a clamp that gives a little: the clamp face
+# (x = -0.1) is not fixed but tied to the ground by an elastic support (fe/supports.hpp),
+# its tributary-area-weighted mean translation on k = 1e5 N/m (stiff: P / k = 0.01 mm)
+# and its mean rotation on k_rot = clamp.k_rot_N_m_rad = 1.78 N m/rad = 10 EI / L
+# (EI = E a^4 / 12 = 0.0178 N m^2). Released under gravity at t = 0 like the baseline.
+#
+# What it does to the ring-down: more sag and a lower frequency, the same overshoot
+# ratio (the springs are undamped). Euler-Bernoulli with a rotational root spring,
+# R = k_rot L / EI = 10: tip sag 1 + 4 / R = 1.40 times, f1 (lambda / 1.8751)^2 = 0.844
+# times the clamped beam's. Measured (marker m0's z, 2 s undamped, alpha = 0, this mesh):
+#   baseline realbeam.yaml:  static sag 6.48 mm, f1 7.543 Hz, first peak 13.12 mm
+#   this scene:              static sag 10.07 mm (1.55x), f1 6.065 Hz (0.804x),
+#                            first peak 20.20 mm (10.13 mm past the sag, 1.01 of it)
+# The stubby beam (L / a = 3.3) departs from Euler-Bernoulli: the coupling leaves the
+# clamp face free to warp and shear near the root adds to the bending. A record with a
+# lower frequency AND a larger sag than the model, at the same E, points to the clamp.
+#
+#   cosim run scenes/realbeam_compliant_clamp.yaml --out out/realbeam_compliant_clamp
+#   cosim run scenes/realbeam_compliant_clamp.yaml --set clamp.k_rot_N_m_rad=5 --out out/clamp5
 description: the real beam on a clamp that gives a little (elastic root, k_rot stated), released under gravity (rig effect)
 
 parameters:

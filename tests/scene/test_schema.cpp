@@ -34,7 +34,10 @@ SceneSpec default_spec() {
   body.loads.emplace_back();
   body.loads.back().duration_s = 0.0;
   body.attach_to = AttachSpec{"r", NodeSelector{}};
+  body.constraints.release.emplace_back();
+  body.constraints.elastic.emplace_back();
   s.fe_bodies.push_back(body);
+  s.simulation.gravity_history = HistorySpec{};
   // One body for each generator with defaults.
   for (const MeshSourceSpec::Kind kind : {MeshSourceSpec::Kind::Finger, MeshSourceSpec::Kind::Ellipsoid}) {
     FeBodySpec generated;
