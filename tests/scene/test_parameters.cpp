@@ -214,3 +214,45 @@ TEST(SceneLoads, ParsedWithHistoriesAndChecked) {
       parse_error(base + "[{node_set: xmax, impulse_N_s: [1, 0, 0], shape: ramp, duration_s: 1}]\n");
   EXPECT_EQ(ramp_impulse.key_path(), "fe_bodies.0.loads.0.shape");
 }
+
+// The cosine and tabulated histories (fe/time_history.hpp): a tabulated impulse is its
+// table's integral, a table that never returns to 0 cannot carry one, and the gravity
+// history reads the same vocabulary.
+TEST(SceneLoads, CosineAndTabulatedHistories) {
+  const std::string base =
+      "simulation: {end_time_s: 0.01}\nfe_bodies:\n  - name: b\n    mesh: {box: {lengths_m: [0.01, "
+      "0.01, 0.01], divisions: [1, 1, 1]}}\n    loads: ";
+  const SceneSpec s = parse_scene(
+      base +
+          "[{node_set: xmax, impulse_N_s: [0, 0, 0.004], shape: tabulated, start_s: 0.001, table: [[0, 0], "
+          "[0.001, 1], [0.003, 0]]}, {node_set: xmin, force_N: [2, 0, 0], shape: cosine, duration_s: 0.002}]\n",
+      "scene.yaml");
+  const LoadSpec& pulse = s.fe_bodies[0].loads[0];
+  // Triangle of area 0.0015 s: peak force J / 0.0015 at tau = 1 ms (t = 2 ms).
+  EXPECT_NEAR(pulse.force_at(0.002)[2], 0.004 / 0.0015, 1e-12);
+  EXPECT_NEAR(pulse.force_at(0.003)[2], 0.5 * 0.004 / 0.0015, 1e-12);
+  EXPECT_EQ(pulse.force_at(0.01)[2], 0.0);
+  const LoadSpec& rise = s.fe_bodies[0].loads[1];
+  EXPECT_NEAR(rise.force_at(0.001)[0], 1.0, 1e-15);  // half way: (1 - cos(pi / 2)) / 2 = 0.5
+  EXPECT_EQ(rise.force_at(0.005)[0], 2.0);
+
+  const SceneError endless =
+      parse_error(base + "[{node_set: xmax, impulse_N_s: [1, 0, 0], shape: tabulated, table: [[0, 0], [1, 1]]}]\n");
+  EXPECT_EQ(endless.key_path(), "fe_bodies.0.loads.0.table");
+  const SceneError cosine_impulse =
+      parse_error(base + "[{node_set: xmax, impulse_N_s: [1, 0, 0], shape: cosine, duration_s: 1}]\n");
+  EXPECT_EQ(cosine_impulse.key_path(), "fe_bodies.0.loads.0.shape");
+  const SceneError backwards =
+      parse_error(base + "[{node_set: xmax, force_N: [1, 0, 0], shape: tabulated, table: [[0.2, 0], [0.1, 1]]}]\n");
+  EXPECT_TRUE(contains(backwards.message(), "increase strictly")) << backwards.what();
+  const SceneError untabled = parse_error(base + "[{node_set: xmax, force_N: [1, 0, 0], table: [[0, 1]]}]\n");
+  EXPECT_TRUE(contains(untabled.key_path(), "table")) << untabled.what();
+
+  const SceneSpec g = parse_scene(
+      "simulation: {end_time_s: 0.01, gravity_history: {shape: cosine, start_s: 0.001, duration_s: 0.002}}\n",
+      "scene.yaml");
+  ASSERT_TRUE(g.simulation.gravity_history);
+  EXPECT_NEAR(g.simulation.gravity_history->history().at(0.002), 0.5, 1e-15);
+  const SceneError half_sine = parse_error("simulation: {end_time_s: 0.01, gravity_history: {shape: half_sine}}\n");
+  EXPECT_EQ(half_sine.key_path(), "simulation.gravity_history.duration_s");
+}
