@@ -5,8 +5,10 @@ displacement against time, measured and simulated with and without the effect.
 Usage: plot_effects.py [--cosim BINARY] [--load KG] OUTDIR
 
 Runs `cosim run` on scenes/realbeam.yaml (the baseline, alpha as given by --alpha,
-default 6.54 1/s: the README's fit), scenes/realbeam_viscoelastic.yaml and
-scenes/realbeam_frequency_range.yaml (each with the load --load, default 0: the
+default 6.54 1/s: the README's fit), scenes/realbeam_viscoelastic.yaml,
+scenes/realbeam_frequency_range.yaml, and with the baseline's alpha
+scenes/realbeam_release.yaml (drawn from its release at 0.05 s) and
+scenes/realbeam_compliant_clamp.yaml (each with the load --load, default 0: the
 self-weight case), reads OUTDIR/<case>/<scene>.h5 (/time, /probes/m0: ux, uy, uz), and
 writes OUTDIR/realbeam_effects.png and OUTDIR/realbeam_effects.csv (t_s, then m0's
 z displacement in m per case), with the measured record (data/realbeam/gravity_a.csv or
@@ -30,10 +32,15 @@ except ImportError:
     sys.exit(3)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CASES = [  # label, scene, extra --set
-    ("mass-proportional (alpha)", "realbeam.yaml", ["fe_bodies.0.damping.alpha={alpha}"]),
-    ("Prony series (creep + loss)", "realbeam_viscoelastic.yaml", []),
-    ("frequency range (zeta 0.05, 2-40 Hz)", "realbeam_frequency_range.yaml", []),
+CASES = [  # label, scene, extra --set, release time (s; the plot's t = 0)
+    ("mass-proportional (alpha)", "realbeam.yaml", ["fe_bodies.0.damping.alpha={alpha}"], 0.0),
+    ("Prony series (creep + loss)", "realbeam_viscoelastic.yaml", [], 0.0),
+    ("frequency range (zeta 0.05, 2-40 Hz)", "realbeam_frequency_range.yaml", [], 0.0),
+    # The rig's boundary effects, with the baseline's alpha: a support let go over 50 ms
+    # (held until 0.05 s) and a clamp on a rotational spring of 10 EI / L.
+    ("alpha + release over 50 ms", "realbeam_release.yaml", ["fe_bodies.0.damping.alpha={alpha}"], 0.05),
+    ("alpha + compliant clamp (k_rot 1.78 N m/rad)", "realbeam_compliant_clamp.yaml",
+     ["fe_bodies.0.damping.alpha={alpha}"], 0.0),
 ]
 
 
@@ -72,10 +79,10 @@ def main():
     args = parser.parse_args()
     os.makedirs(args.outdir, exist_ok=True)
     curves = []
-    for i, (label, scene, sets) in enumerate(CASES):
+    for i, (label, scene, sets, released) in enumerate(CASES):
         sets = [s.format(alpha=args.alpha) for s in sets] + ["load.mass_kg=%g" % args.load]
         t, z = run(args.cosim, scene, sets, os.path.join(args.outdir, "case_%d" % i))
-        curves.append((label, t, z))
+        curves.append((label, t - released, z))
         print(json.dumps({"case": label, **ring_down(t, z)}))
     t = curves[0][1]
     np.savetxt(os.path.join(args.outdir, "realbeam_effects.csv"),
@@ -100,7 +107,7 @@ def main():
     ax.set_xlim(left=-0.1)
     ax.set_xlabel("time from release (s)")
     ax.set_ylabel("m0 vertical displacement (mm)")
-    ax.set_title("Real beam released under gravity%s: ring-down with each damping effect" %
+    ax.set_title("Real beam released under gravity%s: ring-down with each rig effect" %
                  (", 52 g load" if args.load > 0 else ""))
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
