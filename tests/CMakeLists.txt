@@ -43,6 +43,8 @@ cosim_test_suite(fe cosim_fe
   fe/test_stable_time_step.cpp
   fe/test_step_stability.cpp
   fe/test_stiffness.cpp
+  fe/test_supports.cpp
+  fe/test_time_history.cpp
 )
 cosim_test_suite(rigid cosim_rigid
   rigid/test_motion_profile.cpp
@@ -109,6 +111,7 @@ cosim_app_test_suite(cli cosim_cli
   cli/test_cmd_modal.cpp
   cli/test_cmd_run.cpp
   cli/test_cmd_run_restart.cpp
+  cli/test_cmd_run_rig.cpp
   cli/test_cmd_run_stops.cpp
   cli/test_cmd_sweep.cpp
   cli/test_cmd_timestep.cpp

@@ -6,6 +6,7 @@
 // the same visits into the schema table (validation, --set, the docs), the reader and
 // the JSON writer.
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
@@ -16,6 +17,7 @@
 #include "rigid/motion_profile.hpp"
 #include "src/common/text.hpp"
 #include "src/scene/archive.hpp"
+#include "src/scene/visit_rig.hpp"
 
 namespace cosim::app::scene_detail {
 
@@ -75,6 +77,8 @@ void visit(A& a, SimulationSpec& s) {
   a.field("global_step_iterations", s.global_step_iterations,
           Meta("-", "warm-started power iterations per re-estimate").ge(1).le(100000));
   a.field("gravity", s.gravity, Meta("m/s^2", "gravitational acceleration (y is up)"));
+  a.optional_map("gravity_history", s.gravity_history,
+                 Meta("", "factor on gravity in time (FE bodies), in the loads' history vocabulary; none = constant"));
   a.map("bulk_viscosity", s.bulk_viscosity, Meta("", "bulk viscosity of the solid elements (Table 1 Q)"));
   a.map("guards", s.guards, Meta("", "limits that stop a run going wrong (README: Failure modes)"));
 }
@@ -309,6 +313,10 @@ void visit(A& a, ConstraintSpec& s) {
           Meta("", "nodes with all components fixed: node set names or local-frame predicates like \"x<=0\""));
   a.list("symmetry_planes", s.symmetry_planes,
          Meta("", "world planes whose nodes keep the normal displacement component zero"));
+  a.list("release", s.release,
+         Meta("", "supports held until start_s, then released (their reaction fades out over duration_s)"));
+  a.list("elastic", s.elastic,
+         Meta("", "compliant supports: a node set's mean motion on springs and dashpots to the ground"));
 }
 
 template <class A>
@@ -335,16 +343,30 @@ void visit(A& a, LoadSpec& l) {
   a.enumeration("shape", l.shape, LoadSpec::kShapeNames,
                 Meta("",
                      "time history over [start_s, start_s + duration_s]: constant, half_sine (sin(pi tau / T)), ramp "
-                     "(linear rise, then held); auto = constant for a force, half_sine for an impulse")
+                     "(linear rise, then held), cosine ((1 - cos(pi tau / T)) / 2, then held), tabulated (linear in "
+                     "table); auto = constant for a force, half_sine for an impulse")
                     .json_shows([&l] { return std::optional<Json>(Json(to_string(l.effective_shape()))); }));
   a.field("start_s", l.start_s, Meta("s", "time the load starts").ge(0));
   a.field("duration_s", l.duration_s,
           Meta("s", "length of the history; 0 = a force held to the end (an impulse or half_sine needs > 0)").ge(0));
+  const bool tabulated = l.shape == LoadSpec::Shape::Tabulated;
+  a.field("table", l.table,
+          Meta("-",
+               "tabulated: [[tau_s, factor], ...] from start_s, strictly increasing; first value before, last "
+               "value after it")
+              .only_for(tabulated, "shape: tabulated")
+              .required_for(tabulated, "shape: tabulated"));
   a.check([&](const Check& c) {
     const LoadSpec::Shape history = l.effective_shape();
-    if (l.impulse && history == LoadSpec::Shape::Ramp)
-      c.fail("shape", "an impulse needs a history that ends: constant or half_sine, not ramp");
-    if ((l.impulse || history == LoadSpec::Shape::HalfSine) && !(l.duration_s > 0.0))
+    if (l.impulse && (history == LoadSpec::Shape::Ramp || history == LoadSpec::Shape::Cosine))
+      c.fail("shape", "an impulse needs a history that ends: constant, half_sine or tabulated, not ramp or cosine");
+    if (l.impulse && tabulated && !l.table.empty() && !std::isfinite(l.history().integral()))
+      c.fail("table", "an impulse's table must start and end at 0 (a history that ends)");
+    if (l.impulse && tabulated && !l.table.empty() && std::isfinite(l.history().integral()) &&
+        !(l.history().integral() > 0.0))
+      c.fail("table", "an impulse's table must have a positive integral");
+    if ((history == LoadSpec::Shape::HalfSine || (l.impulse && history == LoadSpec::Shape::Constant)) &&
+        !(l.duration_s > 0.0))
       c.fail("duration_s", std::string(l.impulse ? "an impulse" : "a half_sine force") + " needs duration_s > 0");
   });
 }
