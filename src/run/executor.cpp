@@ -10,7 +10,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <filesystem>
 #include <stdexcept>
 
 #include "src/common/error.hpp"
@@ -81,15 +80,8 @@ Worker spawn(const std::string& binary, const Job& job, std::size_t index) {
 
 }  // namespace
 
-std::string current_executable() {
-  std::error_code ec;
-  const std::filesystem::path p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw Error({}, "executor: cannot find the running executable: " + ec.message());
-  return p.string();
-}
-
 ProcessExecutor::ProcessExecutor(int jobs, std::string binary)
-    : jobs_(jobs), binary_(binary.empty() ? current_executable() : std::move(binary)) {
+    : jobs_(jobs), binary_(binary.empty() ? std::string("/proc/self/exe") : std::move(binary)) {
   if (jobs < 1) {
     ErrorContext where;
     where.key = "jobs";

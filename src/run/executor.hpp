@@ -12,7 +12,8 @@
 // jobs not started are reported as not run.
 //
 // Linux/POSIX: posix_spawn, pipes and poll; the binary is the running executable
-// (/proc/self/exe) unless given.
+// unless given, spawned through /proc/self/exe: the very image this process runs, even
+// when its file is rebuilt or replaced while the jobs run.
 #include <atomic>
 #include <functional>
 #include <string>
@@ -33,7 +34,7 @@ struct JobResult {
 
 class ProcessExecutor {
  public:
-  // `jobs` >= 1 worker processes; `binary` empty = this executable.
+  // `jobs` >= 1 worker processes; `binary` empty = this executable (/proc/self/exe).
   explicit ProcessExecutor(int jobs, std::string binary = "");
 
   int jobs() const { return jobs_; }
@@ -49,8 +50,5 @@ class ProcessExecutor {
   int jobs_;
   std::string binary_;
 };
-
-// The path of the running executable (/proc/self/exe resolved).
-std::string current_executable();
 
 }  // namespace cosim::app

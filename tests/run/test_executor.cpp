@@ -59,7 +59,6 @@ TEST(ProcessExecutor, AStopTerminatesTheRunningJobAndStartsNoOther) {
 TEST(ProcessExecutor, RefusesNoWorkersAndAMissingBinary) {
   EXPECT_THROW(ProcessExecutor(0, "/bin/sh"), Error);
   EXPECT_THROW(ProcessExecutor(1, "/no/such/binary").run({shell("true")}), Error);
-  EXPECT_FALSE(current_executable().empty());
 }
 
 }  // namespace
