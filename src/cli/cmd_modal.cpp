@@ -33,6 +33,7 @@
 #include "src/cli/study_flags.hpp"
 #include "src/common/json.hpp"
 #include "src/common/text.hpp"
+#include "src/scene/selectors.hpp"
 #include "src/studies/modal.hpp"
 
 namespace cosim::app {
@@ -101,8 +102,8 @@ ModalStudyOptions study_options(const Options& o) {
     throw InvalidParameter("--mesh", given == 0 ? "give the body: --mesh FILE (.msh, .inp), --box or --finger"
                                                 : "give only one of --mesh, --box and --finger");
   if (!o.fix_opt->count())
-    throw InvalidParameter("--fix", std::string("required: the clamped nodes, ") + kCoordinateConditionSyntax);
-  with_flag_names([&] { return parse_coordinate_conditions(s.fix); });  // syntax first: cheap
+    throw InvalidParameter("--fix", std::string("required: the clamped nodes, ") + kNodeSelectorSyntax);
+  with_flag_names([&] { return parse_fix_selector(s.fix); });  // syntax first: cheap
   for (const CLI::Option* opt : {o.E_opt, o.nu_opt, o.rho_opt})
     if (!opt->count()) throw InvalidParameter(opt->get_name(), "required (material of the body, SI units)");
   if (o.box_opt->count()) {

@@ -112,7 +112,8 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     // Node selections on the local coordinates, before the mesh moves into the model.
     std::vector<std::vector<fe::Index>> fixed;
     for (std::size_t s = 0; s < b.constraints.fixed.size(); ++s)
-      fixed.push_back(select_nodes(mesh, local, b.constraints.fixed[s], k + ".constraints.fixed." + std::to_string(s)));
+      fixed.push_back(
+          select_nodes(mesh, local, b.constraints.fixed[s], k + ".constraints.fixed." + std::to_string(s), b.name));
     std::vector<std::pair<std::vector<fe::Index>, unsigned>> symmetric;
     for (std::size_t s = 0; s < b.constraints.symmetry_planes.size(); ++s) {
       const SymmetryPlaneSpec& p = b.constraints.symmetry_planes[s];
@@ -132,18 +133,19 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
       attach_body = rigid_index(b.attach_to->body);
       if (attach_body < 0)
         throw SceneRuntimeError(k + ".attach_to.body", "no rigid body \"" + b.attach_to->body + "\"");
-      attached = select_nodes(mesh, local, b.attach_to->node_set, k + ".attach_to.node_set");
+      attached = select_nodes(mesh, local, b.attach_to->node_set, k + ".attach_to.node_set", b.name);
     }
-    std::vector<std::pair<std::vector<fe::Index>, double>> masses;
+    std::vector<std::pair<std::vector<fe::Index>, const PointMassSpec*>> masses;
     for (std::size_t s = 0; s < b.point_masses.size(); ++s)
-      masses.emplace_back(
-          select_nodes(mesh, local, b.point_masses[s].node_set, k + ".point_masses." + std::to_string(s) + ".node_set"),
-          b.point_masses[s].mass_kg);
+      masses.emplace_back(select_nodes(mesh, local, b.point_masses[s].node_set,
+                                       k + ".point_masses." + std::to_string(s) + ".node_set", b.name),
+                          &b.point_masses[s]);
 
     for (std::size_t s = 0; s < b.loads.size(); ++s)
-      loads_.push_back({static_cast<int>(f),
-                        select_nodes(mesh, local, b.loads[s].node_set, k + ".loads." + std::to_string(s) + ".node_set"),
-                        b.loads[s]});
+      loads_.push_back(
+          {static_cast<int>(f),
+           select_nodes(mesh, local, b.loads[s].node_set, k + ".loads." + std::to_string(s) + ".node_set", b.name),
+           b.loads[s]});
 
     fe::ModelOptions options;
     options.time_step_scale = sim_spec.dt_scale;
@@ -183,8 +185,19 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
       for (fe::Index i : nodes) mask[i] |= static_cast<unsigned char>(m);
     }
     for (fe::Index i : attached) mask[i] = 7;
-    for (const auto& [nodes, m] : masses)
-      for (fe::Index i : nodes) model.add_point_mass(i, m / static_cast<double>(nodes.size()));
+    // An offset or rotary inertia makes the set and the mass one rigid body, in the
+    // world frame: offset R e, inertia R diag(I) R^T.
+    for (const auto& [nodes, pm] : masses) {
+      if (!pm->rigid_cluster()) {
+        for (fe::Index i : nodes) model.add_point_mass(i, pm->mass_kg / static_cast<double>(nodes.size()));
+        continue;
+      }
+      fe::ClusterMass cm;
+      cm.mass = pm->mass_kg;
+      cm.offset = R * to_vector(pm->offset_m);
+      cm.inertia = R * to_vector(pm->inertia_kg_m2).asDiagonal() * R.transpose();
+      model.add_rigid_cluster(nodes, cm);
+    }
     // Initial velocity on the free components only (fixed and attached nodes start at rest).
     const Vector3d v0 = to_vector(b.initial_velocity_m_s);
     // A body at or above its dilatational wave speed c (Table 1) cannot be resolved by
@@ -321,7 +334,7 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
           }
           probe.nodes = {best};
         } else if (const auto node_set = ps.effective_node_set()) {
-          probe.nodes = select_nodes(mesh, local, *node_set, k + ".node_set");
+          probe.nodes = select_nodes(mesh, local, *node_set, k + ".node_set", ps.body);
         } else {
           throw SceneRuntimeError(k, "needs node_set or nearest_to_m");
         }

@@ -34,10 +34,7 @@ fe::TetFormulation effective_tet_formulation(const FeBodySpec& body) {
 
 std::optional<NodeSelector> ProbeSpec::effective_node_set() const {
   if (node_set || nearest_to_m || kind != ProbeKind::FingerTip) return node_set;
-  NodeSelector tip;
-  tip.kind = NodeSelector::Kind::Set;
-  tip.text = tip.set = "tip_center";
-  return tip;
+  return NodeSelector::of_set("tip_center");
 }
 
 LoadSpec::Shape LoadSpec::effective_shape() const {

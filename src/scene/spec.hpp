@@ -89,31 +89,50 @@ struct PlacementSpec {
 };
 
 // ---- node selection ----------------------------------------------------------------
-// A node set name of the mesh ("root", "tip", "xmin", a Gmsh physical group...) or a
-// coordinate predicate on the local reference coordinates: "x<=0", "y > 0.01",
-// "z==0" (axis x|y|z, operator <= >= < > ==, a number in m).
+// Which nodes of an FE body: terms combined with && (and; also ",") and || (or), &&
+// binding tighter, parentheses optional ("tip || x>=0.1 && y>=0.005"). A term is a node
+// set name of the mesh ("root", "tip", "xmin", a Gmsh physical group...) or a coordinate
+// predicate on the local reference coordinates: "x<=0", "y > 0.01", "z==0" (axis x|y|z,
+// operator <= >= < > == (or =), a number in m). Parsed by parse_node_selector
+// (src/scene/selectors.hpp), the one parser of scenes and `cosim modal --fix`.
 struct NodeSelector {
   enum class Kind { Set, Predicate };
   enum class Op { Le, Ge, Lt, Gt, Eq };
-  Kind kind = Kind::Set;
-  std::string text;  // as written
-  std::string set;   // Kind::Set
-  int axis = 0;      // Kind::Predicate: 0 = x, 1 = y, 2 = z
-  Op op = Op::Le;
-  double value = 0.0;  // m
+  struct Term {
+    Kind kind = Kind::Set;
+    std::string set;  // Kind::Set
+    int axis = 0;     // Kind::Predicate: 0 = x, 1 = y, 2 = z
+    Op op = Op::Le;
+    double value = 0.0;  // m
+    std::string text;    // the term as written (for messages)
 
-  // Kind::Predicate: whether a node at local `p` is selected. <=, >= and == accept
-  // `tolerance` (m) of slack; < and > are strict.
-  bool matches(const Vec3d& p, double tolerance) const {
-    const double c = p[static_cast<std::size_t>(axis)];
-    switch (op) {
-      case Op::Le: return c <= value + tolerance;
-      case Op::Ge: return c >= value - tolerance;
-      case Op::Lt: return c < value;
-      case Op::Gt: return c > value;
-      case Op::Eq: return c >= value - tolerance && c <= value + tolerance;
+    // Kind::Predicate: whether a node at local `p` is selected. <=, >= and == accept
+    // `tolerance` (m) of slack; < and > are strict.
+    bool matches(const Vec3d& p, double tolerance) const {
+      const double c = p[static_cast<std::size_t>(axis)];
+      switch (op) {
+        case Op::Le: return c <= value + tolerance;
+        case Op::Ge: return c >= value - tolerance;
+        case Op::Lt: return c < value;
+        case Op::Gt: return c > value;
+        case Op::Eq: return c >= value - tolerance && c <= value + tolerance;
+      }
+      return false;
     }
-    return false;
+  };
+  std::string text;  // as written
+  // The selection in disjunctive normal form: a node is selected when it satisfies every
+  // term of at least one group (parentheses are multiplied out by the parser).
+  std::vector<std::vector<Term>> any_of;
+
+  // A selector of one node set (the finger_tip default "tip_center").
+  static NodeSelector of_set(const std::string& name) {
+    NodeSelector s;
+    s.text = name;
+    Term t;
+    t.set = t.text = name;
+    s.any_of = {{t}};
+    return s;
   }
 };
 
@@ -192,9 +211,16 @@ struct AttachSpec {
   NodeSelector node_set;  // the attached nodes
 };
 
+// A concentrated mass on a node set. With offset_m and inertia_kg_m2 at zero it is
+// split equally over the nodes; otherwise the nodes and the mass move as one rigid body
+// (fe/rigid_cluster.hpp), the mass centred at offset_m from the nodes' centroid with
+// the principal inertia inertia_kg_m2 about the local axes through its centre.
 struct PointMassSpec {
-  NodeSelector node_set;  // the mass is split equally over these nodes
+  NodeSelector node_set;
   double mass_kg = 0.0;
+  Vec3d offset_m{0.0, 0.0, 0.0};       // body local frame
+  Vec3d inertia_kg_m2{0.0, 0.0, 0.0};  // Ixx, Iyy, Izz about the local axes
+  bool rigid_cluster() const { return offset_m != Vec3d{0.0, 0.0, 0.0} || inertia_kg_m2 != Vec3d{0.0, 0.0, 0.0}; }
 };
 
 // An applied load on FE nodes, split equally over them, in the world frame. Its
@@ -350,6 +376,26 @@ inline constexpr NameTable<ProbeKind, 6> kProbeKindNames{{{ProbeKind::Point, "po
                                                           {ProbeKind::MaxStress, "max_stress"},
                                                           {ProbeKind::Energies, "energies"}}};
 
+// ---- probe sensors -------------------------------------------------------------------
+// What a real sensor makes of a position probe (point, finger_tip, body_center): the
+// chain and its formulas are src/run/probe_sensor.hpp's. Every default is "off": a
+// sensor with no key set records exactly what the probe without it records.
+// The capture frame: q = R p + t maps a scene-frame position p to the capture frame
+// (a PlacementSpec's keys: translation_m, rotation, euler_deg, rotations).
+struct CaptureFrameSpec {
+  PlacementSpec transform;
+};
+
+struct SensorSpec {
+  double rate_hz = 0.0;                   // own sample rate; 0 = output.every_s (the history's /time)
+  double latency_s = 0.0;                 // recorded(t) = filtered(t - latency)
+  double low_pass_hz = 0.0;               // first-order low-pass corner; 0 = none
+  double noise_m = 0.0;                   // standard deviation of the Gaussian noise added at each sample
+  std::optional<int> seed;                // noise seed; none = a hash of the probe's name
+  Vec3d stand_off_m{0.0, 0.0, 0.0};       // marker offset from the probe nodes, body local frame
+  std::optional<CaptureFrameSpec> frame;  // none = the scene frame (and a point probe's displacement)
+};
+
 struct ProbeSpec {
   std::string name;
   ProbeKind kind = ProbeKind::Point;
@@ -360,7 +406,8 @@ struct ProbeSpec {
   // a finger_tip probe with neither its default, "tip_center".
   std::optional<NodeSelector> node_set;
   std::optional<Vec3d> nearest_to_m;
-  std::array<std::string, 2> pair;  // ContactForce: as in a contacts[] entry (either order)
+  std::array<std::string, 2> pair;   // ContactForce: as in a contacts[] entry (either order)
+  std::optional<SensorSpec> sensor;  // Point, FingerTip, BodyCenter: none = the probe as it is
 
   // The nodes that run: node_set, or for a finger_tip probe without node_set and
   // nearest_to_m the node set "tip_center"; none otherwise.

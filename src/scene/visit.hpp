@@ -319,8 +319,19 @@ void visit(A& a, AttachSpec& s) {
 
 template <class A>
 void visit(A& a, PointMassSpec& s) {
-  a.field("node_set", s.node_set, Meta("", "nodes carrying the mass (split equally)").required());
+  a.field("node_set", s.node_set,
+          Meta("", "nodes carrying the mass (split equally, or one rigid body with it: offset_m, inertia_kg_m2)")
+              .required());
   a.field("mass_kg", s.mass_kg, Meta("kg", "total mass (0 = none, for sweeps)").required().ge(0));
+  a.field("offset_m", s.offset_m,
+          Meta("m",
+               "the mass's centre from the nodes' centroid (local frame); non-zero: the nodes and the mass move as "
+               "one rigid body"));
+  a.field("inertia_kg_m2", s.inertia_kg_m2,
+          Meta("kg m^2",
+               "the mass's own principal inertia about local x, y, z through its centre; non-zero: one rigid body "
+               "with the nodes")
+              .ge(0));
 }
 
 template <class A>
@@ -635,6 +646,34 @@ inline void check_probe(const Check& c, const ProbeSpec& p, SceneNames& names) {
   }
 }
 
+// ---- probe sensors (src/run/probe_sensor.hpp), one block ------------------------------------
+template <class A>
+void visit(A& a, CaptureFrameSpec& f) {
+  visit(a, f.transform, "the scene frame in the capture frame (q = R p + t)");
+}
+
+template <class A>
+void visit(A& a, SensorSpec& s) {
+  a.field("rate_hz", s.rate_hz,
+          Meta("Hz",
+               "the sensor's own sample rate: samples at k / rate_hz on their own time axis /probe_times/NAME; "
+               "0 = the history's sampling (output.every_s, /time)")
+              .ge(0));
+  a.field("latency_s", s.latency_s,
+          Meta("s", "the value recorded at t is the filtered signal at t - latency (before: the initial value)").ge(0));
+  a.field("low_pass_hz", s.low_pass_hz,
+          Meta("Hz", "first-order low-pass corner f_c (tau = 1 / (2 pi f_c)), updated every step; 0 = none").ge(0));
+  a.field("noise_m", s.noise_m,
+          Meta("m", "standard deviation of zero-mean Gaussian noise added to each component at each sample").ge(0));
+  a.optional("seed", s.seed, Meta("-", "noise seed; default: a hash of the probe's name").ge(0));
+  a.field("stand_off_m", s.stand_off_m,
+          Meta("m",
+               "marker offset from the probe's nodes (body local frame), turned with the best-fit rotation of the "
+               "nodes' element neighbourhood (point and finger_tip probes)"));
+  a.optional_map("frame", s.frame,
+                 Meta("", "capture frame: record positions q = R p + t (columns x, y, z) instead of the scene frame"));
+}
+
 template <class A>
 void visit(A& a, ProbeSpec& p, SceneNames& names) {
   a.field("name", p.name, Meta("", "unique probe name (the HDF5 dataset /probes/NAME)").name().required());
@@ -667,7 +706,17 @@ void visit(A& a, ProbeSpec& p, SceneNames& names) {
           Meta("", "the pair of a contacts entry (either order)")
               .only_for(contact, "contact_force probes", kind)
               .required_for(contact, "contact_force probes"));
-  a.check([&](const Check& c) { check_probe(c, p, names); });
+  const bool position = nodes || p.kind == K::BodyCenter;
+  a.optional_map("sensor", p.sensor,
+                 Meta("",
+                      "what a real sensor records of the position: own rate, latency, low-pass, noise, marker "
+                      "stand-off, capture frame (README: Probe sensors)")
+                     .only_for(position, "point, finger_tip and body_center probes", kind));
+  a.check([&](const Check& c) {
+    check_probe(c, p, names);
+    if (p.sensor && !nodes && p.sensor->stand_off_m != Vec3d{0.0, 0.0, 0.0})
+      c.fail("sensor.stand_off_m", "a stand-off needs the probe's FE nodes (point and finger_tip probes), not " + kind);
+  });
 }
 
 // ---- analysis, output ---------------------------------------------------------------------------

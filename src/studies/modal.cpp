@@ -7,17 +7,17 @@
 #include "fe/error.hpp"
 #include "fe/mesh_io.hpp"
 #include "src/common/text.hpp"
+#include "src/model/node_selection.hpp"
 #include "src/model/scene_body.hpp"
 #include "src/run/scene_runtime.hpp"
 #include "src/scene/parser.hpp"
+#include "src/scene/selectors.hpp"
 #include "src/studies/study_input.hpp"
 
 namespace cosim::app {
 
 using fe::Index;
 using fe::InvalidParameter;
-
-const char* const kCoordinateConditionSyntax = "expected terms like x<=0.0, x>=0.114, y==0, z<-0.01 joined by && or ,";
 
 namespace {
 
@@ -92,9 +92,8 @@ fe::MaterialParameters material_from(const ModalStudyOptions& o) {
 }
 
 ModalBody body_from_mesh(const ModalStudyOptions& o) {
-  if (o.fix.empty())
-    throw InvalidStudyInput("fix", std::string("required: the clamped nodes, ") + kCoordinateConditionSyntax);
-  const std::vector<CoordinateCondition> conditions = parse_coordinate_conditions(o.fix);  // syntax first: cheap
+  if (o.fix.empty()) throw InvalidStudyInput("fix", std::string("required: the clamped nodes, ") + kNodeSelectorSyntax);
+  const NodeSelector clamped = parse_fix_selector(o.fix);  // syntax first: cheap
   const fe::MaterialParameters material = material_from(o);
   fe::TetFormulation formulation;
   try {
@@ -114,7 +113,7 @@ ModalBody body_from_mesh(const ModalStudyOptions& o) {
     throw InvalidStudyInput(
         "element_formulation",
         "nodal-pressure tets need the neo-hookean material (use constant-strain for linear-elastic)");
-  const std::vector<Index> fixed = select_nodes(mesh, conditions);
+  const std::vector<Index> fixed = select_nodes(mesh, clamped);
   if (fixed.empty()) {
     const auto b = mesh.bounding_box();
     throw InvalidStudyInput("fix", "'" + o.fix + "' selects no node (mesh bounding box x " + num(b[0], 6) + ".." +
@@ -169,80 +168,25 @@ ModalBody body_from_scene(const ModalStudyOptions& o) {
 
 }  // namespace
 
-std::vector<CoordinateCondition> parse_coordinate_conditions(const std::string& text, const std::string& input) {
-  std::vector<std::string> terms;
-  std::string_view rest(text);
-  while (true) {
-    const std::size_t amp = rest.find("&&"), comma = rest.find(',');
-    const std::size_t cut = std::min(amp, comma);
-    terms.push_back(trim(rest.substr(0, cut)));
-    if (cut == std::string_view::npos) break;
-    rest.remove_prefix(cut + (cut == amp ? 2 : 1));
+NodeSelector parse_fix_selector(const std::string& text, const std::string& input) {
+  try {
+    return parse_node_selector(text);
+  } catch (const std::invalid_argument& e) {
+    throw InvalidStudyInput(input, e.what());
   }
-  std::vector<CoordinateCondition> out;
-  for (const std::string& term : terms) {
-    const std::string quoted = "'" + term + "' in '" + text + "'";
-    if (term.empty())
-      throw InvalidStudyInput(input, "empty term in '" + text + "' (" + kCoordinateConditionSyntax + ")");
-    CoordinateCondition c;
-    const char a = term.front();
-    if (a == 'x' || a == 'X')
-      c.axis = 0;
-    else if (a == 'y' || a == 'Y')
-      c.axis = 1;
-    else if (a == 'z' || a == 'Z')
-      c.axis = 2;
-    else
-      throw InvalidStudyInput(
-          input, quoted + " does not start with a coordinate x, y or z (" + kCoordinateConditionSyntax + ")");
-    std::string r = trim(std::string_view(term).substr(1));
-    for (const std::string_view op : {"<=", ">=", "==", "<", ">", "="})
-      if (std::string_view(r).substr(0, op.size()) == op) {
-        c.op = op == "=" ? "==" : std::string(op);
-        r.erase(0, op.size());
-        break;
-      }
-    if (c.op.empty())
-      throw InvalidStudyInput(input,
-                              quoted + " has no comparison <=, >=, ==, < or > (" + kCoordinateConditionSyntax + ")");
-    const std::optional<double> value = parse_number(r);
-    if (!value)
-      throw InvalidStudyInput(input,
-                              quoted + ": '" + trim(r) + "' is not a number (" + kCoordinateConditionSyntax + ")");
-    c.value = *value;
-    out.push_back(c);
-  }
-  return out;
 }
 
 // Comparisons allow a tolerance of 1e-9 of the mesh size, so that "x<=0.0" or
 // "x==0.114" catch nodes whose coordinates carry rounding (a mesh written by another
 // tool, 0.1 + 0.014 != 0.114 in binary).
-std::vector<Index> select_nodes(const fe::Mesh& mesh, const std::vector<CoordinateCondition>& conditions) {
+std::vector<Index> select_nodes(const fe::Mesh& mesh, const NodeSelector& selector, const std::string& input) {
   const auto box = mesh.bounding_box();
   const double size = std::max({box[3] - box[0], box[4] - box[1], box[5] - box[2]});
-  const double tol = 1e-9 * size;
-  std::vector<Index> out;
-  for (Index i = 0; i < mesh.num_nodes(); ++i) {
-    const double p[3] = {mesh.x[i], mesh.y[i], mesh.z[i]};
-    bool ok = true;
-    for (const CoordinateCondition& c : conditions) {
-      const double v = p[c.axis];
-      if (c.op == "<=")
-        ok = v <= c.value + tol;
-      else if (c.op == ">=")
-        ok = v >= c.value - tol;
-      else if (c.op == "==")
-        ok = std::abs(v - c.value) <= tol;
-      else if (c.op == "<")
-        ok = v < c.value - tol;
-      else
-        ok = v > c.value + tol;
-      if (!ok) break;
-    }
-    if (ok) out.push_back(i);
+  try {
+    return evaluate_node_selector(mesh, {mesh.x, mesh.y, mesh.z}, selector, 1e-9 * size);
+  } catch (const std::invalid_argument& e) {
+    throw InvalidStudyInput(input, e.what());
   }
-  return out;
 }
 
 ModalStudyResult run_modal_study(const ModalStudyOptions& o) {

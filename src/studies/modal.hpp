@@ -19,22 +19,20 @@
 #include "fe/modal.hpp"
 #include "fe/model.hpp"
 #include "src/io/calculix.hpp"
+#include "src/scene/spec.hpp"
 
 namespace cosim::app {
 
-// ---- clamped nodes by coordinates ----------------------------------------------------
+// ---- clamped nodes ----------------------------------------------------------------------
 
-// One term of a node selection: coordinate `axis` compared with `value`.
-struct CoordinateCondition {
-  int axis = 0;        // 0 x, 1 y, 2 z
-  std::string op;      // <=, >=, ==, <, >
-  double value = 0.0;  // m
-};
-extern const char* const kCoordinateConditionSyntax;
-// "x<=0 && y>=0.01, z==0": terms joined by "&&" or ","; InvalidStudyInput(`input`).
-std::vector<CoordinateCondition> parse_coordinate_conditions(const std::string& text, const std::string& input = "fix");
-// Nodes satisfying every condition, within 1e-9 of the mesh size.
-std::vector<fe::Index> select_nodes(const fe::Mesh& mesh, const std::vector<CoordinateCondition>& conditions);
+// The clamped nodes are a node selector in the scene's syntax, by the scene's parser
+// (src/scene/selectors.hpp): "x<=0 && y>=0.01, z==0", "root || x>=0.1"; an error is
+// InvalidStudyInput(`input`) naming the offending part.
+NodeSelector parse_fix_selector(const std::string& text, const std::string& input = "fix");
+// Nodes selected on the mesh's own coordinates, within 1e-9 of the mesh size; a node set
+// the mesh lacks is InvalidStudyInput(`input`).
+std::vector<fe::Index> select_nodes(const fe::Mesh& mesh, const NodeSelector& selector,
+                                    const std::string& input = "fix");
 
 // ---- the study -----------------------------------------------------------------------
 
@@ -48,7 +46,7 @@ struct ModalStudyOptions {
   std::string mesh;  // .msh (Gmsh 4.1) or .inp file
   std::optional<fe::BoxMeshSpec> box;
   std::optional<fe::FingerMeshSpec> finger;
-  std::string fix;                                     // clamped nodes, parse_coordinate_conditions syntax
+  std::string fix;                                     // clamped nodes, a node selector (parse_fix_selector)
   std::string material = "neo-hookean";                // or linear-elastic
   std::string element_formulation = "nodal-pressure";  // tets: or constant-strain
   double hourglass = 1.0;                              // hex FB hourglass stiffness coefficient

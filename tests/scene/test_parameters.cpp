@@ -134,7 +134,7 @@ TEST(SceneFileParameters, SubstitutedAndSwitchedByWhen) {
   ASSERT_EQ(rigid.rigid_bodies.size(), 1u);
   EXPECT_DOUBLE_EQ(rigid.fe_bodies[0].mesh.box.lengths_m[0], 0.1);
   EXPECT_DOUBLE_EQ(rigid.rigid_bodies[0].pose.translation_m[0], 0.2);  // quoted "${half * 4}" is a number
-  EXPECT_EQ(rigid.fe_bodies[0].point_masses[0].node_set.value, 0.1);
+  EXPECT_EQ(rigid.fe_bodies[0].point_masses[0].node_set.any_of.at(0).at(0).value, 0.1);
   EXPECT_EQ(rigid.fe_bodies[0].point_masses[0].mass_kg, 0.0);  // 0 kg allowed (no mass)
 
   const SceneSpec deformable =

@@ -64,15 +64,17 @@ TEST(SceneParser, ParsesSceneAndFillsDefaults) {
   EXPECT_DOUBLE_EQ(f.placement.euler_deg[1], -11.25);
   EXPECT_DOUBLE_EQ(f.placement.translation_m[0], 0.083);
   ASSERT_EQ(f.constraints.fixed.size(), 2u);
-  EXPECT_EQ(f.constraints.fixed[0].kind, NodeSelector::Kind::Set);
-  EXPECT_EQ(f.constraints.fixed[0].set, "root");
-  EXPECT_EQ(f.constraints.fixed[1].kind, NodeSelector::Kind::Predicate);
-  EXPECT_EQ(f.constraints.fixed[1].axis, 0);
-  EXPECT_EQ(f.constraints.fixed[1].op, NodeSelector::Op::Le);
-  EXPECT_DOUBLE_EQ(f.constraints.fixed[1].value, 0.001);
+  const NodeSelector::Term& root = f.constraints.fixed[0].any_of.at(0).at(0);
+  EXPECT_EQ(root.kind, NodeSelector::Kind::Set);
+  EXPECT_EQ(root.set, "root");
+  const NodeSelector::Term& x = f.constraints.fixed[1].any_of.at(0).at(0);
+  EXPECT_EQ(x.kind, NodeSelector::Kind::Predicate);
+  EXPECT_EQ(x.axis, 0);
+  EXPECT_EQ(x.op, NodeSelector::Op::Le);
+  EXPECT_DOUBLE_EQ(x.value, 0.001);
   ASSERT_TRUE(f.attach_to.has_value());
   EXPECT_EQ(f.attach_to->body, "drum");
-  EXPECT_EQ(f.attach_to->node_set.set, "root");
+  EXPECT_EQ(f.attach_to->node_set.text, "root");
   ASSERT_EQ(f.point_masses.size(), 1u);
   EXPECT_DOUBLE_EQ(f.point_masses[0].mass_kg, 0.00062);
 
@@ -112,7 +114,7 @@ TEST(SceneParser, ParsesSceneAndFillsDefaults) {
   EXPECT_EQ(s.probes[0].kind, ProbeKind::FingerTip);
   EXPECT_FALSE(s.probes[0].node_set.has_value());  // the file gives none
   ASSERT_TRUE(s.probes[0].effective_node_set().has_value());
-  EXPECT_EQ(s.probes[0].effective_node_set()->set, "tip_center");  // the finger_tip default
+  EXPECT_EQ(s.probes[0].effective_node_set()->text, "tip_center");  // the finger_tip default
   EXPECT_EQ(s.probes[2].kind, ProbeKind::ContactForce);
   EXPECT_EQ(s.probes[2].pair[0], "football");
   EXPECT_EQ(s.probes[3].kind, ProbeKind::Energies);

@@ -61,6 +61,8 @@ SceneSpec default_spec() {
   s.contacts.push_back(contact);
   ProbeSpec probe;
   probe.name = "p";
+  probe.sensor = SensorSpec{};  // prints its keys
+  probe.sensor->frame = CaptureFrameSpec{};
   s.probes.push_back(probe);
   s.analysis.lift = LiftAnalysisSpec{};
   return s;

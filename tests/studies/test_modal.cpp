@@ -56,19 +56,22 @@ TEST(ModalStudy, ClampedBoxHasABendingPairNearEulerBernoulli) {
   EXPECT_EQ(r.fix, "x<=0");
 }
 
-TEST(ModalStudy, CoordinateConditionsJoinWithAndOrComma) {
-  const auto c = parse_coordinate_conditions("x<=0 && Y>=0.01, z=-2e-3");
+// --fix is a scene node selector (one parser): && or "," join terms, "=" reads as "==".
+TEST(ModalStudy, FixSelectorJoinsWithAndOrComma) {
+  const NodeSelector s = parse_fix_selector("x<=0 && Y>=0.01, z=-2e-3");
+  ASSERT_EQ(s.any_of.size(), 1u);
+  const auto& c = s.any_of[0];
   ASSERT_EQ(c.size(), 3u);
   EXPECT_EQ(c[0].axis, 0);
-  EXPECT_EQ(c[0].op, "<=");
+  EXPECT_EQ(c[0].op, NodeSelector::Op::Le);
   EXPECT_EQ(c[1].axis, 1);
-  EXPECT_EQ(c[1].op, ">=");
+  EXPECT_EQ(c[1].op, NodeSelector::Op::Ge);
   EXPECT_DOUBLE_EQ(c[1].value, 0.01);
-  EXPECT_EQ(c[2].op, "==");
+  EXPECT_EQ(c[2].op, NodeSelector::Op::Eq);
   EXPECT_DOUBLE_EQ(c[2].value, -2e-3);
   for (const char* bad : {"q<=0", "x~0", "x<=abc", "x<=0 && "}) {
     SCOPED_TRACE(bad);
-    EXPECT_THROW(parse_coordinate_conditions(bad), InvalidStudyInput);
+    EXPECT_THROW(parse_fix_selector(bad), InvalidStudyInput);
   }
 }
 
