@@ -13,6 +13,7 @@ add_library(cosim_fe STATIC
   mesh_quality.cpp
   modal.cpp
   model.cpp
+  rigid_cluster.cpp
   solid_elements.cpp
   stable_time_step.cpp
   stiffness.cpp)

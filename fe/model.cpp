@@ -206,6 +206,23 @@ void Model::add_point_mass(Index node, double mass) {
   point_mass_[node] += mass;
 }
 
+void Model::add_rigid_cluster(const std::vector<Index>& nodes, const ClusterMass& mass) {
+  require(!nodes.empty(), "rigid_cluster", "needs at least one node");
+  require(mass.mass >= 0.0 && std::isfinite(mass.mass), "rigid_cluster", "mass must be >= 0 kg");
+  require(mass.offset.allFinite() && mass.inertia.allFinite(), "rigid_cluster", "offset and inertia must be finite");
+  cluster_index_.resize(static_cast<std::size_t>(num_nodes()), -1);
+  cluster_slot_.resize(static_cast<std::size_t>(num_nodes()), -1);
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const Index i = nodes[k];
+    require(i >= 0 && i < num_nodes(), "rigid_cluster", "node " + std::to_string(i) + " out of range");
+    require(cluster_index_[i] < 0, "rigid_cluster", "node " + std::to_string(i) + " is in two rigid clusters");
+    cluster_index_[i] = static_cast<int>(clusters_.size());
+    cluster_slot_[i] = static_cast<int>(k);
+  }
+  clusters_.emplace_back(nodes, mass);
+  cluster_targets_.emplace_back(3 * nodes.size(), 0.0);
+}
+
 void Model::set_initial_velocity(Index node, const Vec3& velocity) {
   require(node >= 0 && node < num_nodes(), "initial_velocity", "node out of range");
   for (int c = 0; c < 3; ++c) v_[c][node] = velocity[c];
@@ -224,6 +241,7 @@ Vec3 Model::displacement(Index node) const {
 double Model::total_mass() const {
   double m = 0.0;
   for (double mi : mass_) m += mi;
+  for (const RigidCluster& c : clusters_) m += c.point_mass().mass;
   return m;
 }
 
@@ -338,9 +356,23 @@ void Model::initialize() {
   for (BlockData& block : block_data_) std::fill(block.viscoelastic_state.begin(), block.viscoelastic_state.end(), 0.0);
   compute_step_end_forces(0.0);
 
+  // Rigid clusters: their motion fitted to the nodes' initial velocities, which then
+  // follow it (a cluster moves rigidly from the start).
+  for (RigidCluster& cluster : clusters_) {
+    for (const Index i : cluster.nodes())
+      require(fixed_mask_[i] == 0 && prescribed_index_[i] < 0, "rigid_cluster",
+              "node " + std::to_string(i) + " of a rigid cluster is fixed or prescribed");
+    cluster.initialize(x_, mass_, v_);
+    for (const Index i : cluster.nodes()) {
+      const Vec3 r = Vec3(x_[0][i], x_[1][i], x_[2][i]) - cluster.centre();
+      const Vec3 v = cluster.velocity() + cluster.angular_velocity().cross(r);
+      for (int c = 0; c < 3; ++c) v_[c][i] = v[c];
+    }
+  }
   double kinetic = 0.0;
   for (Index i = 0; i < num_nodes(); ++i)
     for (int c = 0; c < 3; ++c) kinetic += 0.5 * mass_[i] * v_[c][i] * v_[c][i];
+  for (const RigidCluster& cluster : clusters_) kinetic += cluster.point_kinetic_energy();
   energies_ = EnergyReport{};
   energies_.kinetic = kinetic;
   energies_.internal = elastic_energy_ + nodal_volumetric_energy_;
@@ -693,18 +725,38 @@ void Model::step(double dt) {
   const bool relative = alpha > 0.0 && static_cast<bool>(damping_reference_);
   const RigidVelocity reference = relative ? damping_reference_(time_ + 0.5 * dt) : RigidVelocity{};
   double kinetic = 0.0, external = 0.0, alpha_work = 0.0, finite_probe = 0.0;
+  // Rigid clusters first: their nodes' next positions from the cluster's motion.
+  for (std::size_t k = 0; k < clusters_.size(); ++k) {
+    const std::vector<Index>& nodes = clusters_[k].nodes();
+    const auto force = [&](std::size_t j, int c) {
+      const Index i = nodes[j];
+      return f_applied_[c][i] + f_coupling_[c][i] + mass_[i] * options_.gravity[c] - f_int_[c][i];
+    };
+    const RigidCluster::StepEnergy e =
+        clusters_[k].step(force, options_.gravity, alpha, dt_avg, dt, cluster_targets_[k]);
+    kinetic += e.point_kinetic;
+    external += e.gravity_work;
+    alpha_work += e.alpha_work;
+  }
   for (Index i = 0; i < n; ++i) {
     const double m = mass_[i], inv_m = inverse_mass_[i];
     const int pi = prescribed_index_[i];
+    const int ci = cluster_index_.empty() ? -1 : cluster_index_[i];
     Vec3 target;
     if (pi >= 0) target = poses[pi].rotation * Vec3(mesh_.x[i], mesh_.y[i], mesh_.z[i]) + poses[pi].translation;
+    if (ci >= 0) target = Eigen::Map<const Vec3>(cluster_targets_[ci].data() + 3 * cluster_slot_[i]);
     Vec3 v_ref = Vec3::Zero();
     if (relative) v_ref = reference.at(Vec3(x_[0][i], x_[1][i], x_[2][i]));
     for (int c = 0; c < 3; ++c) {
       const double v_old = v_[c][i];
       const double f_ext = f_applied_[c][i] + f_coupling_[c][i] + m * options_.gravity[c];
       double v_new;
-      if (pi < 0 && !(fixed_mask_[i] >> c & 1u)) {
+      if (ci >= 0) {
+        // A rigid cluster's node: its motion from the cluster (alpha's work counted there).
+        v_new = (target[c] - x_[c][i]) / dt;
+        external += f_ext * 0.5 * (v_old + v_new) * dt_avg;
+        x_[c][i] = target[c];
+      } else if (pi < 0 && !(fixed_mask_[i] >> c & 1u)) {
         // m (v_new - v_old) / dt_avg = f - alpha m (v_mid - v_ref)
         v_new = (damp_minus * v_old + dt_avg * ((f_ext - f_int_[c][i]) * inv_m + alpha * v_ref[c])) * inv_damp_plus;
         const double v_mid = 0.5 * (v_old + v_new);
@@ -790,6 +842,10 @@ void Model::visit_state(state::StateArchive& a) {
   a.value("stability_factor", stability_factor_);
   a.value("max_frequency", max_frequency_);
   a.vector("power_iteration_vector", power_u_);  // the warm start of the next re-estimate
+  for (std::size_t k = 0; k < clusters_.size(); ++k) {
+    state::StateGroup group(a, "rigid_cluster_" + std::to_string(k));
+    clusters_[k].visit_state(a);
+  }
   // The Prony series' internal variables (fe/viscoelastic.hpp), per block; their
   // length is fixed by the series, which the checkpoint's structure pins.
   for (std::size_t b = 0; b < block_data_.size(); ++b)

@@ -20,6 +20,7 @@
 #include "fe/frequency_range_damping.hpp"
 #include "fe/material.hpp"
 #include "fe/mesh.hpp"
+#include "fe/rigid_cluster.hpp"
 #include "fe/solid_elements.hpp"
 #include "fe/stable_time_step.hpp"
 
@@ -180,6 +181,12 @@ class Model {
   void set_damping_reference(RigidVelocityFunction reference);
   // Adds a concentrated mass (kg), e.g. a tip magnet; gravity acts on it too.
   void add_point_mass(Index node, double mass);
+  // Makes `nodes` and a concentrated mass with offset and rotary inertia one rigid body
+  // (fe/rigid_cluster.hpp); gravity acts on the mass, mass-proportional damping on the
+  // body's absolute motion. The nodes may be in no other cluster and neither fixed nor
+  // prescribed (checked by initialize()).
+  void add_rigid_cluster(const std::vector<Index>& nodes, const ClusterMass& mass);
+  const std::vector<RigidCluster>& rigid_clusters() const { return clusters_; }
   void set_initial_velocity(Index node, const Vec3& velocity);
   // Computes lumped masses, mass scaling, and the forces and stable step at t = 0.
   void initialize();
@@ -310,6 +317,9 @@ class Model {
   std::vector<Prescribed> prescribed_;
   RigidVelocityFunction damping_reference_;
   std::vector<int> prescribed_index_;  // -1 or index into prescribed_
+  std::vector<RigidCluster> clusters_;
+  std::vector<int> cluster_index_, cluster_slot_;     // per node: -1 or its cluster, and its place there
+  std::vector<std::vector<double>> cluster_targets_;  // per cluster: the nodes' next positions
 
   // Nodal-pressure tets: nodal reference volume and current volume scratch.
   std::vector<double> nodal_volume0_, nodal_volume_, nodal_pressure_;
