@@ -78,6 +78,7 @@ cosim_app_test_suite(model cosim_model
 )
 cosim_app_test_suite(run cosim_run
   run/test_checkpoint.cpp
+  run/test_probe_sensor.cpp
   run/test_progress.cpp
   run/test_run_guards.cpp
   run/test_run_loop.cpp
@@ -101,6 +102,7 @@ cosim_app_test_suite(cli cosim_cli
   cli/test_cmd_modal.cpp
   cli/test_cmd_run.cpp
   cli/test_cmd_run_restart.cpp
+  cli/test_cmd_run_sensors.cpp
   cli/test_cmd_run_stops.cpp
   cli/test_cmd_timestep.cpp
   cli/test_cmd_timing.cpp

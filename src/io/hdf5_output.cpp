@@ -530,6 +530,32 @@ void TimeHistoryWriter::append(double time, std::span<const double> row) {
   append(time);
 }
 
+void TimeHistoryWriter::write_series_with_time(const std::string& name, const std::vector<Column>& columns,
+                                               const std::string& group, const std::string& time_path,
+                                               std::span<const double> time, std::span<const double> values) {
+  Impl& m = *impl_;
+  m.require_open("write_series_with_time");
+  const std::string path = "/" + (group.empty() ? name : group + "/" + name);
+  for (const auto& s : m.series)
+    if (s.path == path || s.path == time_path) throw OutputError(m.name + ": series " + s.path + " written twice");
+  if (columns.empty() || values.size() != time.size() * columns.size())
+    throw OutputError(m.name + ": " + path + " has " + std::to_string(values.size()) + " values for " +
+                      std::to_string(time.size()) + " samples of " + std::to_string(columns.size()) + " columns");
+  h5::write_dataset(m.file.get(), time_path, {time.size()}, time.data(), m.name);
+  h5::write_dataset(m.file.get(), path, {time.size(), columns.size()}, values.data(), m.name);
+  std::vector<std::string> names, units;
+  for (const auto& c : columns) {
+    names.push_back(c.name);
+    units.push_back(c.unit);
+  }
+  h5::Handle time_dataset(H5Dopen2(m.file.get(), time_path.c_str(), H5P_DEFAULT), H5Dclose);
+  h5::write_attribute(time_dataset.get(), "units", std::string("s"), m.name);
+  h5::Handle dataset(H5Dopen2(m.file.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
+  h5::write_attribute(dataset.get(), "columns", names, m.name);
+  h5::write_attribute(dataset.get(), "units", units, m.name);
+  h5::write_attribute(dataset.get(), "time", time_path, m.name);
+}
+
 void TimeHistoryWriter::flush() {
   impl_->require_open("flush");
   impl_->flush();

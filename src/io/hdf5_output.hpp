@@ -3,6 +3,8 @@
 //   /time               (N)      float64, unit s
 //   /probes/<name>      (N x k)  float64, attributes `columns` and `units` (k strings)
 //   /energies, /contact/<pair>, ...  any other group / name the caller chooses
+//   /probes/<name> (M x k) with attribute `time` = "/probe_times/<name>" (M): a series on
+//                       its own time axis (a sensor's own rate), written whole at the end
 // all chunked and extendible along the first axis, so the file grows sample by
 // sample. Root attributes: whatever the caller gives (scene text, overrides: see
 // scene_attributes()), `cosim_version` and `created` (UTC); close() adds `samples`
@@ -80,6 +82,11 @@ class TimeHistoryWriter : public TimeHistorySink {
   double* row(SeriesId id);  // the staging row itself, num_columns(id) values
   // Appends one sample: time and every series' staged row.
   void append(double time) override;
+  // A series on its own time axis (TimeHistorySink), written at once; the paths must be
+  // new. Throws OutputError.
+  void write_series_with_time(const std::string& name, const std::vector<Column>& columns, const std::string& group,
+                              const std::string& time_path, std::span<const double> time,
+                              std::span<const double> values) override;
   // Appends one sample from a flat row: all series' columns in the order added.
   void append(double time, std::span<const double> row);
 

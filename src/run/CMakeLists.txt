@@ -3,6 +3,7 @@
 add_library(cosim_run STATIC
   checkpoint.cpp
   probe_recorder.cpp
+  probe_sensor.cpp
   probe_sampler.cpp
   progress.cpp
   run_guards.cpp

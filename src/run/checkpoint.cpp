@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <map>
 
+#include "src/common/text.hpp"
+
 namespace cosim::app {
 
 void visit_run_state(state::StateArchive& a, SceneModel* model, std::span<const StatefulObserver> observers) {
@@ -71,9 +73,15 @@ std::vector<StructureEntry> structure_fingerprint(const SceneModel& model,
     }
     char ids[32];
     std::snprintf(ids, sizeof ids, "%016llx", static_cast<unsigned long long>(hash));
+    // A sensor's state is in the checkpoint; its own rate and capture frame shape the
+    // output (a time axis of its own, position columns).
+    std::string sensor;
+    if (const auto& s = spec.probes[p].sensor)
+      sensor = std::string(", sensor") + (s->rate_hz > 0.0 ? " at " + format_number(s->rate_hz) + " Hz" : "") +
+               (s->frame ? " in a capture frame" : "");
     out.push_back({"probe " + spec.probes[p].name,
                    std::string(to_string(d.kind)) + ", " + std::to_string(d.columns.size()) + " columns, " +
-                       std::to_string(d.nodes.size()) + " nodes (ids hash " + ids + ")"});
+                       std::to_string(d.nodes.size()) + " nodes (ids hash " + ids + ")" + sensor});
   }
   out.push_back({"analysis.lift", spec.analysis.lift ? spec.analysis.lift->body : "none"});
   out.push_back({"analysis.release_contacts", std::to_string(spec.analysis.release_contacts.size()) + " contacts"});

@@ -13,7 +13,7 @@
 // the FE bodies with their node and element counts and constraint node sets (fixed,
 // prescribed or attached), the rigid bodies with their kind, the contact pairs with
 // their slave side (boundary nodes, or rigid-rigid surface samples), the probes with
-// their columns and node ids, the analysis bodies and the observers. A --set that changes any of them is refused by
+// their columns, node ids and sensors (own rate, capture frame), the analysis bodies and the observers. A --set that changes any of them is refused by
 // name; values (materials, damping, end time, output keys) may change.
 #include <span>
 #include <string>

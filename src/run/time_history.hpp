@@ -22,6 +22,12 @@ class TimeHistorySink {
   virtual void set(SeriesId id, std::span<const double> values) = 0;
   // Appends one sample: time and every series' staged row.
   virtual void append(double time) = 0;
+  // A series on its own time axis, written whole (a sensor with its own rate, at the end
+  // of the run): /<group>/<name> (n x columns, row-major `values`) with the attribute
+  // `time` naming its time axis `time_path` (n), which is written too.
+  virtual void write_series_with_time(const std::string& name, const std::vector<Column>& columns,
+                                      const std::string& group, const std::string& time_path,
+                                      std::span<const double> time, std::span<const double> values) = 0;
 };
 
 }  // namespace cosim::app
