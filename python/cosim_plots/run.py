@@ -21,11 +21,13 @@ h5py = require_h5py()
 
 
 def kinds_of(f):
-    """Probe name -> kind, from the dataset's column names."""
+    """Probe name -> kind, from the dataset's column names (probes on /time only)."""
     out = {}
     if "probes" not in f:
         return out
     for name, ds in f["probes"].items():
+        if "time" in ds.attrs:  # a sensor on its own time axis (/probe_times/NAME), not on /time
+            continue
         columns = [text({"c": c}, "c") for c in ds.attrs.get("columns", [])]
         if columns[:3] == ["x", "y", "z"]:
             out[name] = "body_center"
