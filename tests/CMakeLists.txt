@@ -39,6 +39,7 @@ cosim_test_suite(fe cosim_fe
   fe/test_mesh_io.cpp
   fe/test_modal.cpp
   fe/test_model.cpp
+  fe/test_rigid_cluster.cpp
   fe/test_solid_elements.cpp
   fe/test_stable_time_step.cpp
   fe/test_step_stability.cpp
