@@ -15,11 +15,12 @@
 # for `cosim damping fit`. Mesh: 10 x 3 x 3 one-point hexes (first bending mode 7.43 Hz;
 # 14 x 4 x 4: 7.41 Hz, 20 x 6 x 6: 7.39 Hz).
 #
-# Load case `load52`: a 52 g weight on the top edge of the free end. It is a point mass
-# load.mass_kg (gravity acts on it, and its inertia lowers the frequency: 7.75 Hz ->
-# 4.4 Hz measured), split equally over the nodes of the free-end face x = 0 (a node
-# selector is one predicate, so the top edge alone cannot be selected; the weight's
-# moment about the clamp is the same, its rotary inertia about the end slightly less).
+# Load case `load52`: a 52 g weight on the top edge of the free end. Here it is a point
+# mass load.mass_kg (gravity acts on it, and its inertia lowers the frequency: 7.75 Hz ->
+# 4.4 Hz measured) split equally over the nodes of the free-end face x = 0: the weight's
+# moment about the clamp is the same, its rotary inertia about the end slightly less.
+# scenes/realbeam_load_offset.yaml attaches it where it sits instead (the top of the end
+# face as one rigid body with the weight's offset and inertia) and states the change.
 #
 #   cosim run scenes/realbeam.yaml --out out/realbeam
 #   cosim run scenes/realbeam.yaml --set load.mass_kg=0.052 --out out/realbeam52
