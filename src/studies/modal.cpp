@@ -156,6 +156,11 @@ ModalBody body_from_scene(const ModalStudyOptions& o) {
   body.scene = std::make_unique<SceneRuntime>(spec);
   body.model = &body.scene->fe_model(index);
   const FeBodySpec& b = spec.fe_bodies[static_cast<std::size_t>(index)];
+  // The tangent stiffness and lumped mass know nothing of a rigid cluster's constraint.
+  if (!body.model->rigid_clusters().empty())
+    throw InvalidStudyInput("scene", "FE body " + b.name +
+                                         " has a point mass with offset_m or inertia_kg_m2 (a rigid cluster), which "
+                                         "the modal study does not take; set them to 0 for the equal split");
   body.name = b.name;
   body.source = "scene " + o.scene + ", body " + b.name + " (" + to_string(b.mesh.kind) + " mesh)";
   for (const NodeSelector& s : b.constraints.fixed) body.fix += (body.fix.empty() ? "" : ", ") + s.text;

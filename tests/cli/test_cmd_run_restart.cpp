@@ -283,3 +283,30 @@ TEST(CmdRunRestart, FieldSnapshotsCarryOverARestart) {
     }
   }
 }
+
+// A rigid cluster's state (centre, velocity, orientation, angular momentum) is in the
+// checkpoint: the real beam with its end weight as a rigid body, restarted at 20 ms,
+// ends as the uninterrupted 30 ms run, every marker bit for bit.
+TEST(CmdRunRestart, RigidClusterRestartsBitForBit) {
+  TempDir dir("cosim-restart");
+  const std::string scene = std::string(COSIM_SOURCE_DIR) + "/scenes/realbeam_load_offset.yaml";
+  const fs::path a = dir.path() / "a", b = dir.path() / "b", c = dir.path() / "c";
+  const std::vector<std::string> common{"--quiet", "--set", "simulation.end_time_s=0.03"};
+  auto run = [&](const fs::path& out, std::vector<std::string> extra) {
+    std::vector<std::string> args{"run", scene, "--out", out.string()};
+    args.insert(args.end(), common.begin(), common.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_cosim(args);
+  };
+  ASSERT_EQ(run(a, {}).exit_code, 0);
+  ASSERT_EQ(run(b, {"--set", "output.checkpoint_every_s=0.01"}).exit_code, 0);
+  const fs::path checkpoint = b / "realbeam_load_offset.checkpoint.h5";
+  ASSERT_TRUE(fs::exists(checkpoint));
+  EXPECT_NEAR(checkpoint_time(checkpoint), 0.02, 1e-4);
+  const CommandResult restarted = run(c, {"--restart", checkpoint.string()});
+  ASSERT_EQ(restarted.exit_code, 0) << describe(restarted);
+  const h5::Handle fa = h5::open_file_read(a / "realbeam_load_offset.h5"),
+                   fc = h5::open_file_read(c / "realbeam_load_offset.h5");
+  for (const char* p : {"/time", "/energies", "/probes/m0", "/probes/m2", "/probes/m5"})
+    EXPECT_TRUE(h5::read_doubles(fa.get(), p) == h5::read_doubles(fc.get(), p)) << p << " differs";
+}

@@ -192,3 +192,26 @@ TEST(CmdRunSensors, BadSensorsAreRefused) {
   energies.replace(energies.find("output:"), 0, "  - {name: e, kind: energies, sensor: {}}\n");
   refused(energies, "sensor");
 }
+
+// Combined node selectors in a scene: a node set with a predicate selects their
+// intersection (the fixture's attach selector "x>=0.02 || x<0.02" takes every node);
+// an empty combination is refused naming the key and the body, nothing written.
+TEST(CmdRunSensors, CombinedSelectorsAndEmptySelections) {
+  TempDir dir("cosim-sensors");
+  std::string text = scene("", "");
+  text.replace(text.find("nearest_to_m: [0.03, 0.005, 0.005]}"), 35, "node_set: \"xmax && y>=0.005 && z>=0.005\"}");
+  const fs::path ok = write(dir, "ok.yaml", text);
+  const CommandResult r = run(ok, dir.path() / "ok");
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  // The one node at the corner: the same record as nearest_to_m's.
+  const fs::path h5 = dir.path() / "ok" / "ok.h5";
+  EXPECT_EQ(read(h5, "/probes/plain"), read(h5, "/probes/marker"));
+  std::string empty = scene("", "");
+  empty.replace(empty.find("\"x>=0.02 || x<0.02\""), 19, "\"x>=0.02 && x<0.02\"");
+  const fs::path bad = write(dir, "bad.yaml", empty);
+  const CommandResult refused = run(bad, dir.path() / "bad");
+  EXPECT_EQ(refused.exit_code, 1) << describe(refused);
+  EXPECT_NE(refused.err.find("fe_bodies.0.attach_to.node_set"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("selects no node of FE body block"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "bad" / "bad.h5"));
+}
