@@ -14,6 +14,7 @@ add_library(cosim_fe STATIC
   modal.cpp
   model_step.cpp
   model.cpp
+  rigid_cluster.cpp
   solid_elements.cpp
   stable_time_step.cpp
   stiffness.cpp

@@ -138,14 +138,30 @@ void Model::step(double dt) {
   const bool relative = alpha > 0.0 && static_cast<bool>(damping_reference_);
   const RigidVelocity reference = relative ? damping_reference_(time_ + 0.5 * dt) : RigidVelocity{};
   double kinetic = 0.0, external = 0.0, alpha_work = 0.0, finite_probe = 0.0;
+  // Rigid clusters first: their nodes' next positions from the cluster's motion.
+  for (std::size_t k = 0; k < clusters_.size(); ++k) {
+    const std::vector<Index>& nodes = clusters_[k].nodes();
+    const auto force = [&](std::size_t j, int c) {
+      const Index i = nodes[j];
+      double f = f_applied_[c][i] + f_coupling_[c][i] + mass_[i] * gravity[c] - f_int_[c][i];
+      if (supports) f += support_spring_force_[c][i] + support_damper_force_[c][i];
+      return f;
+    };
+    const RigidCluster::StepEnergy e = clusters_[k].step(force, gravity, alpha, dt_avg, dt, cluster_targets_[k]);
+    kinetic += e.point_kinetic;
+    external += e.gravity_work;
+    alpha_work += e.alpha_work;
+  }
   for (Index i = 0; i < n; ++i) {
     const double m = mass_[i], inv_m = inverse_mass_[i];
     const int pi = prescribed_index_[i];
+    const int ci = cluster_index_.empty() ? -1 : cluster_index_[i];
     Release* release =
         releasing && release_index_[i] >= 0 ? &releases_[static_cast<std::size_t>(release_index_[i])] : nullptr;
     const double hold = release ? release->hold : 0.0;
     Vec3 target;
     if (pi >= 0) target = poses[pi].rotation * Vec3(mesh_.x[i], mesh_.y[i], mesh_.z[i]) + poses[pi].translation;
+    if (ci >= 0) target = Eigen::Map<const Vec3>(cluster_targets_[ci].data() + 3 * cluster_slot_[i]);
     Vec3 v_ref = Vec3::Zero();
     if (relative) v_ref = reference.at(Vec3(x_[0][i], x_[1][i], x_[2][i]));
     for (int c = 0; c < 3; ++c) {
@@ -158,7 +174,14 @@ void Model::step(double dt) {
       double f_node = f_ext;
       if (supports) f_node += f_spring + f_damper;
       double v_new;
-      if (pi < 0 && !(fixed_mask_[i] >> c & 1u) && hold == 0.0) {
+      if (ci >= 0) {
+        // A rigid cluster's node: its motion from the cluster (alpha's and the supports'
+        // work counted there, with the node's forces).
+        v_new = (target[c] - x_[c][i]) / dt;
+        external += f_ext * 0.5 * (v_old + v_new) * dt_avg;
+        if (supports) alpha_work -= support_damper_force_[c][i] * 0.5 * (v_old + v_new) * dt_avg;
+        x_[c][i] = target[c];
+      } else if (pi < 0 && !(fixed_mask_[i] >> c & 1u) && hold == 0.0) {
         // m (v_new - v_old) / dt_avg = f - alpha m (v_mid - v_ref)
         v_new = (damp_minus * v_old + dt_avg * ((f_node - f_int_[c][i]) * inv_m + alpha * v_ref[c])) * inv_damp_plus;
         const double v_mid = 0.5 * (v_old + v_new);

@@ -39,6 +39,7 @@ cosim_test_suite(fe cosim_fe
   fe/test_mesh_io.cpp
   fe/test_modal.cpp
   fe/test_model.cpp
+  fe/test_rigid_cluster.cpp
   fe/test_solid_elements.cpp
   fe/test_stable_time_step.cpp
   fe/test_step_stability.cpp
@@ -83,6 +84,7 @@ cosim_app_test_suite(model cosim_model
 cosim_app_test_suite(run cosim_run
   run/test_checkpoint.cpp
   run/test_executor.cpp
+  run/test_probe_sensor.cpp
   run/test_progress.cpp
   run/test_run_guards.cpp
   run/test_run_loop.cpp
@@ -112,6 +114,7 @@ cosim_app_test_suite(cli cosim_cli
   cli/test_cmd_run.cpp
   cli/test_cmd_run_restart.cpp
   cli/test_cmd_run_rig.cpp
+  cli/test_cmd_run_sensors.cpp
   cli/test_cmd_run_stops.cpp
   cli/test_cmd_sweep.cpp
   cli/test_cmd_timestep.cpp

@@ -25,3 +25,16 @@ effects:
     parameters:
       - {name: g, set: "fe_bodies[beam].material.prony", value: "[{g: {value}, tau_s: 0.5}]",
          baseline: 0, min: 0, max: 0.4}
+  - name: release
+    doc: the rig lets go of the beam over a finite time (gravity's load rises along a half-cosine over T)
+    parameters:
+      - {name: T, set: simulation.gravity_history, value: "{shape: cosine, start_s: 0, duration_s: {value}}",
+         baseline: 0, min: 0, max: 0.15}
+  - name: clamp_compliance
+    doc: the clamp gives a little (the clamp face on a rotational spring of compliance c = 1 / k_rot)
+    parameters:
+      - {name: c, set: "fe_bodies[beam].constraints.elastic",
+         value: '[{node_set: "x<=-0.1", k_N_m: 1.0e6, k_rot_N_m_rad: "${1 / {value}}"}]',
+         baseline: 0, min: 0, max: 2}
+    with:
+      "fe_bodies[beam].constraints.fixed": []
