@@ -38,3 +38,8 @@ effects:
          baseline: 0, min: 0, max: 2}
     with:
       "fe_bodies[beam].constraints.fixed": []
+  - name: sensor_lowpass
+    doc: the motion capture smooths the marker (a first-order low-pass of time constant tau on the compared marker)
+    parameters:
+      - {name: tau, set: "probes[m0].sensor.low_pass_hz", value: "${1 / (2 * pi * {value})}",
+         baseline: 0, min: 0, max: 0.03}

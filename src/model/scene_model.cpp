@@ -152,10 +152,10 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
                           &b.point_masses[s]);
 
     for (std::size_t s = 0; s < b.loads.size(); ++s)
-      loads_.push_back({static_cast<int>(f),
-                        select_nodes(mesh, local, b.loads[s].node_set, k + ".loads." + std::to_string(s) + ".node_set",
-                                     b.name),
-                        b.loads[s], b.loads[s].history(), b.loads[s].amplitude()});
+      loads_.push_back(
+          {static_cast<int>(f),
+           select_nodes(mesh, local, b.loads[s].node_set, k + ".loads." + std::to_string(s) + ".node_set", b.name),
+           b.loads[s], b.loads[s].history(), b.loads[s].amplitude()});
     std::vector<std::vector<fe::Index>> released, elastic;
     for (std::size_t s = 0; s < b.constraints.release.size(); ++s)
       released.push_back(select_nodes(mesh, local, b.constraints.release[s].node_set,
