@@ -41,15 +41,6 @@ struct SweepCommand {
   bool json = false;
 };
 
-// The last non-empty line of a run's stderr: its one-line error.
-std::string last_line(const std::string& text) {
-  std::string line;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);)
-    if (!trim(l).empty()) line = trim(l);
-  return line;
-}
-
 // A CSV cell: quoted when it holds a comma or a quote (RFC 4180).
 std::string csv_cell(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
@@ -123,7 +114,7 @@ void run_sweep(const SweepCommand& c) {
       ++completed;
     else
       ++failed;
-    if (r.started && !ok) row.set("error", last_line(r.err));
+    if (r.started && !ok) row.set("error", last_nonempty_line(r.err));
     if (summary) row.set("summary", *summary);
     rows.push_back(row);
     summaries.push_back(ok ? summary : std::nullopt);

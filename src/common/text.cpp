@@ -28,6 +28,13 @@ std::vector<std::string> split(std::string_view s, char separator) {
   return out;
 }
 
+std::string last_nonempty_line(std::string_view text) {
+  std::string line;
+  for (const std::string& l : split(text, '\n'))
+    if (!trim(l).empty()) line = trim(l);
+  return line;
+}
+
 std::string join(const std::vector<std::string>& items, std::string_view separator) {
   std::string s;
   for (std::size_t i = 0; i < items.size(); ++i) {

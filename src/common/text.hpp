@@ -13,6 +13,9 @@ std::string trim(std::string_view s);
 std::vector<std::string> split(std::string_view s, char separator);
 // The items joined with `separator`.
 std::string join(const std::vector<std::string>& items, std::string_view separator = ", ");
+// The last line of `text` that is not blank, trimmed ("" when there is none): a
+// spawned command's one-line error from its stderr.
+std::string last_nonempty_line(std::string_view text);
 // `s` in lower case (ASCII).
 std::string to_lower(std::string_view s);
 

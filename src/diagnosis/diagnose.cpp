@@ -99,14 +99,6 @@ double rss_of(const Outcome& o, const std::vector<std::string>& roles) {
   return sum;
 }
 
-std::string last_line(const std::string& text) {
-  std::string line;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);)
-    if (!trim(l).empty()) line = trim(l);
-  return line;
-}
-
 // Runs candidates as `cosim diagnose evaluate` jobs, caching them by their arguments.
 class CandidateRunner {
  public:
@@ -171,7 +163,7 @@ class CandidateRunner {
     o.dir = dir.string();
     o.report = r.started ? json_from_text(r.out) : std::nullopt;
     if (!r.started || !o.report) {
-      o.failure = r.started ? last_line(r.err) : "not run";
+      o.failure = r.started ? last_nonempty_line(r.err) : "not run";
       ++failed_;
       return o;
     }
@@ -197,7 +189,7 @@ class CandidateRunner {
     }
     o.ok = o.failure.empty() && r.exit_code == 0;
     if (!o.ok) {
-      if (o.failure.empty()) o.failure = last_line(r.err);
+      if (o.failure.empty()) o.failure = last_nonempty_line(r.err);
       ++failed_;
     }
     return o;
