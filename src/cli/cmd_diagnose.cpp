@@ -212,6 +212,7 @@ std::string markdown_report(const Json& r) {
 
 void run_diagnose(DiagnoseCommand& c) {
   if (c.options.jobs < 1) throw InvalidStudyInput("jobs", "must be >= 1, got " + std::to_string(c.options.jobs));
+  diagnosis::check_diagnose_inputs(c.options);  // every input before --out is made
   const fs::path dir = prepare_out_dir(c.options.out, "--out");
   c.options.out = dir.string();
   SignalStopScope signals;

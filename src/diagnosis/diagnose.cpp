@@ -233,19 +233,29 @@ Json gap_of_role(double rss, std::size_t samples) {
 
 }  // namespace
 
-Json diagnose(const DiagnoseOptions& o) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  auto log = [&](const std::string& line) {
-    if (o.log) o.log(line);
-  };
-  // ---- inputs, all checked before the first run -------------------------------------
-  const RecordsFile file = load_records_file(o.records);
-  const std::string effects_path = !o.effects.empty() ? o.effects : file.effects;
-  if (effects_path.empty())
+namespace {
+
+struct Inputs {
+  RecordsFile file;
+  std::string effects_path;
+  EffectLibrary lib;
+  std::vector<PreparedRecord> prepared;
+};
+
+// Every input (records file, effect library, map, CSVs, every record's scene, every
+// effect's overrides at both ends of its range), read and checked.
+Inputs read_inputs(const DiagnoseOptions& o) {
+  Inputs in;
+  in.file = load_records_file(o.records);
+  const RecordsFile& file = in.file;
+  in.effects_path = !o.effects.empty() ? o.effects : file.effects;
+  if (in.effects_path.empty())
     throw InvalidStudyInput("effects", "no effect library: give --effects or `effects:` in " + o.records);
-  const EffectLibrary lib = load_effect_library(effects_path);
-  if (file.diagnose.empty()) throw InvalidStudyInput("records", o.records + " has no diagnose records");
-  const std::vector<PreparedRecord> prepared = prepare_records(file, o.overrides);
+  in.lib = load_effect_library(in.effects_path);
+  const EffectLibrary& lib = in.lib;
+  if (file.diagnose.empty()) throw InvalidStudyInput(o.records, "has no diagnose records");
+  in.prepared = prepare_records(file, o.overrides);
+  const std::vector<PreparedRecord>& prepared = in.prepared;
   for (const EffectParameter& p : lib.calibrate)
     if (std::isnan(p.baseline)) throw InvalidStudyInput("effects", p.where + ": calibrate." + p.name + ": give start");
   // Every override a candidate can carry, at both ends of its range, on the first record's scene.
@@ -271,6 +281,22 @@ Json diagnose(const DiagnoseOptions& o) {
           check(e.overrides(values), e.parameters[i].where);
         }
   }
+  return in;
+}
+
+}  // namespace
+
+void check_diagnose_inputs(const DiagnoseOptions& options) { read_inputs(options); }
+
+Json diagnose(const DiagnoseOptions& o) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto log = [&](const std::string& line) {
+    if (o.log) o.log(line);
+  };
+  const Inputs in = read_inputs(o);
+  const RecordsFile& file = in.file;
+  const std::string& effects_path = in.effects_path;
+  const EffectLibrary& lib = in.lib;
   const fs::path out(o.out);
   fs::create_directories(out / "runs");
   CandidateRunner runner(o, out / "runs");
@@ -370,14 +396,15 @@ Json diagnose(const DiagnoseOptions& o) {
   };
   const Eigen::VectorXd pr = project(residual);
   struct Screen {
-    std::size_t effect;
+    std::size_t effect = 0;
     double score = 0.0;
     Eigen::VectorXd signature;
     bool ok = false;
   };
   std::vector<Screen> scores;
   for (std::size_t e = 0; e < lib.effects.size(); ++e) {
-    Screen sc{e};
+    Screen sc;
+    sc.effect = e;
     if (const auto s_e = signature(screened[k + e], steps[k + e])) {
       sc.signature = project(*s_e);
       const double norm2 = sc.signature.squaredNorm();
@@ -407,7 +434,7 @@ Json diagnose(const DiagnoseOptions& o) {
 
   // ---- 4. fit the best-screened effects, the calibrated parameters re-fitted with them ---
   struct Fit {
-    std::size_t effect;
+    std::size_t effect = 0;
     double value = 0.0, rss = 0.0, rss_diagnose = 0.0, low = 0.0, high = 0.0;
     int runs = 0;
     std::vector<double> calibration;
@@ -459,7 +486,8 @@ Json diagnose(const DiagnoseOptions& o) {
     const std::vector<double> best_u = minimize_in_unit_box(
         f, u0, [&] { return (runner.runs() - before) < o.fit_runs * static_cast<int>(fit_roles.size()); },
         4 * o.fit_runs);
-    Fit fit{order[t]};
+    Fit fit;
+    fit.effect = order[t];
     point(best_u, fit.value, fit.calibration);
     fit.set = effect_set(e, fit.calibration, fit.value);
     const Outcome best = runner.run_one({fit.set, fit_roles});

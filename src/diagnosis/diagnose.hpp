@@ -73,4 +73,9 @@ struct DiagnoseOptions {
 // corrected_set, gap_before, gap_after, collinear, runs, failed_runs, wall_s.
 Json diagnose(const DiagnoseOptions& options);
 
+// Reads and checks every input diagnose() would (records file, effect library, map,
+// CSVs, every record's scene, every effect's overrides at both ends of its range)
+// without running anything: call it before making the output directory.
+void check_diagnose_inputs(const DiagnoseOptions& options);
+
 }  // namespace cosim::app::diagnosis
