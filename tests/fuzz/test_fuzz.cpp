@@ -1,6 +1,7 @@
 // Seeded fuzz test of every input the commands read (README "Verification: fuzz
 // test"): mutations of the shipped scenes, of the meshes in tests/data, of the
-// measured CSV records and the channel map in data/realbeam, and of `--set` values.
+// measured CSV records, the channel map and the records file in data/realbeam, the
+// beam's effect library (scenes/effects/beam.yaml), and of `--set` values.
 // Each case is checked in process (scene parse + validation + mesh build as
 // `cosim check-scene` does, the model build for small scenes, the mesh readers, the
 // CSV and channel-map readers); a sampled subset also runs the `cosim` binary
@@ -39,7 +40,9 @@
 #include "src/model/fe_mesh_builder.hpp"
 #include "src/model/scene_model.hpp"
 #include "src/scene/channel_map.hpp"
+#include "src/scene/effect_library.hpp"
 #include "src/scene/parser.hpp"
+#include "src/scene/records_file.hpp"
 #include "src/studies/measured_record.hpp"
 #include "tests/support/run_command.hpp"
 
@@ -391,6 +394,8 @@ struct Corpus {
   ChannelMap channel_map;
   std::vector<std::string> set_keys;  // schema paths with list indices "0"
   std::string small_scene;            // block_drop.yaml, for --set cases
+  std::string records;                // data/realbeam/records.yaml, its paths made absolute
+  std::string effects;                // scenes/effects/beam.yaml
 };
 
 const Corpus& corpus() {
@@ -414,12 +419,22 @@ const Corpus& corpus() {
       k.set_keys.push_back(path);
     }
     k.small_scene = slurp(root / "scenes/block_drop.yaml");
+    // The records file's relative paths made absolute, so that its copy in the case
+    // directory names the same files.
+    k.records = slurp(root / "data/realbeam/records.yaml");
+    const std::string data = (root / "data/realbeam").string() + "/";
+    for (const char* name : {"gravity_a.csv", "gravity_b.csv", "load52_a.csv", "load52_b.csv", "map.yaml"})
+      for (std::size_t p; (p = k.records.find(std::string(" ") + name)) != std::string::npos;)
+        k.records.replace(p + 1, std::string(name).size(), data + name);
+    for (std::size_t p; (p = k.records.find("../../")) != std::string::npos;)
+      k.records.replace(p, 6, root.string() + "/");
+    k.effects = slurp(root / "scenes/effects/beam.yaml");
     return k;
   }();
   return c;
 }
 
-enum class Kind { Scene, Set, Mesh, Csv, Map };
+enum class Kind { Scene, Set, Mesh, Csv, Map, Records, Effects };
 const char* kind_name(Kind k) {
   switch (k) {
     case Kind::Scene: return "scene";
@@ -427,6 +442,8 @@ const char* kind_name(Kind k) {
     case Kind::Mesh: return "mesh";
     case Kind::Csv: return "csv";
     case Kind::Map: return "map";
+    case Kind::Records: return "records";
+    case Kind::Effects: return "effects";
   }
   return "?";
 }
@@ -444,7 +461,13 @@ Case make_case(std::uint64_t seed, std::uint64_t index) {
   Rng rng{seed * 0x100000001B3ull ^ index};
   Case k;
   const std::size_t r = rng.below(100);
-  k.kind = r < 45 ? Kind::Scene : r < 65 ? Kind::Set : r < 80 ? Kind::Mesh : r < 93 ? Kind::Csv : Kind::Map;
+  k.kind = r < 42   ? Kind::Scene
+           : r < 60 ? Kind::Set
+           : r < 74 ? Kind::Mesh
+           : r < 86 ? Kind::Csv
+           : r < 92 ? Kind::Map
+           : r < 96 ? Kind::Records
+                    : Kind::Effects;
   const int mutations = 1 + static_cast<int>(rng.below(3));
   auto apply = [&](bool yaml) {
     for (int m = 0; m < mutations; ++m) k.what += (m ? "; " : "") + mutate(k.input, rng, yaml);
@@ -492,6 +515,18 @@ Case make_case(std::uint64_t seed, std::uint64_t index) {
       k.what = "realbeam map: ";
       apply(true);
       break;
+    case Kind::Records:
+      k.input = c.records;
+      k.ext = ".yaml";
+      k.what = "realbeam records file: ";
+      apply(true);
+      break;
+    case Kind::Effects:
+      k.input = c.effects;
+      k.ext = ".yaml";
+      k.what = "beam effect library: ";
+      apply(true);
+      break;
   }
   return k;
 }
@@ -514,6 +549,14 @@ std::string run_case(const Case& k, const fs::path& dir, bool spawn) {
       problem = check_map_text(k.input, file, csv);
       break;
     }
+    case Kind::Records:
+      std::ofstream(file, std::ios::binary) << k.input;
+      problem = guarded([&] { (void)load_records_file(file.string()); }, file.filename().string());
+      break;
+    case Kind::Effects:
+      std::ofstream(file, std::ios::binary) << k.input;
+      problem = guarded([&] { (void)load_effect_library(file.string()); }, file.filename().string());
+      break;
   }
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double limit = built ? kModelBuildLimitS : kInProcessLimitS;
@@ -557,7 +600,7 @@ void run_fuzz(std::uint64_t seed, std::uint64_t cases, std::uint64_t spawn_every
   const std::uint64_t only = env_number("COSIM_FUZZ_CASE", ~0ull);
   cosim::test::TempDir dir;
   int failures = 0;
-  std::uint64_t counts[5] = {0, 0, 0, 0, 0}, spawned = 0;
+  std::uint64_t counts[7] = {0, 0, 0, 0, 0, 0, 0}, spawned = 0;
   for (std::uint64_t i = 0; i < cases; ++i) {
     if (only != ~0ull && i != only) continue;
     const Case k = make_case(seed, i);
@@ -576,11 +619,14 @@ void run_fuzz(std::uint64_t seed, std::uint64_t cases, std::uint64_t spawn_every
       break;
     }
   }
-  std::printf("fuzz seed %llu: %llu scene, %llu --set, %llu mesh, %llu csv, %llu map cases; %llu spawned\n",
-              static_cast<unsigned long long>(seed), static_cast<unsigned long long>(counts[0]),
-              static_cast<unsigned long long>(counts[1]), static_cast<unsigned long long>(counts[2]),
-              static_cast<unsigned long long>(counts[3]), static_cast<unsigned long long>(counts[4]),
-              static_cast<unsigned long long>(spawned));
+  std::printf(
+      "fuzz seed %llu: %llu scene, %llu --set, %llu mesh, %llu csv, %llu map, %llu records, %llu effects cases; "
+      "%llu spawned\n",
+      static_cast<unsigned long long>(seed), static_cast<unsigned long long>(counts[0]),
+      static_cast<unsigned long long>(counts[1]), static_cast<unsigned long long>(counts[2]),
+      static_cast<unsigned long long>(counts[3]), static_cast<unsigned long long>(counts[4]),
+      static_cast<unsigned long long>(counts[5]), static_cast<unsigned long long>(counts[6]),
+      static_cast<unsigned long long>(spawned));
 }
 
 }  // namespace
