@@ -195,9 +195,10 @@ std::string markdown_report(const Json& r) {
         "|\n|---|---|---|---|---|---|\n";
   if (const Json* ranking = r.find("ranking"); ranking && ranking->items())
     for (const Json& e : *ranking->items())
-      md += "| " + text(e.find("effect")) + " | " + text(e.find("value")) + " | " + e.find("interval")->dump(0) +
-            " | " + format_number(e.find("screen_score")->number().value_or(0.0), 3) + " | " +
-            percent(e.find("shrinkage")) + " | " + percent(e.find("heldout_shrinkage")) + " |\n";
+      md += "| " + text(e.find("effect")) + " | " + text(e.find("value")) +
+            (text(e.find("at_bound")) == "true" ? " (at its range's bound)" : "") + " | " +
+            e.find("interval")->dump(0) + " | " + format_number(e.find("screen_score")->number().value_or(0.0), 3) +
+            " | " + percent(e.find("shrinkage")) + " | " + percent(e.find("heldout_shrinkage")) + " |\n";
   const Json* before = r.find("gap_before");
   const Json* after = r.find("gap_after");
   md += "\nGap (RMS): diagnosed " + mm(before->find("diagnose_rms_m")) + " -> " + mm(after->find("diagnose_rms_m")) +

@@ -573,6 +573,9 @@ Json diagnose(const DiagnoseOptions& o) {
         .set("screen_score", scores[f.effect].score)
         .set("value", f.value)
         .set("interval", Json::array_of(std::vector<double>{f.low, f.high}))
+        // Within 2% of the range's ends: the fit pushed against the range, and the value
+        // says more about the range than about the rig.
+        .set("at_bound", std::min(unit_of(e.parameters[0], f.value), 1.0 - unit_of(e.parameters[0], f.value)) < 0.02)
         .set("shrinkage", f.shrinkage)
         .set("heldout_shrinkage", f.heldout_shrinkage ? Json(*f.heldout_shrinkage) : Json())
         .set("runs", f.runs)

@@ -117,6 +117,7 @@ TEST(Diagnose, AHeavierTrueLoadIsExplainedByTheLoadMassEffectWithItsValue) {
   EXPECT_EQ(text(first, "effect"), "load_mass");
   EXPECT_NEAR(first.find("value")->number().value_or(0.0), 1.25, 0.05) << r.dump();
   EXPECT_GT(first.find("heldout_shrinkage")->number().value_or(0.0), 0.7) << r.dump();
+  EXPECT_EQ(first.find("at_bound")->dump(0), "false") << "1.25 lies well inside [0.7, 1.5]";
   EXPECT_EQ(r.find("failed_runs")->number(), 0.0);
   EXPECT_TRUE(fs::exists(rig.dir.path() / "out" / "runs"));
 }
