@@ -5,8 +5,10 @@
 # rest 2 mm above the plane y = 0 under gravity -Y. Mass-proportional damping
 # (alpha = 300 1/s, acting on absolute velocities, i.e. also as air drag) and contact
 # damping (zeta_c = 0.5) let it settle on the plane within the 0.2 s run; Coulomb
-# friction 0.4 / 0.3 holds it. At rest its centre sits at y = 5 mm (half its height;
-# the self-weight compression and the penalty penetration are below a micrometre).
+# friction 0.4 / 0.3 holds it (friction_convention stick_slip, the default: mu_s while
+# sticking and inside the 3 mm/s stick band, mu_d while sliding). At rest its centre
+# sits at y = 5 mm (half its height; the self-weight compression and the penalty
+# penetration are below a micrometre).
 #
 #   cosim run scenes/block_drop.yaml --out out/block_drop --json
 #   cosim run scenes/block_drop.yaml --set fe_bodies.0.damping.alpha=100

@@ -120,6 +120,11 @@ parameters:
   pallet.speed_2_m_s: 0.254
   pallet.top_m: ${football.y_m - football.b_m}
   pallet.offset_x_m: 0.0          # pallet centre minus football centre along X at t = 0
+  # Friction law (every contact): friction_convention stick_slip, the default: mu_s =
+  # 0.4 while a contact sticks (and inside the 3 mm/s stick band), mu_d = 0.3 while it
+  # slides (decay 0). The paper gives the two values as a static / dynamic pair; with
+  # LS-DYNA's convention (friction_convention: lsdyna, DC = 0) the coefficient would be
+  # FS = 0.4 in sliding too and the stated 0.3 would never act.
   friction.static: 0.4
   friction.dynamic: 0.3
 
