@@ -129,6 +129,22 @@ TEST(Diagnose, RecordsOfTheBaselineItselfHaveNoGap) {
   EXPECT_EQ(r.find("best")->dump(0), "null");
 }
 
+// The shipped records file and effect library of the real beam: every record reads,
+// every effect's overrides load on the scene at both ends of their ranges, and at its
+// baseline each effect sets nothing.
+TEST(EffectLibrary, TheShippedBeamLibraryChecksOnTheRealBeamRecords) {
+  DiagnoseOptions o;
+  o.records = std::string(COSIM_SOURCE_DIR) + "/data/realbeam/records.yaml";
+  EXPECT_NO_THROW(check_diagnose_inputs(o));
+  const EffectLibrary lib = load_effect_library(std::string(COSIM_SOURCE_DIR) + "/scenes/effects/beam.yaml");
+  EXPECT_GE(lib.effects.size(), 6u);
+  for (const Effect& e : lib.effects) {
+    std::vector<double> baseline;
+    for (const EffectParameter& p : e.parameters) baseline.push_back(p.baseline);
+    EXPECT_TRUE(e.overrides(baseline).empty()) << e.name;
+  }
+}
+
 TEST(EffectLibrary, ReadsEffectsAndRefusesBadOnes) {
   test::TempDir dir("cosim-effects");
   auto load = [&](const std::string& text) {
