@@ -145,6 +145,27 @@ TEST(EffectLibrary, TheShippedBeamLibraryChecksOnTheRealBeamRecords) {
   }
 }
 
+// The shipped finger library and map on the 4.5-in finger scene, with a tip record in
+// the map's layout (a damped 12 Hz ring-down): every effect's overrides load.
+TEST(EffectLibrary, TheShippedFingerLibraryChecksOnTheFingerScene) {
+  test::TempDir dir("cosim-finger");
+  std::ofstream csv(dir.path() / "tip.csv");
+  csv << "t_s,tip_y_m\n";
+  for (int k = 0; k <= 200; ++k) {
+    const double t = k * 5e-4;
+    csv << t << "," << -1e-3 * std::exp(-10.0 * t) * std::sin(2 * 3.14159265358979 * 12.0 * t) << "\n";
+  }
+  csv.close();
+  const std::string root = COSIM_SOURCE_DIR;
+  std::ofstream(dir.path() / "records.yaml") << "scene: " << root << "/scenes/finger_impulse_4p5in.yaml\n"
+                                             << "map: " << root << "/data/finger/map.yaml\n"
+                                             << "effects: " << root << "/scenes/effects/finger.yaml\n"
+                                             << "diagnose: [{file: tip.csv}]\n";
+  DiagnoseOptions o;
+  o.records = (dir.path() / "records.yaml").string();
+  EXPECT_NO_THROW(check_diagnose_inputs(o));
+}
+
 TEST(EffectLibrary, ReadsEffectsAndRefusesBadOnes) {
   test::TempDir dir("cosim-effects");
   auto load = [&](const std::string& text) {
