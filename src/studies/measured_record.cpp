@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -113,6 +114,21 @@ MeasuredChannel read_measured_channel(const std::string& csv_path, const Channel
       throw DataError(csv_path, static_cast<int>(k + 2), static_cast<int>(table.column(map.time_column, "") + 1),
                       map.time_column + " = " + std::to_string(time[k]) +
                           " does not increase (previous row: " + std::to_string(time[k - 1]) + ")");
+  // A gap: a time step more than kGapFactor times the record's median step (a capture
+  // that lost frames); the comparison would interpolate across it as if it were data.
+  if (time.size() >= 3) {
+    std::vector<double> steps(time.size() - 1);
+    for (std::size_t k = 1; k < time.size(); ++k) steps[k - 1] = time[k] - time[k - 1];
+    std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+    const double median = steps[steps.size() / 2];
+    for (std::size_t k = 1; k < time.size(); ++k)
+      if (time[k] - time[k - 1] > kGapFactor * median)
+        throw DataError(csv_path, static_cast<int>(k + 2), static_cast<int>(table.column(map.time_column, "") + 1),
+                        map.time_column + " jumps from " + format_number(time[k - 1]) + " to " +
+                            format_number(time[k]) + " s, " + format_number((time[k] - time[k - 1]) / median, 3) +
+                            " times the record's median step (" + format_number(median) +
+                            " s): frames are missing (a gap in the record)");
+  }
   const std::vector<double> zeros(table.rows(), 0.0);  // a displacement component the record lacks
   auto marker_series = [&](const MarkerColumns& mc) {
     std::array<const std::vector<double>*, 3> cols;

@@ -4,8 +4,9 @@
 // correspond to a scene.
 //
 // The CSV: one header line of column names, then one line per frame of numbers
-// separated by commas; the time column must increase strictly; NaN, infinities and
-// empty fields are errors.
+// separated by commas; the time column must increase strictly, without a gap (a step
+// more than kGapFactor times the median step); NaN, infinities and empty fields are
+// errors.
 //
 // The channel map (how one rig's records correspond to a scene) is
 // src/scene/channel_map.hpp.
@@ -25,6 +26,9 @@
 namespace cosim::app {
 
 // An error in a measured record: app::Error with the file, line and column.
+// A time step this many times the record's median step is a gap (frames lost).
+inline constexpr double kGapFactor = 5.0;
+
 class DataError : public Error {
  public:
   // line and column 1-based, 0 when not known.

@@ -119,6 +119,14 @@ TEST(CmdDiagnoseEvaluate, BadRecordsAreRefusedWithFileAndLineBeforeAnyRun) {
     const Records r(csv);
     test::expect_one_line_error(run_cosim({"diagnose", "evaluate", r.file.string()}), "gravity.csv:5");
   }
+  {  // a gap: the frames from 0.05 to 0.09 s lost
+    std::string csv = record_until("gravity_a.csv", 1.3);
+    const std::size_t from = csv.find("\n0.05,") + 1, to = csv.find("\n0.10,") + 1;
+    csv.erase(from, to - from);
+    const Records r(csv);
+    test::expect_one_line_error(run_cosim({"diagnose", "evaluate", r.file.string()}), "gravity.csv:7:1");
+    test::expect_one_line_error(run_cosim({"diagnose", "evaluate", r.file.string()}), "a gap in the record");
+  }
   {  // a missing record file: the records file's line
     const Records r;
     r.write("diagnose:\n  - {file: missing.csv}\n");
