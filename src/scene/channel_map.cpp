@@ -24,7 +24,21 @@ const MarkerColumns* ChannelMap::find_displacement(const std::string& name) cons
   return nullptr;
 }
 
+namespace {
+ChannelMap read_channel_map(const std::string& path);
+}  // namespace
+
+// yaml-cpp's own exceptions (a node used as what it is not) as an error at its mark.
 ChannelMap load_channel_map(const std::string& path) {
+  try {
+    return read_channel_map(path);
+  } catch (const YAML::Exception& e) {
+    throw scene_detail::file_error(path, e.mark.line + 1, e.mark.column + 1, "", e.msg);
+  }
+}
+
+namespace {
+ChannelMap read_channel_map(const std::string& path) {
   MapReader r{path};
   const YAML::Node root = scene_detail::load_yaml_file(path, "channel map");
   ChannelMap m;
@@ -41,7 +55,7 @@ ChannelMap load_channel_map(const std::string& path) {
     if (!markers.IsMap() || markers.size() == 0)
       r.fail(markers, "markers", "must be a mapping of marker names to [x, y, z] columns");
     for (const auto& kv : markers) {
-      const std::string name = kv.first.as<std::string>();
+      const std::string name = r.key_name(kv.first, "markers");
       const std::string key = "markers." + name;
       if (!kv.second.IsSequence() || kv.second.size() != 3) r.fail(kv.second, key, "must be a list of 3 column names");
       MarkerColumns mc{name, {}, r.where(kv.second)};
@@ -53,7 +67,7 @@ ChannelMap load_channel_map(const std::string& path) {
     if (!displacements.IsMap() || displacements.size() == 0)
       r.fail(displacements, "displacements", "must map names to {x: column, y: column, z: column} (any of them)");
     for (const auto& kv : displacements) {
-      const std::string name = kv.first.as<std::string>();
+      const std::string name = r.key_name(kv.first, "displacements");
       const std::string key = "displacements." + name;
       r.only_keys(kv.second, key, {"x", "y", "z"});
       if (kv.second.size() == 0) r.fail(kv.second, key, "names no column (give x, y or z)");
@@ -66,8 +80,7 @@ ChannelMap load_channel_map(const std::string& path) {
   }
   const YAML::Node channel = r.required(root, "", "channel");
   r.only_keys(channel, "channel", {"marker", "displacement", "probe", "components"});
-  if (channel["marker"] && channel["displacement"])
-    r.fail(channel, "channel", "give marker or displacement, not both");
+  if (channel["marker"] && channel["displacement"]) r.fail(channel, "channel", "give marker or displacement, not both");
   if (const YAML::Node displacement = channel["displacement"]) {
     m.channel_is_displacement = true;
     m.channel_marker = r.string(displacement, "channel.displacement");
@@ -165,5 +178,7 @@ ChannelMap load_channel_map(const std::string& path) {
   }
   return m;
 }
+
+}  // namespace
 
 }  // namespace cosim::app

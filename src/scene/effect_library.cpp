@@ -78,7 +78,21 @@ std::vector<std::string> Effect::overrides(const std::vector<double>& values) co
   return out;
 }
 
+namespace {
+EffectLibrary read_effect_library(const std::string& path);
+}  // namespace
+
+// yaml-cpp's own exceptions (a node used as what it is not) as an error at its mark.
 EffectLibrary load_effect_library(const std::string& path) {
+  try {
+    return read_effect_library(path);
+  } catch (const YAML::Exception& e) {
+    throw scene_detail::file_error(path, e.mark.line + 1, e.mark.column + 1, "", e.msg);
+  }
+}
+
+namespace {
+EffectLibrary read_effect_library(const std::string& path) {
   const YamlFileReader r{path};
   const YAML::Node root = scene_detail::load_yaml_file(path, "effect library");
   r.only_keys(root, "", {"calibrate", "effects", "description"});
@@ -108,13 +122,16 @@ EffectLibrary load_effect_library(const std::string& path) {
       effect.parameters.push_back(read_parameter(r, params[j], key + ".parameters." + std::to_string(j), true));
     if (const YAML::Node with = e["with"]) {
       if (!with.IsMap()) r.fail(with, key + ".with", "must map scene keys to values");
-      for (const auto& kv : with)
-        effect.with.push_back(r.string(kv.first, key + ".with") + "=" +
-                              scalar_text(r, kv.second, key + ".with." + kv.first.as<std::string>()));
+      for (const auto& kv : with) {
+        const std::string name = r.key_name(kv.first, key + ".with");
+        effect.with.push_back(name + "=" + scalar_text(r, kv.second, key + ".with." + name));
+      }
     }
     lib.effects.push_back(std::move(effect));
   }
   return lib;
 }
+
+}  // namespace
 
 }  // namespace cosim::app

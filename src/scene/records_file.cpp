@@ -56,7 +56,7 @@ std::vector<RecordEntry> read_role(const scene_detail::YamlFileReader& r, const 
     if (const YAML::Node set = e["set"]; set && !set.IsNull()) {
       if (!set.IsMap()) r.fail(set, key + ".set", "must map scene keys to values, e.g. {load.mass_kg: 0.052}");
       for (const auto& kv : set) {
-        const std::string name = r.string(kv.first, key + ".set");
+        const std::string name = r.key_name(kv.first, key + ".set");
         entry.overrides.push_back(name + "=" + override_value(r, kv.second, key + ".set." + name));
       }
     }
@@ -74,7 +74,21 @@ std::vector<const RecordEntry*> RecordsFile::all() const {
   return out;
 }
 
+namespace {
+RecordsFile read_records_file(const std::string& path);
+}  // namespace
+
+// yaml-cpp's own exceptions (a node used as what it is not) as an error at its mark.
 RecordsFile load_records_file(const std::string& path) {
+  try {
+    return read_records_file(path);
+  } catch (const YAML::Exception& e) {
+    throw scene_detail::file_error(path, e.mark.line + 1, e.mark.column + 1, "", e.msg);
+  }
+}
+
+namespace {
+RecordsFile read_records_file(const std::string& path) {
   const scene_detail::YamlFileReader r{path};
   const YAML::Node root = scene_detail::load_yaml_file(path, "records file");
   r.only_keys(root, "", {"scene", "map", "effects", "calibrate", "diagnose", "heldout", "align", "sample_every_s"});
@@ -105,5 +119,7 @@ RecordsFile load_records_file(const std::string& path) {
   }
   return f;
 }
+
+}  // namespace
 
 }  // namespace cosim::app

@@ -54,7 +54,7 @@ void YamlFileReader::only_keys(const YAML::Node& map, const std::string& key,
                                const std::set<std::string>& allowed) const {
   if (!map.IsMap()) fail(map, key, "must be a mapping");
   for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = key_name(kv.first, key);
     if (!allowed.count(k)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -67,6 +67,11 @@ YAML::Node YamlFileReader::required(const YAML::Node& map, const std::string& pa
   const YAML::Node n = map[k];
   if (!n) fail(map, parent.empty() ? k : parent + "." + k, "missing");
   return n;
+}
+
+std::string YamlFileReader::key_name(const YAML::Node& k, const std::string& parent) const {
+  if (!k.IsScalar() || k.Scalar().empty()) fail(k, parent, "a key must be a plain name");
+  return k.Scalar();
 }
 
 std::string YamlFileReader::string(const YAML::Node& n, const std::string& key) const {

@@ -31,6 +31,9 @@ struct YamlFileReader {
   void only_keys(const YAML::Node& map, const std::string& key, const std::set<std::string>& allowed) const;
   YAML::Node required(const YAML::Node& map, const std::string& parent, const std::string& k) const;
   std::string string(const YAML::Node& n, const std::string& key) const;
+  // A mapping key's text; a key that is not a plain scalar (a list, a map, null) is an
+  // error at it, under `parent`.
+  std::string key_name(const YAML::Node& k, const std::string& parent) const;
   double number(const YAML::Node& n, const std::string& key) const;
   std::array<double, 3> vec3(const YAML::Node& n, const std::string& key) const;
 };
