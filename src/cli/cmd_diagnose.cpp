@@ -107,23 +107,25 @@ void run_evaluate(const EvaluateCommand& c) {
   diagnosis::EvaluateOptions options;
   options.overrides = c.overrides;
   options.roles = c.roles;
-  diagnosis::prepare_records(file, c.overrides, c.roles);  // throws the reading errors now
+  // Every input read (and its errors thrown) now, before --out, and only once.
+  const std::vector<diagnosis::PreparedRecord> prepared = diagnosis::prepare_records(file, c.overrides, c.roles);
   fs::path dir;
   if (!c.out.empty()) dir = prepare_out_dir(c.out, "--out");
 
   // 2. The runs.
-  const diagnosis::EvaluationResult result = diagnosis::evaluate_records(file, options, [&](const RecordEvaluation& r) {
-    if (c.json) return;
-    if (!r.failure.empty()) {
-      std::fprintf(stderr, "  %-9s %s: run failed: %s\n", r.entry.role.c_str(), r.entry.file.c_str(),
-                   r.failure.c_str());
-      return;
-    }
-    std::fprintf(stderr, "  %-9s %s: rms %.3f mm (noise %.3f mm), t0 %+.4f s, most in %s / %s / %s%s\n",
-                 r.entry.role.c_str(), r.entry.file.c_str(), r.compared.rms_m * 1e3, r.gap.noise_m * 1e3,
-                 r.compared.t0_s, r.gap.largest_window.c_str(), r.gap.largest_band.c_str(),
-                 r.gap.largest_feature.c_str(), r.gap.within_noise ? " (within noise)" : "");
-  });
+  const diagnosis::EvaluationResult result =
+      diagnosis::evaluate_records(file, prepared, options, [&](const RecordEvaluation& r) {
+        if (c.json) return;
+        if (!r.failure.empty()) {
+          std::fprintf(stderr, "  %-9s %s: run failed: %s\n", r.entry.role.c_str(), r.entry.file.c_str(),
+                       r.failure.c_str());
+          return;
+        }
+        std::fprintf(stderr, "  %-9s %s: rms %.3f mm (noise %.3f mm), t0 %+.4f s, most in %s / %s / %s%s\n",
+                     r.entry.role.c_str(), r.entry.file.c_str(), r.compared.rms_m * 1e3, r.gap.noise_m * 1e3,
+                     r.compared.t0_s, r.gap.largest_window.c_str(), r.gap.largest_band.c_str(),
+                     r.gap.largest_feature.c_str(), r.gap.within_noise ? " (within noise)" : "");
+      });
 
   // 3. Report.
   Json::Array records;

@@ -67,8 +67,13 @@ RecordEvaluation evaluate_record(const PreparedRecord& p, double t0_max_s, doubl
 
 EvaluationResult evaluate_records(const RecordsFile& file, const EvaluateOptions& o,
                                   const std::function<void(const RecordEvaluation&)>& on_record) {
+  return evaluate_records(file, prepare_records(file, o.overrides, o.roles), o, on_record);
+}
+
+EvaluationResult evaluate_records(const RecordsFile& file, const std::vector<PreparedRecord>& prepared,
+                                  const EvaluateOptions& o,
+                                  const std::function<void(const RecordEvaluation&)>& on_record) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<PreparedRecord> prepared = prepare_records(file, o.overrides, o.roles);
   EvaluationResult result;
   for (const PreparedRecord& p : prepared) {
     result.records.push_back(evaluate_record(p, file.t0_max_s, file.sample_every_s, o));

@@ -67,5 +67,9 @@ RecordEvaluation evaluate_record(const PreparedRecord& prepared, double t0_max_s
 
 EvaluationResult evaluate_records(const RecordsFile& file, const EvaluateOptions& options,
                                   const std::function<void(const RecordEvaluation&)>& on_record = {});
+// The same on records already prepared (prepare_records with options.overrides and roles).
+EvaluationResult evaluate_records(const RecordsFile& file, const std::vector<PreparedRecord>& prepared,
+                                  const EvaluateOptions& options,
+                                  const std::function<void(const RecordEvaluation&)>& on_record = {});
 
 }  // namespace cosim::app::diagnosis
