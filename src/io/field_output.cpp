@@ -340,9 +340,11 @@ std::size_t FieldWriter::copy_snapshots(const fs::path& source, std::span<const 
   m.next_index = times.size();
   std::error_code ec;
   if (source.empty() || !fs::exists(source, ec)) return 0;
+  // A run killed before its first flush leaves a file HDF5 cannot open.
+  if (!h5::can_open(source)) return 0;
   h5::silence_errors();
   const hid_t opened = H5Fopen(source.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (opened < 0) return 0;  // not an HDF5 file (a run killed before its first flush)
+  if (opened < 0) return 0;
   h5::Handle from(opened, H5Fclose);
   h5::Handle link_options(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(link_options.get(), 1);

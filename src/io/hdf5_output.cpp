@@ -2,10 +2,14 @@
 #include "src/io/hdf5_support.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <ctime>
 #include <system_error>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "src/scene/spec.hpp"
 
@@ -121,16 +125,34 @@ void close_and_publish(Handle& file, const fs::path& partial, const fs::path& pa
   }
 }
 
+// The file may be damaged (its close or write just failed, or its run was killed), and HDF5's failure path for a
+// damaged file is not clean: the 1.10 library leaks the object-header block it read when its root group cannot be built
+// (LeakSanitizer finds 56 bytes from H5G_mkroot under H5Fopen, of the kind upstream fixed for the accumulator in
+// HDFGroup/hdf5 #4882), and the same failure paths have crashed (CVE-2020-10812). The child opens the file and leaves
+// by _exit, so nothing it allocates or breaks reaches this process's library state; its exit status is the answer.
+// Without a child (fork failed) the open is done here.
+bool can_open(const fs::path& file) {
+  const auto open_here = [&file] {
+    silence_errors();
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const bool opened = f >= 0 && H5Fclose(f) >= 0;
+    error_message();  // clears the stack
+    return opened;
+  };
+  const pid_t child = ::fork();
+  if (child < 0) return open_here();
+  if (child == 0) ::_exit(open_here() ? 0 : 1);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0) {
+    if (errno != EINTR) return false;
+  }
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
 bool keep_if_readable(const fs::path& partial) {
   std::error_code ec;
   if (!fs::exists(partial, ec)) return false;
-  silence_errors();
-  const hid_t f = H5Fopen(partial.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f >= 0) {
-    H5Fclose(f);
-    return true;
-  }
-  error_message();  // clears the stack
+  if (can_open(partial)) return true;
   fs::remove(partial, ec);
   return false;
 }

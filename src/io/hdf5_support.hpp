@@ -65,6 +65,10 @@ Handle create_file(const std::filesystem::path& path);  // truncates
 void close_and_publish(Handle& file, const std::filesystem::path& partial, const std::filesystem::path& path,
                        bool keep_partial, const std::string& name);
 Handle open_file_read(const std::filesystem::path& path);
+// Whether HDF5 can open `file` (read-only). The open runs in a child process: HDF5's
+// failure path for a damaged file leaks (and has crashed), and a file that may be
+// damaged is exactly what this is asked about.
+bool can_open(const std::filesystem::path& file);
 // Removes `partial` unless HDF5 can open it; true when it was kept. For the writers'
 // keep_partial paths: a kept .partial is readable up to its last flush, or gone.
 bool keep_if_readable(const std::filesystem::path& partial);
