@@ -105,6 +105,7 @@ cosim_app_test_suite(studies cosim_studies
   studies/test_timestep.cpp
 )
 cosim_app_test_suite(diagnosis cosim_diagnosis
+  diagnosis/test_blind.cpp
   diagnosis/test_diagnose.cpp
   diagnosis/test_gap.cpp
 )

@@ -1,5 +1,6 @@
 # The `cosim` command line: the only place that includes CLI11.
 add_library(cosim_cli STATIC
+  cmd_blind.cpp
   cmd_damping.cpp
   cmd_diagnose.cpp
   cmd_impulse.cpp

@@ -206,6 +206,10 @@ std::string markdown_report(const Json& r) {
   md += "\nGap (RMS): diagnosed " + mm(before->find("diagnose_rms_m")) + " -> " + mm(after->find("diagnose_rms_m")) +
         ", held out " + mm(before->find("heldout_rms_m")) + " -> " + mm(after->find("heldout_rms_m")) + " (with `" +
         text(after->find("effect")) + "`).\n";
+  if (const Json* p = r.find("pair"); p && p->members())
+    md += "\nThe two best together (" + p->find("effects")->dump(0) + " = " + p->find("values")->dump(0) +
+          "): shrinkage " + percent(p->find("shrinkage")) + " diagnosed, " + percent(p->find("heldout_shrinkage")) +
+          " held out.\n";
   if (const Json* c = r.find("collinear"); c && c->items() && !c->items()->empty())
     md += "\nIndistinguishable on these records (|cos| of the signatures): " + c->dump(0) + "\n";
   md += "\n" + text(r.find("runs")) + " runs (" + text(r.find("failed_runs")) + " failed), " +
@@ -250,6 +254,10 @@ void register_diagnose_command(CLI::App& app) {
       ->capture_default_str();
   diagnose->add_option("--fit-runs", dc->options.fit_runs, "candidates per fitted effect")->capture_default_str();
   diagnose
+      ->add_option("--fit-pair-runs", dc->options.fit_pair_runs,
+                   "candidates of the fit of the two best effects together (0: none)")
+      ->capture_default_str();
+  diagnose
       ->add_option("--explained-shrinkage", dc->options.explained_shrinkage,
                    "held-out shrinkage from which a gap is explained")
       ->capture_default_str();
@@ -258,7 +266,11 @@ void register_diagnose_command(CLI::App& app) {
     if (!diagnose->get_subcommands().empty()) return;
     if (dc->options.records.empty()) throw Error({}, "diagnose: give a records file (or a subcommand: evaluate)");
     if (dc->options.out.empty()) throw Error({}, "--out: required");
-    with_flag_names([&] { run_diagnose(*dc); }, {{"max_calibration_runs", "--max-calibration-runs"}});
+    with_flag_names([&] { run_diagnose(*dc); }, {{"max_calibration_runs", "--max-calibration-runs"},
+                                                 {"fit_top", "--fit-top"},
+                                                 {"fit_runs", "--fit-runs"},
+                                                 {"fit_pair_runs", "--fit-pair-runs"},
+                                                 {"explained_shrinkage", "--explained-shrinkage"}});
   });
   auto ev = std::make_shared<EvaluateCommand>();
   CLI::App* evaluate = diagnose->add_subcommand(

@@ -15,5 +15,6 @@ void register_damping_command(CLI::App& app);  // damping critical, damping fit
 void register_timing_command(CLI::App& app);
 void register_diagnose_command(CLI::App& app);  // diagnose evaluate
 void register_sweep_command(CLI::App& app);
+void register_blind_command(CLI::App& app);  // blind make, blind score
 
 }  // namespace cosim::app

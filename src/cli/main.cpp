@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   cosim::app::register_damping_command(app);
   cosim::app::register_timing_command(app);
   cosim::app::register_diagnose_command(app);
+  cosim::app::register_blind_command(app);
   cosim::app::register_sweep_command(app);
   try {
     app.parse(argc, argv);

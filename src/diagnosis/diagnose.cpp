@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -244,7 +245,24 @@ struct Inputs {
 
 // Every input (records file, effect library, map, CSVs, every record's scene, every
 // effect's overrides at both ends of its range), read and checked.
+void check_options(const DiagnoseOptions& o) {
+  const auto need = [](bool ok, const char* name, const std::string& what) {
+    if (!ok) throw InvalidStudyInput(name, what);
+  };
+  need(o.jobs >= 1, "jobs", "must be >= 1, got " + std::to_string(o.jobs));
+  need(o.max_calibration_runs >= 1, "max_calibration_runs",
+       "must be >= 1, got " + std::to_string(o.max_calibration_runs));
+  need(o.fit_top >= 1, "fit_top", "must be >= 1, got " + std::to_string(o.fit_top));
+  need(o.fit_runs >= 1, "fit_runs", "must be >= 1, got " + std::to_string(o.fit_runs));
+  need(o.fit_pair_runs >= 0, "fit_pair_runs", "must be >= 0 (0: no pair fit), got " + std::to_string(o.fit_pair_runs));
+  need(o.screen_step > 0.0 && o.screen_step < 1.0, "screen_step", "must lie in (0, 1)");
+  need(o.collinear_cosine > 0.0 && o.collinear_cosine <= 1.0, "collinear_cosine", "must lie in (0, 1]");
+  need(o.model_form_factor > 0.0, "model_form_factor", "must be > 0");
+  need(o.explained_shrinkage >= 0.0 && o.explained_shrinkage <= 1.0, "explained_shrinkage", "must lie in [0, 1]");
+}
+
 Inputs read_inputs(const DiagnoseOptions& o) {
+  check_options(o);
   Inputs in;
   in.file = load_records_file(o.records);
   const RecordsFile& file = in.file;
@@ -520,6 +538,60 @@ Json diagnose(const DiagnoseOptions& o) {
   }
   std::stable_sort(fits.begin(), fits.end(), [](const Fit& a, const Fit& b) { return a.shrinkage > b.shrinkage; });
 
+  // ---- 4b. the two best effects together ---------------------------------------------------
+  // Both first parameters and the calibrated ones, started from the best single fit
+  // (its value and calibration, the second effect at its baseline): whether the gap needs both, and how far they close
+  // it together. The verdict and top-1 still rest on the single fits.
+  struct PairFit {
+    std::array<std::size_t, 2> effects{};
+    std::array<double, 2> values{};
+    double rss_diagnose = 0.0, shrinkage = 0.0;
+    std::optional<double> heldout_shrinkage;
+    std::vector<std::string> set;
+    int runs = 0;
+  };
+  std::optional<PairFit> pair;
+  if (fits.size() >= 2 && o.fit_pair_runs > 0) {
+    const Effect& a = lib.effects[fits[0].effect];
+    const Effect& b = lib.effects[fits[1].effect];
+    log("fitting " + a.name + " and " + b.name + " together");
+    auto pair_set = [&](const std::vector<double>& u) {
+      std::vector<double> calibration;
+      for (std::size_t i = 0; i < k; ++i) calibration.push_back(value_at(lib.calibrate[i], u[i + 2]));
+      std::vector<std::string> set = effect_set(a, calibration, value_at(a.parameters[0], u[0]));
+      std::vector<double> vb;
+      for (const EffectParameter& q : b.parameters) vb.push_back(q.baseline);
+      vb[0] = value_at(b.parameters[0], u[1]);
+      for (const std::string& x : b.overrides(vb)) set.push_back(x);
+      return set;
+    };
+    // From the best single fit with the second effect off: the pair can only improve on it.
+    std::vector<double> u0{unit_of(a.parameters[0], fits[0].value), unit_of(b.parameters[0], b.parameters[0].baseline)};
+    for (std::size_t i = 0; i < k; ++i) u0.push_back(unit_of(lib.calibrate[i], fits[0].calibration[i]));
+    const int before = runner.runs();
+    const std::vector<double> best_u = minimize_in_unit_box(
+        [&](const std::vector<double>& u) {
+          return rss_of(runner.run_one({pair_set(u), fit_roles}), fit_roles);
+        },
+        u0, [&] { return (runner.runs() - before) < o.fit_pair_runs * static_cast<int>(fit_roles.size()); },
+        4 * o.fit_pair_runs);
+    PairFit fit;
+    fit.effects = {fits[0].effect, fits[1].effect};
+    fit.values = {value_at(a.parameters[0], best_u[0]), value_at(b.parameters[0], best_u[1])};
+    fit.set = pair_set(best_u);
+    const Outcome best_pair = runner.run_one({fit.set, fit_roles});
+    fit.rss_diagnose = rss_of(best_pair, "diagnose");
+    fit.shrinkage =
+        std::isfinite(fit.rss_diagnose) && rss_diag0 > 0.0 ? 1.0 - std::sqrt(fit.rss_diagnose / rss_diag0) : 0.0;
+    if (!file.heldout.empty()) {
+      const Outcome held = runner.run_one({fit.set, {"heldout"}});
+      if (held.ok && rss_held0 > 0.0) fit.heldout_shrinkage = 1.0 - std::sqrt(rss_of(held, "heldout") / rss_held0);
+    }
+    fit.runs = runner.runs() - before;
+    log("  together: diagnosed gap shrinks " + format_number(100.0 * fit.shrinkage, 3) + "%");
+    pair = fit;
+  }
+
   // ---- 6. decide ------------------------------------------------------------------------------
   const Json* base_records = baseline.report ? baseline.report->find("records") : nullptr;
   bool all_within = true;
@@ -600,6 +672,18 @@ Json diagnose(const DiagnoseOptions& o) {
                                   ? gap_of_role(rss_held0 * std::pow(1.0 - *corrected->heldout_shrinkage, 2), n_held)
                                   : Json());
   }
+  Json pair_json;
+  if (pair) {
+    pair_json = Json::object();
+    pair_json
+        .set("effects", Json::array_of(std::vector<std::string>{lib.effects[pair->effects[0]].name,
+                                                                lib.effects[pair->effects[1]].name}))
+        .set("values", Json::array_of(std::vector<double>{pair->values[0], pair->values[1]}))
+        .set("shrinkage", pair->shrinkage)
+        .set("heldout_shrinkage", pair->heldout_shrinkage ? Json(*pair->heldout_shrinkage) : Json())
+        .set("runs", pair->runs)
+        .set("set", Json::array_of(pair->set));
+  }
   Json report = Json::object();
   report.set("records", o.records)
       .set("effects", effects_path)
@@ -610,6 +694,7 @@ Json diagnose(const DiagnoseOptions& o) {
       .set("ranking", Json(std::move(ranking)))
       .set("screening", Json(std::move(screening)))
       .set("collinear", Json(std::move(collinear)))
+      .set("pair", pair_json)
       .set("calibrated", calibrated_values)
       .set("calibration_rms_m", calibration_rms)
       .set("calibrated_set", Json::array_of(calibrated_set))

@@ -33,6 +33,8 @@
 //     signatures) on the calibration and diagnosed records; the interval is
 //     the range of evaluated values whose RSS stays below RSS_min (1 + chi2_1(0.95) /
 //     (n_eff - 1)), n_eff the residual's AR(1) effective sample count.
+//     Then the two best-fitting effects together (both first parameters and the
+//     calibrated ones, `fit_pair_runs` candidates from the single fits): `pair`.
 //  5. How much: RMS gap before and after, per record and role; shrinkage
 //     1 - rms_after / rms_before on the diagnosed and (run for each fitted effect) on
 //     the held-out records.
@@ -52,16 +54,17 @@
 namespace cosim::app::diagnosis {
 
 struct DiagnoseOptions {
-  std::string records;  // records file
-  std::string effects;  // effect library ("" = the records file's `effects`)
-  std::string out;      // output directory (made by the caller; runs/ inside it)
+  std::string records;                 // records file
+  std::string effects;                 // effect library ("" = the records file's `effects`)
+  std::string out;                     // output directory (made by the caller; runs/ inside it)
   std::vector<std::string> overrides;  // --set on every candidate
   int jobs = 1;
   int max_calibration_runs = 30;
   double screen_step = 0.1;
   double collinear_cosine = 0.95;
   int fit_top = 3;
-  int fit_runs = 20;  // candidates per fitted effect
+  int fit_runs = 20;       // candidates per fitted effect
+  int fit_pair_runs = 20;  // candidates of the pair fit of the two best (0: no pair fit)
   double model_form_factor = 1.5;
   double explained_shrinkage = 0.5;
   std::string binary;  // the cosim binary ("" = this executable)
@@ -70,7 +73,7 @@ struct DiagnoseOptions {
 };
 
 // The report (README: `cosim diagnose`): verdict, best, where, ranking, calibrated_set,
-// corrected_set, gap_before, gap_after, collinear, runs, failed_runs, wall_s.
+// corrected_set, gap_before, gap_after, collinear, pair, runs, failed_runs, wall_s.
 Json diagnose(const DiagnoseOptions& options);
 
 // Reads and checks every input diagnose() would (records file, effect library, map,

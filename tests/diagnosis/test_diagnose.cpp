@@ -1,5 +1,5 @@
 // The sim-to-real diagnosis (src/diagnosis/diagnose.hpp) on synthetic records of a
-// small clamped rubber beam (10 x 2 x 2 hexes, f1 about 6 Hz) whose cause the
+// small clamped rubber beam (tests/diagnosis/small_beam_rig.hpp) whose cause the
 // diagnosis is not told: records made by the solver with a known effect (the true
 // load is 25% heavier than stated) must be `explained` by that effect with its value,
 // and records made by the baseline itself must be `no_gap`. The records are the tip's
@@ -17,6 +17,7 @@
 #include "src/scene/effect_library.hpp"
 #include "src/scene/parser.hpp"
 #include "src/studies/damping.hpp"
+#include "tests/diagnosis/small_beam_rig.hpp"
 #include "tests/support/run_command.hpp"
 
 namespace cosim::app::diagnosis {
@@ -24,69 +25,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kScene =
-    "parameters: {load.mass_kg: 0.0, load.mass_factor: 1.0}\n"
-    "simulation: {end_time_s: 0.5, gravity: [0, -9.81, 0]}\n"
-    "fe_bodies:\n"
-    "  - name: beam\n"
-    "    mesh: {box: {lengths_m: [0.1, 0.01, 0.01], divisions: [10, 2, 2], origin_m: [0, -0.005, -0.005]}}\n"
-    "    material: {model: neo-hookean, E: 3.0e6, nu: 0.45, rho: 1000}\n"
-    "    damping: {alpha: 4}\n"
-    "    constraints: {fixed: [\"x<=0\"]}\n"
-    "    point_masses: [{node_set: \"x>=0.1\", mass_kg: \"${load.mass_kg * load.mass_factor}\"}]\n"
-    "probes:\n"
-    "  - {name: tip, kind: point, body: beam, nearest_to_m: [0.1, 0, 0.005]}\n"
-    "output: {every_s: 1.0e-3, plots: false}\n";
-
-// The tip's y displacement of the scene with `overrides`, sampled at 200 Hz from 0.1 s
-// before the release (at rest), with seeded noise, as a CSV.
-void write_record(const fs::path& dir, const std::string& name, const std::vector<std::string>& overrides,
-                  unsigned seed) {
-  std::ofstream(dir / "scene.yaml") << kScene;
-  const SceneSpec truth = load_scene((dir / "scene.yaml").string(), overrides);
-  const ProbeHistory h = simulate_probe(truth, 0, 0.52, 5e-4);
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 5e-6);
-  std::ostringstream csv;
-  csv << "t_s,tip_y_m\n";
-  for (int k = 0; k <= 120; ++k) {
-    const double t_file = k / 200.0, t = t_file - 0.1;
-    double u = 0.0;
-    if (t > 0.0) u = displacement_at(h, t)[1];
-    csv << t_file << "," << u + noise(rng) << "\n";
-  }
-  std::ofstream(dir / name) << csv.str();
-}
-
 struct Rig {
   test::TempDir dir{"cosim-diagnose"};
   explicit Rig(double true_factor) {
-    write_record(dir.path(), "gravity.csv", {"load.mass_kg=0"}, 1);
-    write_record(dir.path(), "load_a.csv", {"load.mass_kg=0.004", "load.mass_factor=" + std::to_string(true_factor)},
-                 2);
-    write_record(dir.path(), "load_b.csv", {"load.mass_kg=0.006", "load.mass_factor=" + std::to_string(true_factor)},
-                 3);
-    std::ofstream(dir.path() / "map.yaml") << "time_column: t_s\n"
-                                              "displacements: {tip: {y: tip_y_m}}\n"
-                                              "channel: {displacement: tip, probe: tip}\n"
-                                              "frame: {fit: identity}\n"
-                                              "release: {detect: time, time_s: 0.1, baseline_s: 0.05}\n";
-    std::ofstream(dir.path() / "effects.yaml")
-        << "calibrate:\n"
-           "  - {name: E, set: \"fe_bodies[beam].material.E\", start: 2.6e6, min: 1.0e6, max: 1.0e7, scale: log}\n"
-           "effects:\n"
-           "  - name: load_mass\n"
-           "    doc: the true load differs from the stated one\n"
-           "    parameters: [{name: factor, set: load.mass_factor, baseline: 1, min: 0.7, max: 1.5}]\n"
-           "  - name: creep\n"
-           "    doc: one Prony term\n"
-           "    parameters: [{name: g, set: \"fe_bodies[beam].material.prony\", value: \"[{g: {value}, tau_s: "
-           "0.05}]\",\n"
-           "                  baseline: 0, min: 0, max: 0.4}]\n";
-    std::ofstream(dir.path() / "records.yaml") << "scene: scene.yaml\nmap: map.yaml\neffects: effects.yaml\n"
-                                                  "calibrate: [{file: gravity.csv, set: {load.mass_kg: 0}}]\n"
-                                                  "diagnose: [{file: load_a.csv, set: {load.mass_kg: 0.004}}]\n"
-                                                  "heldout: [{file: load_b.csv, set: {load.mass_kg: 0.006}}]\n";
+    small_beam::write_rig(dir.path(), true_factor);
+    std::ofstream(dir.path() / "effects.yaml") << small_beam::effects_yaml();
   }
   Json diagnose() const {
     DiagnoseOptions o;
@@ -97,6 +40,7 @@ struct Rig {
     o.max_calibration_runs = 12;
     o.fit_top = 2;
     o.fit_runs = 14;
+    o.fit_pair_runs = 10;
     return diagnosis::diagnose(o);
   }
 };
@@ -120,6 +64,19 @@ TEST(Diagnose, AHeavierTrueLoadIsExplainedByTheLoadMassEffectWithItsValue) {
   EXPECT_EQ(first.find("at_bound")->dump(0), "false") << "1.25 lies well inside [0.7, 1.5]";
   EXPECT_EQ(r.find("failed_runs")->number(), 0.0);
   EXPECT_TRUE(fs::exists(rig.dir.path() / "out" / "runs"));
+  // The two best together: the load factor stays 1.25 +- 0.05 and creep, which the
+  // records do not have, stays near zero (g < 0.05 of its 0.4 range); together they
+  // close at least what the load alone closes, less the optimiser's tolerance.
+  const Json* pair = r.find("pair");
+  ASSERT_TRUE(pair && pair->members()) << r.dump();
+  const Json::Array& names = *pair->find("effects")->items();
+  const Json::Array& values = *pair->find("values")->items();
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (names[i].scalar_text() == "load_mass") EXPECT_NEAR(values[i].number().value_or(0.0), 1.25, 0.05) << r.dump();
+    if (names[i].scalar_text() == "creep") EXPECT_LT(values[i].number().value_or(1.0), 0.05) << r.dump();
+  }
+  EXPECT_GE(pair->find("shrinkage")->number().value_or(0.0), first.find("shrinkage")->number().value_or(1.0) - 0.02)
+      << r.dump();
 }
 
 TEST(Diagnose, RecordsOfTheBaselineItselfHaveNoGap) {
