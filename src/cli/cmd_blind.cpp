@@ -3,6 +3,9 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 
@@ -40,7 +43,6 @@ void run_make(BlindCommands& c) {
 }
 
 void run_score(BlindCommands& c) {
-  if (c.score.jobs < 1) throw InvalidStudyInput("jobs", "must be >= 1, got " + std::to_string(c.score.jobs));
   SignalStopScope signals;
   c.score.stop = SignalStopScope::token_flag();
   if (!c.json) c.score.log = print_line;
@@ -48,8 +50,9 @@ void run_score(BlindCommands& c) {
   if (c.json) {
     std::printf("%s\n", score.dump().c_str());
   } else {
-    std::printf("%s", score.dump().c_str());
-    std::printf("\n(also %s/score.json and score.md)\n", c.score.dir.c_str());
+    std::ifstream md(std::filesystem::path(c.score.dir) / "score.md");
+    std::printf("%s", std::string(std::istreambuf_iterator<char>(md), {}).c_str());
+    std::printf("\n(%s/score.json has every figure)\n", c.score.dir.c_str());
   }
 }
 
@@ -80,12 +83,13 @@ void register_blind_command(CLI::App& app) {
       "out-of-library flagged, none not over-attributed, held-out shrinkage, parameter recovery");
   score->add_option("dir", c->score.dir, "a set written by `cosim blind make`")->required();
   score->add_option("--effects", c->score.effects, "effect library (default: the one the set was made with)");
-  score->add_option("--jobs", c->score.jobs, "worker processes of each diagnosis")->capture_default_str();
-  score->add_option("--max-calibration-runs", c->score.max_calibration_runs, "runs of each calibration")
+  score->add_option("--jobs", c->score.diagnosis.jobs, "worker processes of each diagnosis")->capture_default_str();
+  score->add_option("--max-calibration-runs", c->score.diagnosis.max_calibration_runs, "runs of each calibration")
       ->capture_default_str();
-  score->add_option("--fit-top", c->score.fit_top, "effects fitted with the full simulator")->capture_default_str();
-  score->add_option("--fit-runs", c->score.fit_runs, "candidates per fitted effect")->capture_default_str();
-  score->add_option("--fit-pair-runs", c->score.fit_pair_runs, "candidates of the pair fit (0: none)")
+  score->add_option("--fit-top", c->score.diagnosis.fit_top, "effects fitted with the full simulator")
+      ->capture_default_str();
+  score->add_option("--fit-runs", c->score.diagnosis.fit_runs, "candidates per fitted effect")->capture_default_str();
+  score->add_option("--fit-pair-runs", c->score.diagnosis.fit_pair_runs, "candidates of the pair fit (0: none)")
       ->capture_default_str();
   score->add_flag("--json", c->json, "print only JSON on stdout");
   score->callback([c]() {

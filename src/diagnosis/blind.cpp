@@ -53,6 +53,7 @@ struct TemplateRecord {
   std::size_t time_column = 0;
   std::vector<double> rest;   // per column: the mean over the map's baseline (its first row at 0)
   std::vector<double> noise;  // per column: sigma from second differences before the release
+  std::size_t frames_before_release = 0;
   // channel component c (scene frame) -> capture-frame columns and their weights:
   // column value = rest + sum_c R(c, axis) u_c, for the channel's columns.
   std::array<std::ptrdiff_t, 3> channel_columns{-1, -1, -1};  // per capture axis
@@ -92,6 +93,7 @@ TemplateRecord read_template(PreparedRecord prepared, const ChannelMap& map, dou
   while (before < time.size() && time[before] < release) ++before;
   while (baseline < time.size() && time[baseline] - time.front() <= map.baseline_s) ++baseline;
   baseline = std::max<std::size_t>(baseline, 1);
+  t.frames_before_release = before;
   for (std::size_t c = 0; c < t.table.columns.size(); ++c) {
     const std::vector<double>& x = t.table.values[c];
     double mean = 0.0;
@@ -395,7 +397,12 @@ Json make_blind_set(const BlindMakeOptions& o) {
       d.calibration.push_back(p.override_for(v));
       d.calibrated.set(p.name, v);
     }
-    for (std::size_t i = 0; i < records.size(); ++i) d.offsets_s.push_back(0.25 * file.t0_max_s * sym(rng));
+    // A record that starts at its release (no frame before it, its rest the first
+    // frame) can only start early, never miss the release.
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      const double offset = 0.25 * file.t0_max_s * sym(rng);
+      d.offsets_s.push_back(records[i].frames_before_release > 0 ? offset : std::abs(offset));
+    }
     std::vector<std::string> base = blind.set;
     base.insert(base.end(), d.calibration.begin(), d.calibration.end());
 
@@ -599,17 +606,12 @@ Json score_blind_set(const BlindScoreOptions& o) {
     std::error_code ec;
     fs::remove_all(out, ec);  // what an interrupted score left
     fs::create_directories(out);
-    DiagnoseOptions d;
+    DiagnoseOptions d = o.diagnosis;
     d.records = (dir / names[k] / "records.yaml").string();
     d.effects = effects;
     d.out = out.string();
-    d.jobs = o.jobs;
-    d.max_calibration_runs = o.max_calibration_runs;
-    d.fit_top = o.fit_top;
-    d.fit_runs = o.fit_runs;
-    d.fit_pair_runs = o.fit_pair_runs;
-    d.binary = o.binary;
     d.stop = o.stop;
+    d.log = {};
     Json r = diagnose(d);
     write_file_atomically(report, r.dump() + "\n");
     runs += static_cast<int>(r.find("runs")->number().value_or(0.0));

@@ -48,6 +48,7 @@
 #include <vector>
 
 #include "src/common/json.hpp"
+#include "src/diagnosis/diagnose.hpp"
 
 namespace cosim::app::diagnosis {
 
@@ -69,12 +70,9 @@ Json make_blind_set(const BlindMakeOptions& options);
 struct BlindScoreOptions {
   std::string dir;      // a set made by make_blind_set
   std::string effects;  // "" = the library the set was made with
-  int jobs = 1;
-  int max_calibration_runs = 30;
-  int fit_top = 3;
-  int fit_runs = 20;
-  int fit_pair_runs = 20;
-  std::string binary;  // the cosim binary ("" = this executable)
+  // Each case's diagnosis: jobs, budgets, thresholds, binary (records, effects, out,
+  // stop and log are set per case).
+  DiagnoseOptions diagnosis;
   const std::atomic<int>* stop = nullptr;
   std::function<void(const std::string&)> log;
 };

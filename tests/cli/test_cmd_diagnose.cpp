@@ -148,5 +148,27 @@ TEST(CmdDiagnoseEvaluate, BadRecordsAreRefusedWithFileAndLineBeforeAnyRun) {
   }
 }
 
+// The blind check's commands refuse bad input with one line and exit 1 before writing
+// anything: a count below 1, a library without a blind: section, options out of range,
+// a directory that is not a blind set.
+TEST(CmdBlind, BadInputIsRefusedWithOneLineAndNothingWritten) {
+  test::TempDir dir("cosim-blind-cli");
+  const std::string records = std::string(COSIM_SOURCE_DIR) + "/data/realbeam/records.yaml";
+  const std::string library = std::string(COSIM_SOURCE_DIR) + "/scenes/effects/beam.yaml";
+  const fs::path out = dir.path() / "set";
+  test::expect_one_line_error(run_cosim({"blind", "make", "--records", records, "--n", "0", "--out", out.string()}),
+                              "--n");
+  std::ofstream(dir.path() / "plain.yaml") << "effects:\n  - {name: a, doc: d, parameters: [{set: load.mass_factor, "
+                                              "baseline: 1, min: 0.5, max: 2}]}\n";
+  test::expect_one_line_error(run_cosim({"blind", "make", "--records", records, "--effects",
+                                         (dir.path() / "plain.yaml").string(), "--n", "2", "--out", out.string()}),
+                              "has no blind: section");
+  test::expect_one_line_error(run_cosim({"blind", "score", dir.path().string()}), "cases.json");
+  test::expect_one_line_error(
+      run_cosim({"diagnose", records, "--effects", library, "--fit-runs", "0", "--out", out.string()}), "--fit-runs");
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(dir.path() / "set.partial"));
+}
+
 }  // namespace
 }  // namespace cosim::app

@@ -210,12 +210,12 @@ TEST(BlindScore, DiagnosesEachCaseWithoutItsLabelAndScoresTheAnswers) {
   make_blind_set(rig.make("set", 11, 2));
   BlindScoreOptions o;
   o.dir = (rig.dir.path() / "set").string();
-  o.jobs = 2;
-  o.max_calibration_runs = 12;
-  o.fit_top = 2;
-  o.fit_runs = 14;
-  o.fit_pair_runs = 0;  // the pair fit is the diagnosis's own test's
-  o.binary = COSIM_BINARY;
+  o.diagnosis.jobs = 2;
+  o.diagnosis.max_calibration_runs = 12;
+  o.diagnosis.fit_top = 2;
+  o.diagnosis.fit_runs = 14;
+  o.diagnosis.fit_pair_runs = 0;  // the pair fit is the diagnosis's own test's
+  o.diagnosis.binary = COSIM_BINARY;
   const Json score = score_blind_set(o);
   EXPECT_EQ(score.find("in_library")->find("n")->number(), 1.0) << score.dump();
   EXPECT_EQ(score.find("in_library")->find("top1")->number(), 1.0) << score.dump();
