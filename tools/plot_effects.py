@@ -8,9 +8,11 @@ Runs `cosim run` on scenes/realbeam.yaml (the baseline, alpha as given by --alph
 default 6.54 1/s: the README's fit), scenes/realbeam_viscoelastic.yaml,
 scenes/realbeam_frequency_range.yaml, and with the baseline's alpha
 scenes/realbeam_release.yaml (drawn from its release at 0.05 s) and
-scenes/realbeam_compliant_clamp.yaml (each with the load --load, default 0: the
-self-weight case), reads OUTDIR/<case>/<scene>.h5 (/time, /probes/m0: ux, uy, uz), and
-writes OUTDIR/realbeam_effects.png and OUTDIR/realbeam_effects.csv (t_s, then m0's
+scenes/realbeam_compliant_clamp.yaml, a marker low-pass of 5 Hz (probes[m0].sensor)
+and, with a load, scenes/realbeam_load_offset.yaml (the weight as a rigid body with
+offset and inertia) (each with the load --load, default 0: the self-weight case), reads OUTDIR/<case>/<scene>.h5 (/time, /probes/m0: ux, uy, uz), and
+writes OUTDIR/realbeam_effects.png and OUTDIR/realbeam_effects.csv (with a load:
+realbeam_effects_load.png / .csv) (t_s, then m0's
 z displacement in m per case), with the measured record (data/realbeam/gravity_a.csv or
 load52_a.csv: m0's capture-frame x, the vertical to within 0.7%) drawn for reference.
 Prints one JSON line per case: the static deflection (mean of the last second), the
@@ -41,7 +43,16 @@ CASES = [  # label, scene, extra --set, release time (s; the plot's t = 0)
     ("alpha + release over 50 ms", "realbeam_release.yaml", ["fe_bodies.0.damping.alpha={alpha}"], 0.05),
     ("alpha + compliant clamp (k_rot 1.78 N m/rad)", "realbeam_compliant_clamp.yaml",
      ["fe_bodies.0.damping.alpha={alpha}"], 0.0),
+    # The sensor, not the beam: the capture's smoothing as a first-order low-pass at
+    # 5 Hz on marker m0 (probes[].sensor), with the baseline's alpha.
+    ("alpha + marker low-pass 5 Hz (sensor)", "realbeam.yaml",
+     ["fe_bodies.0.damping.alpha={alpha}", "probes[m0].sensor.low_pass_hz=5"], 0.0),
+    # Loaded only (--load > 0): the weight as a rigid body on the end's top edge with
+    # its offset and rotary inertia instead of an equal split over the end face.
+    ("alpha + weight on the top edge (offset, inertia)", "realbeam_load_offset.yaml",
+     ["fe_bodies.0.damping.alpha={alpha}"], 0.0),
 ]
+LOADED_ONLY = {"realbeam_load_offset.yaml"}
 
 
 def run(cosim, scene, sets, out):
@@ -80,12 +91,14 @@ def main():
     os.makedirs(args.outdir, exist_ok=True)
     curves = []
     for i, (label, scene, sets, released) in enumerate(CASES):
+        if scene in LOADED_ONLY and args.load <= 0:
+            continue
         sets = [s.format(alpha=args.alpha) for s in sets] + ["load.mass_kg=%g" % args.load]
         t, z = run(args.cosim, scene, sets, os.path.join(args.outdir, "case_%d" % i))
         curves.append((label, t - released, z))
         print(json.dumps({"case": label, **ring_down(t, z)}))
     t = curves[0][1]
-    np.savetxt(os.path.join(args.outdir, "realbeam_effects.csv"),
+    np.savetxt(os.path.join(args.outdir, "realbeam_effects.csv" if args.load <= 0 else "realbeam_effects_load.csv"),
                np.column_stack([t] + [np.interp(t, c[1], c[2]) for c in curves]), delimiter=",",
                header="t_s," + ",".join("m0_z_case_%d_m" % i for i in range(len(curves))), comments="")
     fig, ax = plt.subplots(figsize=(8, 4.5))
@@ -112,7 +125,8 @@ def main():
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(args.outdir, "realbeam_effects.png"), dpi=120)
+    fig.savefig(os.path.join(args.outdir, "realbeam_effects.png" if args.load <= 0 else "realbeam_effects_load.png"),
+                dpi=120)
 
 
 if __name__ == "__main__":

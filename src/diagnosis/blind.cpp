@@ -302,36 +302,38 @@ std::string records_yaml(const RecordsFile& file, const std::vector<TemplateReco
   return y.str();
 }
 
-}  // namespace
+// Every input of `make`, read and checked: the template records, the truth model's
+// overrides, and every truth form at both ends of its range on every record.
+struct MakeInputs {
+  RecordsFile file;
+  std::string effects_path;
+  EffectLibrary lib;
+  std::vector<std::size_t> drawable;  // effects with a truth form
+  std::vector<TemplateRecord> records;
+};
 
-Json make_blind_set(const BlindMakeOptions& o) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const auto log = [&o](const std::string& line) {
-    if (o.log) o.log(line);
-  };
+MakeInputs read_make_inputs(const BlindMakeOptions& o) {
   if (o.cases < 1) throw InvalidStudyInput("--n", "must be >= 1");
   if (o.cases > 10000) throw InvalidStudyInput("--n", "at most 10000 cases");
   if (!(o.signature_factor > 0.0)) throw InvalidStudyInput("signature_factor", "must be > 0");
-  const RecordsFile file = load_records_file(o.records);
-  const std::string effects_path = !o.effects.empty() ? o.effects : file.effects;
-  if (effects_path.empty())
+  MakeInputs in;
+  in.file = load_records_file(o.records);
+  const RecordsFile& file = in.file;
+  in.effects_path = !o.effects.empty() ? o.effects : file.effects;
+  if (in.effects_path.empty())
     throw InvalidStudyInput("--effects", "no effect library: give --effects or name one in " + o.records);
-  const EffectLibrary lib = load_effect_library(effects_path);
+  in.lib = load_effect_library(in.effects_path);
+  const EffectLibrary& lib = in.lib;
   if (!lib.blind)
-    throw InvalidStudyInput("--effects", effects_path + " has no blind: section (how the truth model differs)");
+    throw InvalidStudyInput("--effects", in.effects_path + " has no blind: section (how the truth model differs)");
   const BlindSpec& blind = *lib.blind;
-  std::vector<std::size_t> drawable;
   for (std::size_t i = 0; i < lib.effects.size(); ++i)
-    if (lib.effects[i].truth) drawable.push_back(i);
-  if (drawable.empty() && blind.none_share + blind.out_of_library_share < 1.0)
-    throw InvalidStudyInput("--effects", effects_path + ": no effect has a truth: form, so none can be drawn");
+    if (lib.effects[i].truth) in.drawable.push_back(i);
+  if (in.drawable.empty() && blind.none_share + blind.out_of_library_share < 1.0)
+    throw InvalidStudyInput("--effects", in.effects_path + ": no effect has a truth: form, so none can be drawn");
   const ChannelMap map = load_channel_map(file.map);
-
-  // Every input is read and checked before the directory is made: the template
-  // records, the truth model's overrides, and every truth form at both ends.
-  std::vector<TemplateRecord> records;
   for (PreparedRecord& p : prepare_records(file, blind.set))
-    records.push_back(read_template(std::move(p), map, blind.noise_m));
+    in.records.push_back(read_template(std::move(p), map, blind.noise_m));
   const auto check_overrides = [&](const std::vector<std::string>& extra, const std::string& where) {
     std::vector<std::string> all = blind.set;
     all.insert(all.end(), extra.begin(), extra.end());
@@ -341,11 +343,31 @@ Json make_blind_set(const BlindMakeOptions& o) {
       throw Error(e.context(), e.message() + " (the truth form at " + where + ")");
     }
   };
-  for (std::size_t i : drawable) {
+  for (std::size_t i : in.drawable) {
     const EffectTruth& t = *lib.effects[i].truth;
     check_overrides(t.overrides(t.value.min), t.where);
     check_overrides(t.overrides(t.value.max), t.where);
   }
+  return in;
+}
+
+}  // namespace
+
+void check_blind_make_inputs(const BlindMakeOptions& options) { (void)read_make_inputs(options); }
+
+Json make_blind_set(const BlindMakeOptions& o) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const auto log = [&o](const std::string& line) {
+    if (o.log) o.log(line);
+  };
+  // Every input is read and checked before the directory is made.
+  const MakeInputs in = read_make_inputs(o);
+  const RecordsFile& file = in.file;
+  const std::string& effects_path = in.effects_path;
+  const EffectLibrary& lib = in.lib;
+  const BlindSpec& blind = *lib.blind;
+  const std::vector<std::size_t>& drawable = in.drawable;
+  const std::vector<TemplateRecord>& records = in.records;
   std::vector<std::size_t> diagnosed;
   for (std::size_t i = 0; i < records.size(); ++i)
     if (records[i].prepared.entry.role == "diagnose") diagnosed.push_back(i);

@@ -66,6 +66,8 @@ struct BlindMakeOptions {
 // Writes the set; returns the manifest (cases.json's content). Every input is read
 // and checked before the directory is made; on an error the directory is removed.
 Json make_blind_set(const BlindMakeOptions& options);
+// Reads and checks every input make_blind_set would (no run, nothing written).
+void check_blind_make_inputs(const BlindMakeOptions& options);
 
 struct BlindScoreOptions {
   std::string dir;      // a set made by make_blind_set

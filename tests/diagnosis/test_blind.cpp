@@ -205,6 +205,28 @@ TEST(BlindMake, TheLibrarysTruthFormsAndBlindSectionAreChecked) {
   EXPECT_NE(error_of("", "blind:\n  shares: {none: 0.7, out_of_library: 0.5}\n").find("sum <= 1"), std::string::npos);
 }
 
+// The shipped libraries' truth forms and blind sections load on their templates (the
+// real beam's records, the finger's template) at both ends of every truth range.
+TEST(BlindMake, TheShippedTemplatesAndTruthFormsCheck) {
+  const std::string root = COSIM_SOURCE_DIR;
+  BlindMakeOptions beam;
+  beam.records = root + "/data/realbeam/records.yaml";
+  beam.effects = root + "/scenes/effects/beam.yaml";
+  beam.cases = 30;
+  EXPECT_NO_THROW(check_blind_make_inputs(beam));
+  BlindMakeOptions finger;
+  finger.records = root + "/data/finger/blind_template/records.yaml";
+  finger.cases = 12;
+  EXPECT_NO_THROW(check_blind_make_inputs(finger));
+  for (const std::string& file : {beam.effects, root + "/scenes/effects/finger.yaml"}) {
+    const EffectLibrary lib = load_effect_library(file);
+    ASSERT_TRUE(lib.blind) << file;
+    EXPECT_FALSE(lib.blind->set.empty()) << "the truth model is not the fitted one: " << file;
+    EXPECT_GE(lib.blind->out_of_library.size(), 2u) << file;
+    for (const Effect& e : lib.effects) EXPECT_TRUE(e.truth) << e.name << " in " << file << " has no truth form";
+  }
+}
+
 TEST(BlindScore, DiagnosesEachCaseWithoutItsLabelAndScoresTheAnswers) {
   const Template rig(blind_library("{none: 0.5, out_of_library: 0}"));
   make_blind_set(rig.make("set", 11, 2));
