@@ -8,6 +8,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libbullet-dev libfcl-dev libccd-dev libhdf5-dev
   libyaml-cpp-dev libcli11-dev libspectra-dev libgtest-dev libbenchmark-dev
+  openmpi-bin libopenmpi-dev
   python3 python3-numpy python3-scipy python3-matplotlib python3-h5py
 )
 # Peer codes used only by the labelled long verification runs.

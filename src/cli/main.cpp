@@ -10,6 +10,7 @@
 #include <exception>
 
 #include "src/cli/commands.hpp"
+#include "src/run/mpi_ranks.hpp"
 #include "src/run/run_guards.hpp"
 #include "src/studies/scene_run.hpp"
 
@@ -34,6 +35,8 @@ void use_passive_openmp_waits(char** argv) {
 
 int main(int argc, char** argv) {
   use_passive_openmp_waits(argv);
+  // Under mpirun: ranks >= 1 serve the executor's jobs and never return here.
+  cosim::app::mpi::start(argc, argv);
   CLI::App app{"cosim: rigid multibody / explicit FE co-simulation for compliant grasping"};
   app.set_version_flag("--version", COSIM_VERSION);
   app.require_subcommand(1);

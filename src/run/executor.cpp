@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "src/common/error.hpp"
+#include "src/run/mpi_ranks.hpp"
 
 extern char** environ;
 
@@ -61,7 +62,11 @@ Worker spawn(const std::string& binary, const Job& job, std::size_t index) {
   Worker w;
   w.job = index;
   w.start = std::chrono::steady_clock::now();
-  const int rc = ::posix_spawn(&w.pid, binary.c_str(), &actions, nullptr, argv.data(), environ);
+  std::vector<char*> env;
+  for (char** e = environ; *e; ++e)
+    if (!mpi::is_launcher_variable(*e)) env.push_back(*e);
+  env.push_back(nullptr);
+  const int rc = ::posix_spawn(&w.pid, binary.c_str(), &actions, nullptr, argv.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   ::close(out_pipe[1]);
   ::close(err_pipe[1]);
@@ -91,12 +96,15 @@ ProcessExecutor::ProcessExecutor(int jobs, std::string binary)
 
 std::vector<JobResult> ProcessExecutor::run(const std::vector<Job>& jobs,
                                             const std::function<void(std::size_t, const JobResult&)>& on_done,
-                                            const std::atomic<int>* stop) const {
+                                            const std::atomic<int>* stop, const std::function<void()>& tick) const {
+  // Rank 0 of an MPI launch hands the jobs to the other ranks (which run them here).
+  if (mpi::world_size() > 1 && mpi::rank() == 0) return mpi::run_on_ranks(binary_, jobs, on_done, stop);
   std::vector<JobResult> results(jobs.size());
   std::vector<Worker> running;
   std::size_t next = 0;
   bool stopping = false;
   while (next < jobs.size() || !running.empty()) {
+    if (tick) tick();
     if (!stopping && stop && stop->load() != 0) {
       stopping = true;
       for (const Worker& w : running) ::kill(w.pid, SIGTERM);

@@ -11,6 +11,9 @@
 // (they stop at their next step and close their files, README: Failure modes); the
 // jobs not started are reported as not run.
 //
+// A job's process gets this process's environment less an MPI launcher's variables,
+// so that it is a plain run even when this process is an MPI rank.
+//
 // Linux/POSIX: posix_spawn, pipes and poll; the binary is the running executable
 // unless given, spawned through /proc/self/exe: the very image this process runs, even
 // when its file is rebuilt or replaced while the jobs run.
@@ -41,10 +44,13 @@ class ProcessExecutor {
   const std::string& binary() const { return binary_; }
 
   // Runs every job; `on_done(index, result)` is called as each one ends (in finishing
-  // order, from this thread). `stop` (may be null) is polled every 50 ms.
+  // order, from this thread). `stop` (may be null) is polled every 50 ms, and `tick`
+  // (may be empty) called as often. Under an MPI launch with more than one rank
+  // (src/run/mpi_ranks.hpp) the jobs run on ranks 1..N-1 instead, one per rank at a
+  // time, and `jobs` is not used.
   std::vector<JobResult> run(const std::vector<Job>& jobs,
                              const std::function<void(std::size_t, const JobResult&)>& on_done = {},
-                             const std::atomic<int>* stop = nullptr) const;
+                             const std::atomic<int>* stop = nullptr, const std::function<void()>& tick = {}) const;
 
  private:
   int jobs_;

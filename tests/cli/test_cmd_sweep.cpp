@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "src/run/mpi_ranks.hpp"
 #include "tests/support/command_checks.hpp"
 #include "tests/support/run_command.hpp"
 
@@ -107,6 +108,37 @@ TEST(CmdSweep, ABadGridValueIsRefusedBeforeAnythingIsWritten) {
       run_cosim({"sweep", scene, "--grid", "simulation.end_time_s=[0.01]", "--jobs", "0", "--out", out.string()}),
       "--jobs");
   EXPECT_FALSE(fs::exists(out));
+}
+
+// Under mpirun (OpenMPI from Debian), rank 0 runs the sweep and ranks 1 and 2 run its
+// cases: the same table as local workers, every column but the wall time. Skipped
+// where this build has no MPI or no OpenMPI mpirun is on PATH.
+TEST(CmdSweep, UnderMpirunTheRanksGiveTheSameTableAsLocalWorkers) {
+  if (!mpi::available()) GTEST_SKIP() << "built without MPI";
+  if (test::run_shell("mpirun --version 2>&1 | grep -q 'Open MPI'").exit_code != 0)
+    GTEST_SKIP() << "no OpenMPI mpirun on PATH";
+  test::TempDir dir("cosim-sweep-mpi");
+  const std::vector<std::string> grid{
+      "sweep",  scene, "--grid", "fe_bodies[box].damping.alpha=[100,300]", "--grid", "simulation.end_time_s=0.01,0.02",
+      "--json"};
+  std::vector<std::string> local = grid;
+  local.insert(local.end(), {"--jobs", "2", "--out", (dir.path() / "local").string()});
+  const test::CommandResult a = run_cosim(local);
+  ASSERT_EQ(a.exit_code, 0) << test::describe(a);
+  std::vector<std::string> ranks{"mpirun", "--allow-run-as-root", "--oversubscribe", "-n", "3", COSIM_BINARY};
+  ranks.insert(ranks.end(), grid.begin(), grid.end());
+  ranks.insert(ranks.end(), {"--out", (dir.path() / "ranks").string()});
+  const test::CommandResult b = test::run_command(ranks);
+  ASSERT_EQ(b.exit_code, 0) << test::describe(b);
+  const auto t = read_csv(dir.path() / "local" / "sweep.csv"), u = read_csv(dir.path() / "ranks" / "sweep.csv");
+  ASSERT_EQ(t.size(), 5u);
+  ASSERT_EQ(u.size(), t.size());
+  const std::size_t wall = column(t[0], "wall_s"), out = column(t[0], "out"), file = column(t[0], "file");
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    ASSERT_EQ(u[r].size(), t[r].size());
+    for (std::size_t c = 0; c < t[r].size(); ++c)
+      if (c != wall && c != out && c != file) EXPECT_EQ(u[r][c], t[r][c]) << "row " << r << ", " << t[0][c];
+  }
 }
 
 }  // namespace
