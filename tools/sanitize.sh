@@ -33,4 +33,7 @@ supp="$PWD/tools/sanitize"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# The one test that launches mpirun skips under the sanitizers: OpenMPI keeps its
+# MPI_Init allocations past MPI_Finalize, and every rank's LeakSanitizer would report them.
+export COSIM_SANITIZER_RUN=1
 ctest --test-dir "$build_dir" -L quick --output-on-failure -j "$(nproc)" --timeout 1800 "$@"

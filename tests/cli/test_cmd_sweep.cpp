@@ -4,6 +4,7 @@
 // refused before anything is written.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -115,6 +116,9 @@ TEST(CmdSweep, ABadGridValueIsRefusedBeforeAnythingIsWritten) {
 // where this build has no MPI or no OpenMPI mpirun is on PATH.
 TEST(CmdSweep, UnderMpirunTheRanksGiveTheSameTableAsLocalWorkers) {
   if (!mpi::available()) GTEST_SKIP() << "built without MPI";
+  // tools/sanitize.sh: OpenMPI keeps allocations from MPI_Init past MPI_Finalize,
+  // which LeakSanitizer would report in every rank (the library's, not ours).
+  if (std::getenv("COSIM_SANITIZER_RUN")) GTEST_SKIP() << "an MPI launch under the sanitizers reports OpenMPI's leaks";
   if (test::run_shell("mpirun --version 2>&1 | grep -q 'Open MPI'").exit_code != 0)
     GTEST_SKIP() << "no OpenMPI mpirun on PATH";
   test::TempDir dir("cosim-sweep-mpi");
