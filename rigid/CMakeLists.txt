@@ -1,5 +1,6 @@
 # Rigid multibody world on Bullet (double precision). Knows nothing about FE.
 add_library(cosim_rigid STATIC
+  drive.cpp
   motion_profile.cpp
   shapes.cpp
   surface_mesh_io.cpp

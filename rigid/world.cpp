@@ -74,8 +74,8 @@ const char* to_string(BodyKind kind) {
 
 // ---- KinematicMotion -------------------------------------------------------------
 Pose KinematicMotion::pose_at(const Pose& initial, double t) const {
-  const double theta = rotation.integral(t);
-  const double s = translation.integral(t);
+  const double theta = angle_at(t);
+  const double s = travel_at(t);
   const Eigen::Matrix3d q = Eigen::AngleAxisd(theta, axis).toRotationMatrix();
   Pose p;
   p.rotation = q * initial.rotation;
@@ -83,12 +83,12 @@ Pose KinematicMotion::pose_at(const Pose& initial, double t) const {
   return p;
 }
 
-Eigen::Vector3d KinematicMotion::angular_velocity_at(double t) const { return rotation.value(t) * axis; }
+Eigen::Vector3d KinematicMotion::angular_velocity_at(double t) const { return angular_rate_at(t) * axis; }
 
 Eigen::Vector3d KinematicMotion::point_velocity_at(const Eigen::Vector3d& world_point, double t) const {
-  const double s = translation.integral(t);
+  const double s = travel_at(t);
   const Eigen::Vector3d centre = pivot + direction * s;
-  return direction * translation.value(t) + angular_velocity_at(t).cross(world_point - centre);
+  return direction * speed_at(t) + angular_velocity_at(t).cross(world_point - centre);
 }
 
 // ---- World internals -------------------------------------------------------------
@@ -262,6 +262,8 @@ BodyId World::add_kinematic_body(Shape shape, const Pose& initial_pose, Kinemati
   b.shape = std::move(shape);
   b.initial_pose = initial_pose;
   b.motion = std::move(motion);
+  b.motion.translation_drive.start(b.motion.translation, impl_->time);
+  b.motion.rotation_drive.start(b.motion.rotation, impl_->time);
   impl_->add_to_bullet(b, 0.0, Eigen::Vector3d::Zero(), to_bt(initial_pose.rotation, initial_pose.translation));
   impl_->set_kinematic_state(b, impl_->time);
   impl_->bodies.push_back(std::move(owned));
@@ -432,6 +434,41 @@ void World::step(double dt) {
   ++im.steps;
 }
 
+bool World::driven(BodyId id) const {
+  const Impl::Body& b = impl_->body(id);
+  return b.kind == BodyKind::Kinematic && b.motion.driven();
+}
+
+void World::advance_drives(double dt) {
+  Impl& im = *impl_;
+  const double t = time();
+  for (auto& owned : im.bodies) {
+    Impl::Body& b = *owned;
+    if (b.kind != BodyKind::Kinematic || !b.motion.driven()) continue;
+    KinematicMotion& m = b.motion;
+    // The accumulated torque is about the body origin; about the current pivot
+    // c = pivot + direction s(t): tau_c = tau_o + (o - c) x F.
+    const Eigen::Vector3d centre = m.pivot + m.direction * m.travel_at(t);
+    const Eigen::Vector3d torque = b.torque_acc + (b.pose.translation - centre).cross(b.force_acc);
+    m.translation_drive.advance(m.translation, t, dt, m.direction.dot(b.force_acc));
+    m.rotation_drive.advance(m.rotation, t, dt, m.axis.dot(torque));
+  }
+}
+
+const KinematicMotion& World::kinematic_motion(BodyId id) const {
+  const Impl::Body& b = impl_->body(id);
+  if (b.kind != BodyKind::Kinematic)
+    throw InvalidParameter("body", "body " + std::to_string(id.index) + " is not kinematic");
+  return b.motion;
+}
+
+Eigen::Vector3d World::angular_velocity_at(BodyId id, double t) const {
+  const Impl::Body& b = impl_->body(id);
+  if (b.kind == BodyKind::Dynamic)
+    throw InvalidParameter("body", "angular_velocity_at: body " + std::to_string(id.index) + " is dynamic");
+  return b.kind == BodyKind::Kinematic ? b.motion.angular_velocity_at(t) : Eigen::Vector3d::Zero();
+}
+
 double World::time() const { return impl_->time + impl_->time_compensation; }
 std::int64_t World::step_count() const { return impl_->steps; }
 const WorldOptions& World::options() const { return impl_->options; }
@@ -536,6 +573,10 @@ void World::visit_state(state::StateArchive& a) {
     a.dense("reaction_torque", b.reaction_torque);
     a.dense("force_accumulated", b.force_acc);
     a.dense("torque_accumulated", b.torque_acc);
+    if (b.kind == BodyKind::Kinematic) {
+      b.motion.translation_drive.visit_state(a);
+      b.motion.rotation_drive.visit_state(a);  // (nothing for ideal drives: older checkpoints stay readable)
+    }
     if (b.kind == BodyKind::Kinematic && a.reading()) im.set_kinematic_state(b, time());
     if (b.kind != BodyKind::Dynamic) continue;
     const btTransform& t = b.rb->getCenterOfMassTransform();

@@ -45,6 +45,7 @@
 #include <memory>
 #include <optional>
 
+#include "rigid/drive.hpp"
 #include "rigid/motion_profile.hpp"
 #include "rigid/shapes.hpp"
 
@@ -90,12 +91,23 @@ struct BodyVelocity {
 //   x(t) = Rot(axis, theta) (x0 - pivot) + pivot + direction s(t)
 // and a world point x of the body moves with
 //   v = direction s'(t) + theta'(t) axis x (x - pivot - direction s(t)).
+// With a non-ideal drive (rigid/drive.hpp) the profile is the command and theta(t)
+// (s(t)) the drive's actual motion; World::advance_drives steps it under the load.
 struct KinematicMotion {
   MotionProfile translation;                             // speed along direction (m/s)
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // normalised on add
   MotionProfile rotation;                                // rate about axis (rad/s)
   Eigen::Vector3d axis = Eigen::Vector3d::UnitY();       // normalised on add
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();       // a point of the axis at t = 0
+  Drive translation_drive;                               // ideal: s(t) = the profile's integral
+  Drive rotation_drive;                                  // ideal: theta(t) = the profile's integral
+
+  bool driven() const { return !translation_drive.ideal() || !rotation_drive.ideal(); }
+  // Actual angle theta(t) (rad) and travel s(t) (m), and their rates.
+  double angle_at(double t) const { return rotation_drive.position_at(rotation, t); }
+  double travel_at(double t) const { return translation_drive.position_at(translation, t); }
+  double angular_rate_at(double t) const { return rotation_drive.rate_at(rotation, t); }
+  double speed_at(double t) const { return translation_drive.rate_at(translation, t); }
 
   Pose pose_at(const Pose& initial, double t) const;
   // Angular velocity at t (world).
@@ -188,6 +200,20 @@ class World {
   // coupling); throws InvalidParameter("body") for a dynamic body.
   Pose pose_at(BodyId id, double t) const;
   Eigen::Vector3d point_velocity_at(BodyId id, const Eigen::Vector3d& world_point, double t) const;
+
+  // ---- drives of kinematic bodies (rigid/drive.hpp) ----
+  // True when the kinematic body has a non-ideal drive (its motion depends on loads).
+  bool driven(BodyId id) const;
+  // Steps every non-ideal drive over [time(), time() + dt] under the wrench
+  // accumulated since the last step (add_force_at_point / add_torque: its moment about
+  // the axis through the current pivot, its force along the direction). Call once per
+  // step, after the loads of the step start are in and before step(dt) and before
+  // pose_at(t) for t past time(); without it the drive keeps its last step's law.
+  void advance_drives(double dt);
+  // The kinematic body's motion (profiles, command, drive state).
+  const KinematicMotion& kinematic_motion(BodyId id) const;
+  // Angular velocity at time t of a static or kinematic body (world).
+  Eigen::Vector3d angular_velocity_at(BodyId id, double t) const;
 
   // Overwrite a dynamic body's velocity (origin velocity + angular velocity).
   void set_velocity(BodyId id, const BodyVelocity& velocity);

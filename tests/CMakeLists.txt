@@ -48,6 +48,7 @@ cosim_test_suite(fe cosim_fe
   fe/test_time_history.cpp
 )
 cosim_test_suite(rigid cosim_rigid
+  rigid/test_drive.cpp
   rigid/test_motion_profile.cpp
   rigid/test_shapes.cpp
   rigid/test_surface_mesh_io.cpp
@@ -60,6 +61,7 @@ cosim_test_suite(coupling cosim_coupling
   coupling/test_cosimulation.cpp
   coupling/test_friction.cpp
   coupling/test_rigid_contact.cpp
+  coupling/test_drive_coupling.cpp
   coupling/test_rotating_finger.cpp
   coupling/simple_rigid.cpp  # a test double of the rigid system
 )
@@ -113,6 +115,7 @@ cosim_app_test_suite(cli cosim_cli
   cli/test_cmd_modal.cpp
   cli/test_cmd_run.cpp
   cli/test_cmd_run_restart.cpp
+  cli/test_cmd_run_drive.cpp
   cli/test_cmd_run_rig.cpp
   cli/test_cmd_run_sensors.cpp
   cli/test_cmd_run_stops.cpp
