@@ -45,6 +45,7 @@ void CoSimulation::attach_nodes(int fe_body, const std::vector<fe::Index>& nodes
   // x(t) = P(t) P(0)^-1 X: R = R_t R_0^T, T = t_t - R t_0.
   RigidSystem* rigid = rigid_;
   const Pose p0 = rigid->pose_at(rigid_body, 0.0);
+  attachments_.push_back({fe_body, nodes, rigid_body});
   bodies_[fe_body].model->prescribe_motion(nodes, [rigid, rigid_body, p0](double t) {
     const Pose p = rigid->pose_at(rigid_body, t);
     fe::RigidPose out;
@@ -52,6 +53,38 @@ void CoSimulation::attach_nodes(int fe_body, const std::vector<fe::Index>& nodes
     out.translation = p.translation - out.rotation * p0.translation;
     return out;
   });
+}
+
+void CoSimulation::tie_elastic_support(int fe_body, int support, int rigid_body) {
+  require_setup("tie_elastic_support");
+  if (fe_body < 0 || fe_body >= num_fe_bodies())
+    throw InvalidContactParameter("tie.fe_body", "no FE body " + std::to_string(fe_body));
+  fe::Model& model = *bodies_[static_cast<std::size_t>(fe_body)].model;
+  if (support < 0 || support >= static_cast<int>(model.elastic_supports().size()))
+    throw InvalidContactParameter("tie.support", "no elastic support " + std::to_string(support));
+  if (!rigid_ || rigid_body < 0 || rigid_body >= static_cast<int>(rigid_->num_bodies()))
+    throw InvalidContactParameter("tie.rigid_body", "no rigid body " + std::to_string(rigid_body));
+  // The frame: x = P(t) P(0)^-1 X as for attached nodes; a dynamic body's current pose
+  // (it is at t_n while the FE step asks), a prescribed one's pose at t. Its velocity
+  // field from the body's point velocities (exact for a rigid motion):
+  // w x e_x = (0, w_z, -w_y), w x e_y = (-w_z, 0, w_x), w x e_z = (w_y, -w_x, 0).
+  RigidSystem* rigid = rigid_;
+  const std::size_t b = static_cast<std::size_t>(rigid_body);
+  const bool dynamic = rigid->motion(b) == RigidMotion::Dynamic;
+  const Pose p0 = dynamic ? rigid->pose(b) : rigid->pose_at(b, 0.0);
+  model.set_elastic_support_anchor(support, [rigid, b, dynamic, p0](double t) {
+    const Pose p = dynamic ? rigid->pose(b) : rigid->pose_at(b, t);
+    fe::SupportAnchor a;
+    a.rotation = p.rotation * p0.rotation.transpose();
+    a.translation = p.translation - a.rotation * p0.translation;
+    a.centre = p.translation;
+    a.linear = rigid->point_velocity(b, a.centre);
+    a.angular = {(rigid->point_velocity(b, a.centre + Vec3::UnitY()) - a.linear).z(),
+                 (rigid->point_velocity(b, a.centre + Vec3::UnitZ()) - a.linear).x(),
+                 (rigid->point_velocity(b, a.centre + Vec3::UnitX()) - a.linear).y()};
+    return a;
+  });
+  ties_.push_back({fe_body, support, rigid_body});
 }
 
 int CoSimulation::add_contact(const ContactPairDefinition& definition) {
@@ -68,6 +101,8 @@ void CoSimulation::initialize() {
                                   "max_time_step");
   for (Body& b : bodies_) b.model->initialize();
   if (rigid_) rigid_->set_kinematics(0.0);
+  drives_ = false;
+  for (std::size_t r = 0; rigid_ && r < rigid_->num_bodies(); ++r) drives_ = drives_ || rigid_->driven(r);
   contact_.initialize();
   initial_fe_ = 0.0;
   for (const Body& b : bodies_) initial_fe_ += b.model->energies().initial_total;
@@ -119,6 +154,7 @@ void CoSimulation::step(double dt) {
   }
   const double dt_avg = 0.5 * (last_dt_ + dt);  // fe::Model's velocity step and work quadrature
   contact_.apply_forces(dt, dt_avg);
+  if (drives_ || !ties_.empty()) step_drives(dt);
   const Clock::time_point t2 = Clock::now();
   const double rigid_energy_before = rigid_ ? rigid_->mechanical_energy() : 0.0;
   const double rigid_work_before = rigid_ ? rigid_->external_work() : 0.0;
@@ -167,6 +203,36 @@ void CoSimulation::step(double dt) {
   last_dt_ = dt;
   time_ += dt;
   ++steps_;
+}
+
+void CoSimulation::step_drives(double dt) {
+  // The supports' forces of this step (fe::Model evaluates the same at x_n, v_{n-1/2},
+  // the frame at t_n): the body takes their opposite, force and moment about the origin.
+  for (const Tie& tie : ties_) {
+    const fe::SupportResultant r =
+        bodies_[static_cast<std::size_t>(tie.fe_body)].model->elastic_support_resultant(tie.support);
+    const std::size_t b = static_cast<std::size_t>(tie.rigid_body);
+    rigid_->add_force_at_point(b, -r.force, Vec3::Zero());  // torque about the body origin o: o x F
+    rigid_->add_torque(b, -r.moment);                       // with it, -M about the world origin
+  }
+  if (!drives_) return;
+  for (const Attachment& at : attachments_) {
+    if (!rigid_->driven(static_cast<std::size_t>(at.rigid_body))) continue;
+    fe::Model& m = *bodies_[static_cast<std::size_t>(at.fe_body)].model;
+    const auto& f_applied = m.applied_forces();
+    const auto& f_coupling = m.coupling_forces();
+    const auto& f_int = m.internal_forces();
+    const std::vector<double>& mass = m.nodal_mass();
+    const Vec3 gravity = m.options().gravity * m.gravity_scale();
+    // The node's balance m a = f_ext - f_int + R (R from the body): the body feels -R,
+    // which is f_ext - f_int less the node's inertia (left out, see the header).
+    for (const fe::Index i : at.nodes) {
+      Vec3 force;
+      for (int c = 0; c < 3; ++c) force[c] = f_applied[c][i] + f_coupling[c][i] + mass[i] * gravity[c] - f_int[c][i];
+      rigid_->add_force_at_point(static_cast<std::size_t>(at.rigid_body), force, m.position(i));
+    }
+  }
+  rigid_->advance_drives(dt);
 }
 
 void CoSimulation::visit_state(state::StateArchive& a) {

@@ -11,6 +11,13 @@
 //   3 broad phase (patch boxes refit, FCL trees) -> sorted candidate pairs
 //   4 narrow phase + penalty + friction -> fe::Model::coupling_forces() on the FE
 //     nodes and the opposite force at the contact point on rigid bodies
+//   4b elastic supports tied to rigid bodies (tie_elastic_support): the opposite of
+//     their forces at t_n on the body; then the drives (rigid/drive.hpp) of driven
+//     kinematic bodies: the loads at t_n on them
+//     (contact forces, and from each attached FE root node the force it puts on the
+//     body, f_applied + f_coupling + m g - f_int at x_n, its own inertia left out:
+//     the drive's inertia is the drum's, roots included) step the drive to t_{n+1}
+//     before the FE step asks the roots' pose there (step_drives)
 //   5 FE steps (central difference) with the contact loads
 //   6 rigid step of the dynamic bodies with the contact wrenches
 //   7 energies: FE (kinetic, internal, hourglass, damping, external work without
@@ -103,6 +110,12 @@ class CoSimulation {
   // The nodes follow static/kinematic rigid body `rigid_body` exactly (finger roots
   // on a drum). Throws InvalidContactParameter for a dynamic body.
   void attach_nodes(int fe_body, const std::vector<fe::Index>& nodes, int rigid_body);
+  // Ties elastic support `support` of FE body `fe_body` (fe::Model::add_elastic_support)
+  // to rigid body `rigid_body` instead of the ground: its springs follow the body's
+  // frame (the set's reference carried by the body's pose since t = 0) and the body
+  // takes the opposite forces at each step start (a dynamic body in its step, a driven
+  // kinematic one in its drive's load; a static or ideal kinematic body records them).
+  void tie_elastic_support(int fe_body, int support, int rigid_body);
   int add_contact(const ContactPairDefinition& definition);
   void initialize();
 
@@ -139,9 +152,23 @@ class CoSimulation {
     std::string name;
   };
   void require_setup(const char* what) const;
+  // 4b: the tied supports' reactions, the attached roots' loads on driven bodies,
+  // then the drives' step.
+  void step_drives(double dt);
+  struct Tie {
+    int fe_body, support, rigid_body;
+  };
+  std::vector<Tie> ties_;
+  struct Attachment {
+    int fe_body;
+    std::vector<fe::Index> nodes;
+    int rigid_body;
+  };
 
   CoSimulationOptions options_;
   std::vector<Body> bodies_;
+  std::vector<Attachment> attachments_;
+  bool drives_ = false;  // some rigid body is driven (set by initialize)
   RigidSystem* rigid_ = nullptr;
   ContactSolver contact_;
   bool initialized_ = false;

@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>  // cross products
 #include <cstddef>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -127,6 +128,19 @@ class RigidSystem {
   // the centre of mass); accumulated until step(). On static/kinematic bodies it is
   // recorded as a reaction.
   virtual void add_force_at_point(std::size_t body, const Vec3& force, const Vec3& world_point) = 0;
+
+  // Drives (rigid/drive.hpp): true for a kinematic body whose motion answers its
+  // loads. advance_drives(dt) steps those drives from the current time by dt under
+  // the forces added since the last step; the co-simulation calls it after all the
+  // step's loads are in and before anything asks pose_at past the current time.
+  virtual bool driven(std::size_t /*body*/) const { return false; }
+  virtual void advance_drives(double /*dt*/) {}
+
+  // A torque (N m, world) on the body, accumulated like add_force_at_point's; the
+  // default refuses (a rigid system without it cannot take elastic supports' moments).
+  virtual void add_torque(std::size_t body, const Vec3& /*torque*/) {
+    throw std::logic_error("add_torque: rigid system does not take torques (body " + body_name(body) + ")");
+  }
 
   // Moves static/kinematic bodies to time t (their prescribed pose and velocity).
   virtual void set_kinematics(double time) = 0;

@@ -199,6 +199,15 @@ class Model {
   // Ties a node set to the ground through springs and dashpots (fe/supports.hpp);
   // their stiffness enters the stable step. Returns the support's index.
   int add_elastic_support(ElasticSupport support);
+  // Ties support s to a moving frame instead of the ground (a rigid body's):
+  // `anchor(t)` gives the frame at t, asked at each step's t_n (fe/supports.hpp).
+  void set_elastic_support_anchor(int s, std::function<SupportAnchor(double time)> anchor);
+  bool elastic_support_anchored(int s) const {
+    return static_cast<bool>(support_anchors_.at(static_cast<std::size_t>(s)));
+  }
+  // The resultant of support s's forces on its set at the current state (x_n,
+  // v_{n-1/2}, the frame at time()): the same forces the next step applies.
+  SupportResultant elastic_support_resultant(int s) const;
   // Computes lumped masses, mass scaling, and the forces and stable step at t = 0.
   void initialize();
 
@@ -361,6 +370,7 @@ class Model {
   // Per node: the release's reaction (N) in the last step it held (with releases only).
   std::array<std::vector<double>, 3> release_node_reaction_;
   std::vector<ElasticSupport> elastic_supports_;
+  std::vector<std::function<SupportAnchor(double)>> support_anchors_;               // per support; empty = the ground
   std::array<std::vector<double>, 3> support_spring_force_, support_damper_force_;  // scratch (with supports)
   double support_frequency_ = 0.0;
   double gravity_scale_ = 1.0;

@@ -41,7 +41,21 @@ int Model::release_nodes(const std::vector<Index>& nodes, double start_time, dou
 int Model::add_elastic_support(ElasticSupport support) {
   if (initialized_) throw InvalidParameter("elastic", "supports are set up before initialize()");
   elastic_supports_.push_back(std::move(support));
+  support_anchors_.emplace_back();
   return static_cast<int>(elastic_supports_.size()) - 1;
+}
+
+void Model::set_elastic_support_anchor(int s, std::function<SupportAnchor(double)> anchor) {
+  if (initialized_) throw InvalidParameter("elastic", "supports are set up before initialize()");
+  if (s < 0 || s >= static_cast<int>(elastic_supports_.size()))
+    throw InvalidParameter("elastic", "no elastic support " + std::to_string(s));
+  support_anchors_[static_cast<std::size_t>(s)] = std::move(anchor);
+}
+
+SupportResultant Model::elastic_support_resultant(int s) const {
+  const std::size_t k = static_cast<std::size_t>(s);
+  const SupportAnchor anchor = support_anchors_.at(k) ? support_anchors_[k](time_) : SupportAnchor{};
+  return elastic_supports_[k].resultant(mesh_, x_, v_, anchor);
 }
 
 void Model::set_gravity_scale(double scale) {
@@ -92,8 +106,13 @@ double Model::evaluate_support_forces() {
     std::fill(support_damper_force_[c].begin(), support_damper_force_[c].end(), 0.0);
   }
   double energy = 0.0;
-  for (const ElasticSupport& s : elastic_supports_)
-    energy += s.add_forces(mesh_, x_, v_, support_spring_force_, support_damper_force_);
+  for (std::size_t k = 0; k < elastic_supports_.size(); ++k) {
+    const ElasticSupport& s = elastic_supports_[k];
+    if (support_anchors_[k])  // tied to a moving frame, at t_n
+      energy += s.add_forces(mesh_, x_, v_, support_anchors_[k](time_), support_spring_force_, support_damper_force_);
+    else
+      energy += s.add_forces(mesh_, x_, v_, support_spring_force_, support_damper_force_);
+  }
   return energy;
 }
 

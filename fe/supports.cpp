@@ -123,6 +123,68 @@ double ElasticSupport::add_forces(const Mesh& mesh, const std::array<std::vector
   return 0.5 * p.stiffness * u.squaredNorm() + 0.5 * p.rotational_stiffness * theta.squaredNorm();
 }
 
+void ElasticSupport::anchored_motion(const Mesh& mesh, const std::array<std::vector<double>, 3>& x,
+                                     const std::array<std::vector<double>, 3>& v, const SupportAnchor& anchor, Vec3& u,
+                                     Vec3& theta, Vec3& u_dot, Vec3& theta_dot) const {
+  u.setZero();
+  u_dot.setZero();
+  Vec3 moment = Vec3::Zero(), moment_dot = Vec3::Zero();
+  const Eigen::Matrix3d rt = anchor.rotation.transpose();
+  for (std::size_t k = 0; k < nodes_.size(); ++k) {
+    const Index i = nodes_[k];
+    const Vec3 xi(x[0][i], x[1][i], x[2][i]), reference(mesh.x[i], mesh.y[i], mesh.z[i]);
+    const Vec3 d = rt * (xi - anchor.translation) - reference;  // R^T (x - (R X + T))
+    const Vec3 frame_velocity = anchor.linear + anchor.angular.cross(xi - anchor.centre);
+    const Vec3 d_dot = rt * (Vec3(v[0][i], v[1][i], v[2][i]) - frame_velocity);
+    u += weights_[k] * d;
+    u_dot += weights_[k] * d_dot;
+    moment += weights_[k] * arms_[k].cross(d);
+    moment_dot += weights_[k] * arms_[k].cross(d_dot);
+  }
+  u /= weight_sum_;
+  u_dot /= weight_sum_;
+  theta = inverse_polar_ * moment;
+  theta_dot = inverse_polar_ * moment_dot;
+}
+
+double ElasticSupport::add_forces(const Mesh& mesh, const std::array<std::vector<double>, 3>& x,
+                                  const std::array<std::vector<double>, 3>& v, const SupportAnchor& anchor,
+                                  std::array<std::vector<double>, 3>& spring,
+                                  std::array<std::vector<double>, 3>& damper) const {
+  const ElasticSupportParameters& p = parameters_;
+  Vec3 u, theta, u_dot, theta_dot;
+  anchored_motion(mesh, x, v, anchor, u, theta, u_dot, theta_dot);
+  const Vec3 f_spring = -p.stiffness * u, spin_spring = inverse_polar_ * (-p.rotational_stiffness * theta);
+  const Vec3 f_damper = -p.damping * u_dot, spin_damper = inverse_polar_ * (-p.rotational_damping * theta_dot);
+  for (std::size_t k = 0; k < nodes_.size(); ++k) {
+    const Vec3 fs = anchor.rotation * share(k, f_spring, spin_spring);
+    const Vec3 fd = anchor.rotation * share(k, f_damper, spin_damper);
+    for (int c = 0; c < 3; ++c) {
+      spring[c][nodes_[k]] += fs[c];
+      damper[c][nodes_[k]] += fd[c];
+    }
+  }
+  return 0.5 * p.stiffness * u.squaredNorm() + 0.5 * p.rotational_stiffness * theta.squaredNorm();
+}
+
+SupportResultant ElasticSupport::resultant(const Mesh& mesh, const std::array<std::vector<double>, 3>& x,
+                                           const std::array<std::vector<double>, 3>& v,
+                                           const SupportAnchor& anchor) const {
+  const ElasticSupportParameters& p = parameters_;
+  Vec3 u, theta, u_dot, theta_dot;
+  anchored_motion(mesh, x, v, anchor, u, theta, u_dot, theta_dot);
+  const Vec3 force = -p.stiffness * u - p.damping * u_dot;
+  const Vec3 spin = inverse_polar_ * (-p.rotational_stiffness * theta - p.rotational_damping * theta_dot);
+  SupportResultant out;
+  for (std::size_t k = 0; k < nodes_.size(); ++k) {
+    const Index i = nodes_[k];
+    const Vec3 f = anchor.rotation * share(k, force, spin);
+    out.force += f;
+    out.moment += Vec3(x[0][i], x[1][i], x[2][i]).cross(f);
+  }
+  return out;
+}
+
 double ElasticSupport::effective_frequency(const std::vector<double>& nodal_mass) const {
   // G = B M^-1 B^T with B_i = [w_i / W I; w_i J^-1 [r_i]x] (6 x 3 per node).
   Eigen::Matrix<double, 6, 6> G = Eigen::Matrix<double, 6, 6>::Zero();

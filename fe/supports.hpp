@@ -20,6 +20,13 @@
 // Stiffnesses and dampings are isotropic (one scalar each). A set whose nodes lie in
 // one line has a singular J about that line: its rotational coupling is left out in
 // that direction (pseudo-inverse).
+// Anchored to a moving frame (a rigid body's, SupportAnchor): the springs tie the set
+// to its reference carried by the frame's motion x -> R X + T. The displacements and
+// velocities are taken relative to it in the frame's axes,
+//   d_i = R^T (x_i - (R X_i + T)),  d_i' = R^T (v_i - v_frame(x_i)),
+// the same law gives the local forces, and they act as R f_i (so a rotation of the
+// frame by any angle turns the support with it; the set's rotation relative to the
+// frame stays small). The frame takes the opposite forces (resultant()).
 #include <Eigen/Core>
 #include <array>
 #include <vector>
@@ -45,6 +52,21 @@ struct ElasticSupportParameters {
 // or equal weights (1) when the set holds no whole boundary face.
 std::vector<double> support_weights(const Mesh& mesh, const std::vector<Index>& nodes);
 
+// The frame an elastic support is tied to, now: reference positions X go to
+// rotation X + translation; velocity field linear + angular x (x - centre).
+struct SupportAnchor {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Vec3 translation = Vec3::Zero();
+  Vec3 linear = Vec3::Zero(), angular = Vec3::Zero(), centre = Vec3::Zero();
+};
+
+// The support's forces on its set summed: force (N) and moment about the world
+// origin (N m); the frame takes the opposite.
+struct SupportResultant {
+  Vec3 force = Vec3::Zero();
+  Vec3 moment = Vec3::Zero();
+};
+
 class ElasticSupport {
  public:
   // Throws InvalidParameter(name, ...) for an empty set, a negative or non-finite
@@ -61,6 +83,15 @@ class ElasticSupport {
   double add_forces(const Mesh& mesh, const std::array<std::vector<double>, 3>& x,
                     const std::array<std::vector<double>, 3>& v, std::array<std::vector<double>, 3>& spring,
                     std::array<std::vector<double>, 3>& damper) const;
+  // The same, tied to a moving frame (see above).
+  double add_forces(const Mesh& mesh, const std::array<std::vector<double>, 3>& x,
+                    const std::array<std::vector<double>, 3>& v, const SupportAnchor& anchor,
+                    std::array<std::vector<double>, 3>& spring, std::array<std::vector<double>, 3>& damper) const;
+  // The resultant of the springs' and dashpots' forces on the set at (x, v), tied to
+  // `anchor`, without distributing them (what the frame must take, reversed). No
+  // allocation.
+  SupportResultant resultant(const Mesh& mesh, const std::array<std::vector<double>, 3>& x,
+                             const std::array<std::vector<double>, 3>& v, const SupportAnchor& anchor) const;
 
   // The support's effective highest angular frequency (rad/s) for the stable step: the
   // coupling adds K_s = B^T diag(k, k_rot) B to the stiffness (B maps the nodal
@@ -78,6 +109,15 @@ class ElasticSupport {
   void set_motion(const std::array<std::vector<double>, 3>& q, bool relative_to_reference, const Mesh& mesh, Vec3& u,
                   Vec3& theta) const;
   void distribute(const Vec3& force, const Vec3& moment, std::array<std::vector<double>, 3>& f) const;
+  // Anchored: (u, theta) of the displacements relative to the frame and of the
+  // relative velocities, in the frame's axes.
+  void anchored_motion(const Mesh& mesh, const std::array<std::vector<double>, 3>& x,
+                       const std::array<std::vector<double>, 3>& v, const SupportAnchor& anchor, Vec3& u, Vec3& theta,
+                       Vec3& u_dot, Vec3& theta_dot) const;
+  // Node k's share of a local (force, moment) pair: w_k / W F + w_k (J^-1 M) x r_k.
+  Vec3 share(std::size_t k, const Vec3& force, const Vec3& spin) const {
+    return weights_[k] / weight_sum_ * force + weights_[k] * spin.cross(arms_[k]);
+  }
 
   std::vector<Index> nodes_;
   std::vector<double> weights_;
