@@ -12,6 +12,9 @@
 //                      internal + contact stored (penalty, stick springs), damping = FE
 //                      damping + friction and contact damping dissipation,
 //                      external_work = loads, gravity and drives
+//   drive              commanded_angle, angle (rad), commanded_rate, rate (rad/s),
+//                      motor_torque, load_torque (N m, the last step's) of a kinematic
+//                      body's rotation (rigid/drive.hpp)
 #include <array>
 #include <cstddef>
 #include <span>

@@ -67,6 +67,13 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
               m.rotation = rigid::MotionProfile(b.motion->rotation);
               m.axis = to_vector(b.motion->axis);
               m.pivot = to_vector(b.motion->pivot_m);
+              if (b.motion->rotation_drive) {
+                try {
+                  m.rotation_drive = rigid::Drive(b.motion->rotation_drive->to_rigid());
+                } catch (const rigid::InvalidParameter& e) {
+                  throw SceneRuntimeError(k + ".motion.rotation.drive", e.what());
+                }
+              }
             }
           }
           world_->add_kinematic_body(shape, pose, m);
@@ -102,6 +109,7 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
   }
 
   // ---- FE bodies ----
+  std::vector<RootSet> roots;  // attached nodes, for the drives' stability check
   sim_ = std::make_unique<coupling::CoSimulation>(coupling::CoSimulationOptions{
       coupling::ContactTimeStepLimit::Combined, 0.9, 1.01, std::numeric_limits<double>::infinity()});
   sim_->set_rigid_system(*rigid_);
@@ -240,7 +248,21 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
         model.set_initial_velocity(i, v);
       }
     const int id = sim_->add_fe_body(model, {b.name, thickness[f], 16});
+    // Elastic supports tied to a rigid body (add_rig_supports added them in order).
+    for (std::size_t s = 0; s < b.constraints.elastic.size(); ++s) {
+      const std::string& tied = b.constraints.elastic[s].body;
+      if (tied.empty()) continue;
+      const int r = rigid_index(tied);
+      const std::string key = k + ".constraints.elastic." + std::to_string(s) + ".body";
+      if (r < 0) throw SceneRuntimeError(key, "no rigid body \"" + tied + "\"");
+      try {
+        sim_->tie_elastic_support(id, static_cast<int>(s), r);
+      } catch (const coupling::ContactError& e) {
+        throw SceneRuntimeError(key, e.what());
+      }
+    }
     if (attach_body >= 0) {
+      roots.push_back({f, attach_body, attached});
       try {
         sim_->attach_nodes(id, attached, attach_body);
       } catch (const coupling::ContactError& e) {
@@ -251,14 +273,15 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
       if (b.damping.alpha > 0.0) {
         rigid::World* world = world_.get();
         const rigid::BodyId body{attach_body};
-        const std::optional<rigid::KinematicMotion> motion = motions[static_cast<std::size_t>(attach_body)];
-        model.set_damping_reference([world, body, motion](double time) {
+        // The world's motion, not a copy: a driven body's motion is the drive's state.
+        const bool moving = motions[static_cast<std::size_t>(attach_body)].has_value();
+        model.set_damping_reference([world, body, moving](double time) {
           fe::RigidVelocity v;
           const rigid::Pose p = world->pose_at(body, time);
           v.centre = p.translation;
-          if (motion) {
+          if (moving) {
             v.linear = world->point_velocity_at(body, p.translation, time);
-            v.angular = motion->angular_velocity_at(time);
+            v.angular = world->angular_velocity_at(body, time);
           }
           return v;
         });
@@ -385,6 +408,16 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
         if (probe.fe_body < 0) throw SceneRuntimeError(k + ".body", "no FE body \"" + ps.body + "\"");
         probe.columns = {{"von_mises", "Pa"}};
         break;
+      case ProbeKind::Drive: {
+        probe.rigid_body = rigid_index(ps.body);
+        if (probe.rigid_body < 0) throw SceneRuntimeError(k + ".body", "no rigid body \"" + ps.body + "\"");
+        const RigidBodySpec& rb = spec_.rigid_bodies[static_cast<std::size_t>(probe.rigid_body)];
+        if (rb.type != RigidBodyType::Kinematic || !rb.motion || !rb.motion->has_rotation)
+          throw SceneRuntimeError(k + ".body", "rigid body \"" + ps.body + "\" has no commanded rotation to probe");
+        probe.columns = {{"commanded_angle", "rad"}, {"angle", "rad"},        {"commanded_rate", "rad/s"},
+                         {"rate", "rad/s"},          {"motor_torque", "N m"}, {"load_torque", "N m"}};
+        break;
+      }
       case ProbeKind::Energies:
         probe.columns = {{"kinetic", "J"}, {"internal", "J"},      {"hourglass", "J"},
                          {"damping", "J"}, {"external_work", "J"}, {"balance_error", "J"}};
@@ -399,6 +432,48 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     throw SceneRuntimeError("fe_bodies", e.what());
   } catch (const coupling::ContactError& e) {
     throw SceneRuntimeError("contacts", e.what());
+  }
+  check_drive_stability(roots);
+}
+
+// A pi_torque drive is stepped explicitly with the FE (rigid/drive.hpp, step 4b of
+// coupling/cosimulation.hpp). Two conditions, checked at the initial stable step dt:
+//  * the speed loop: w_{n+1} - w_c = (1 - kp dt / I)(w_n - w_c) needs kp dt / I < 2;
+//  * the roots: the drum angle against the attached elements' stiffness is an
+//    oscillator of w^2 = k_theta / I. With u the roots' rigid rotation (unit angle)
+//    and zero elsewhere, k_theta = u^T K u <= lambda_max(M^-1 K) u^T M u
+//    <= (2 / dt_crit)^2 J_roots (Rayleigh quotient; the element bound of the FE stable
+//    step, Belytschko, Liu & Moran 2000, sec. 6.3), J_roots = sum m_i r_perp,i^2 the
+//    roots' nodal inertia about the axis. Semi-implicit Euler needs w dt < 2, and with
+//    dt = a dt_crit that holds when I >= a^2 J_roots: I >= J_roots is required.
+void SceneModel::check_drive_stability(const std::vector<RootSet>& roots) const {
+  const double dt = sim_->next_time_step();
+  for (std::size_t r = 0; r < spec_.rigid_bodies.size(); ++r) {
+    const RigidBodySpec& b = spec_.rigid_bodies[r];
+    if (!b.motion || !b.motion->rotation_drive || b.motion->rotation_drive->model != rigid::DriveModel::PiTorque)
+      continue;
+    const DriveSpec& d = *b.motion->rotation_drive;
+    const std::string k = list_key("rigid_bodies", r) + ".motion.rotation.drive";
+    if (!(d.kp_N_m_s_rad * dt / d.inertia_kg_m2 < 2.0))
+      throw SceneRuntimeError(k + ".kp_N_m_s_rad",
+                              "kp dt / I = " + format_number(d.kp_N_m_s_rad * dt / d.inertia_kg_m2) +
+                                  " at the stable step dt = " + format_number(dt) +
+                                  " s: the explicit speed loop needs < 2 (lower kp or raise inertia_kg_m2)");
+    const Vector3d axis = to_vector(b.motion->axis).normalized(), pivot = to_vector(b.motion->pivot_m);
+    double j_roots = 0.0;
+    for (const RootSet& set : roots) {
+      if (set.rigid_body != static_cast<int>(r)) continue;
+      const fe::Model& m = *models_[set.fe_body];
+      for (const fe::Index i : set.nodes) {
+        const Vector3d arm = m.position(i) - pivot;
+        j_roots += m.nodal_mass()[static_cast<std::size_t>(i)] * (arm - arm.dot(axis) * axis).squaredNorm();
+      }
+    }
+    if (d.inertia_kg_m2 < j_roots)
+      throw SceneRuntimeError(k + ".inertia_kg_m2",
+                              format_number(d.inertia_kg_m2) + " kg m^2 is below the attached roots' nodal inertia " +
+                                  format_number(j_roots) +
+                                  " kg m^2 about the axis: the explicit drive would be unstable against them");
   }
 }
 
@@ -481,6 +556,13 @@ ProbeValues SceneModel::probe_values(std::size_t index) const {
                      static_cast<double>(o.slipping), o.max_penetration});
     }
     case ProbeKind::MaxStress: return values({models_[static_cast<std::size_t>(p.fe_body)]->max_von_mises()});
+    case ProbeKind::Drive: {
+      // The last step's torques (0 for ideal and lag drives' motor).
+      const rigid::KinematicMotion& m = world_->kinematic_motion(rigid::BodyId{p.rigid_body});
+      const double t = world_->time();
+      return values({m.rotation.integral(t), m.angle_at(t), m.rotation.value(t), m.angular_rate_at(t),
+                     m.rotation_drive.motor_effort(), m.rotation_drive.load()});
+    }
     case ProbeKind::Energies:
       return values({E.fe_kinetic + E.rigid_mechanical, E.fe_internal + E.contact.stored(), E.fe_hourglass,
                      E.fe_damping + E.contact.friction_work + E.contact.damping_work, E.external_work(),
@@ -541,9 +623,6 @@ void SceneModel::add_rig_supports(const FeBodySpec& b, const std::string& k, fe:
   for (std::size_t s = 0; s < elastic.size(); ++s) {
     const std::string key = k + ".constraints.elastic." + std::to_string(s);
     const ElasticSupportSpec& e = b.constraints.elastic[s];
-    if (!e.body.empty())
-      throw SceneRuntimeError(
-          key + ".body", "elastic supports tie to the ground only (rigid body \"" + e.body + "\" is not supported)");
     try {
       model.add_elastic_support(fe::ElasticSupport(model.mesh(), elastic[s],
                                                    fe::support_weights(model.mesh(), elastic[s]),

@@ -73,6 +73,12 @@ class SceneModel {
   void visit_state(state::StateArchive& archive);
 
  private:
+  struct RootSet {  // nodes of FE body fe_body attached to rigid body rigid_body
+    std::size_t fe_body;
+    int rigid_body;
+    std::vector<fe::Index> nodes;
+  };
+  void check_drive_stability(const std::vector<RootSet>& roots) const;
   // An engine's InvertedElementError / NonFiniteStateError as FeStateError naming the
   // body's setting, the body, the step and the time.
   template <class EngineError>

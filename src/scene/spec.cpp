@@ -3,6 +3,7 @@
 #include "src/scene/spec.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace cosim::app {
@@ -11,6 +12,17 @@ const char* to_string(ElementChoice choice) { return name_of(kElementChoiceNames
 const char* to_string(TetFormulationChoice choice) { return name_of(kTetFormulationChoiceNames, choice); }
 const char* to_string(LoadSpec::Shape shape) { return name_of(LoadSpec::kShapeNames, shape); }
 const char* to_string(RigidBodyType type) { return name_of(kRigidBodyTypeNames, type); }
+rigid::DriveSpec DriveSpec::to_rigid() const {
+  rigid::DriveSpec d;
+  d.model = model;
+  d.time_constant = tau_s;
+  d.inertia = inertia_kg_m2;
+  d.kp = kp_N_m_s_rad;
+  d.ki = ki_N_m_rad;
+  d.effort_limit = torque_limit_N_m > 0.0 ? torque_limit_N_m : std::numeric_limits<double>::infinity();
+  return d;
+}
+
 const char* to_string(ProbeKind kind) { return name_of(kProbeKindNames, kind); }
 const char* to_string(FieldFormat format) { return name_of(kFieldFormatNames, format); }
 const char* to_string(MeshSourceSpec::Kind kind) { return name_of(MeshSourceSpec::kKindNames, kind); }

@@ -32,6 +32,7 @@
 #include "fe/model.hpp"
 #include "fe/stable_time_step.hpp"
 #include "fe/time_history.hpp"
+#include "rigid/drive.hpp"
 #include "rigid/motion_profile.hpp"
 #include "src/scene/enum_names.hpp"
 #include "src/scene/finger_recipe.hpp"
@@ -236,7 +237,7 @@ struct ElasticSupportSpec {
   double k_rot_N_m_rad = 0.0;
   double c_N_s_m = 0.0;
   double c_rot_N_m_s_rad = 0.0;
-  std::string body;  // reserved: tying to a rigid body is not implemented (refused)
+  std::string body;  // rigid body the set is tied to; empty = the ground
 };
 
 struct ConstraintSpec {
@@ -346,6 +347,21 @@ inline constexpr NameTable<rigid::ProfileKind, 3> kProfileKindNames{{{rigid::Pro
 // locked_dofs names: translations ux uy uz (0..2), rotations rx ry rz (3..5).
 inline constexpr NameTable<int, 6> kDofNames{{{0, "ux"}, {1, "uy"}, {2, "uz"}, {3, "rx"}, {4, "ry"}, {5, "rz"}}};
 
+// ---- drives of commanded rotations (rigid/drive.hpp), one block ----
+// The profile is the command; the drive turns it into the actual rotation.
+inline constexpr NameTable<rigid::DriveModel, 3> kDriveModelNames{
+    {{rigid::DriveModel::Ideal, "ideal"}, {rigid::DriveModel::Lag, "lag"}, {rigid::DriveModel::PiTorque, "pi_torque"}}};
+struct DriveSpec {
+  rigid::DriveModel model = rigid::DriveModel::Ideal;
+  double tau_s = 0.0;             // lag: time constant
+  double inertia_kg_m2 = 0.0;     // pi_torque: drum + motor inertia about the axis
+  double kp_N_m_s_rad = 0.0;      // pi_torque: proportional gain
+  double ki_N_m_rad = 0.0;        // pi_torque: integral gain
+  double torque_limit_N_m = 0.0;  // pi_torque: motor torque limit, 0 = none
+  // The rigid layer's description of it.
+  rigid::DriveSpec to_rigid() const;
+};
+
 // Profiles hold SI rates: m/s for translation, rad/s for rotation (levels_rpm are
 // converted); a_max in m/s^2 or rad/s^2, j_max in m/s^3 or rad/s^3.
 struct MotionSpec {
@@ -356,6 +372,7 @@ struct MotionSpec {
   Vec3d axis{0.0, 1.0, 0.0};  // normalised by the reader
   Vec3d pivot_m{0.0, 0.0, 0.0};
   rigid::MotionProfileSpec rotation;
+  std::optional<DriveSpec> rotation_drive;  // none = ideal
 };
 
 struct RigidBodySpec {
@@ -422,13 +439,15 @@ enum class ProbeKind {
   ContactForce,  // normal, tangential force, stick and slip node counts of a contact pair
   MaxStress,     // max von Mises stress of an FE body
   Energies,      // global energy statistics
+  Drive,         // commanded and actual angle and rate, motor and load torque of a driven rotation
 };
-inline constexpr NameTable<ProbeKind, 6> kProbeKindNames{{{ProbeKind::Point, "point"},
+inline constexpr NameTable<ProbeKind, 7> kProbeKindNames{{{ProbeKind::Point, "point"},
                                                           {ProbeKind::FingerTip, "finger_tip"},
                                                           {ProbeKind::BodyCenter, "body_center"},
                                                           {ProbeKind::ContactForce, "contact_force"},
                                                           {ProbeKind::MaxStress, "max_stress"},
-                                                          {ProbeKind::Energies, "energies"}}};
+                                                          {ProbeKind::Energies, "energies"},
+                                                          {ProbeKind::Drive, "drive"}}};
 
 // ---- probe sensors -------------------------------------------------------------------
 // What a real sensor makes of a position probe (point, finger_tip, body_center): the
@@ -453,7 +472,7 @@ struct SensorSpec {
 struct ProbeSpec {
   std::string name;
   ProbeKind kind = ProbeKind::Point;
-  std::string body;  // Point, FingerTip, BodyCenter (FE or rigid), MaxStress
+  std::string body;  // Point, FingerTip, BodyCenter (FE or rigid), MaxStress, Drive (rigid)
   // Point / FingerTip: the mean displacement of the selected nodes (one node for
   // "tip_center"), or of the one node nearest to nearest_to_m (local frame, m). At
   // most one of the two is set (a point probe needs one); effective_node_set() gives

@@ -316,7 +316,9 @@ void visit(A& a, ConstraintSpec& s) {
   a.list("release", s.release,
          Meta("", "supports held until start_s, then released (their reaction fades out over duration_s)"));
   a.list("elastic", s.elastic,
-         Meta("", "compliant supports: a node set's mean motion on springs and dashpots to the ground"));
+         Meta("",
+              "compliant supports: a node set's mean motion on springs and dashpots to the ground or to a rigid "
+              "body"));
 }
 
 template <class A>
@@ -496,6 +498,34 @@ void visit(A& a, rigid::MotionProfileSpec& p, bool rotation) {
   });
 }
 
+// ---- drives of commanded rotations (rigid/drive.hpp), one block ----
+template <class A>
+void visit(A& a, DriveSpec& d) {
+  a.enumeration("model", d.model, kDriveModelNames,
+                Meta("",
+                     "ideal: the profile itself; lag: tau w' = w_cmd - w (motor + controller lag, a velocity source); "
+                     "pi_torque: I w' = clamp(kp e + ki int e, +-torque_limit) + T_load, e = w_cmd - w, loaded by "
+                     "the contacts and attached FE roots"));
+  const bool lag = d.model == rigid::DriveModel::Lag, pi = d.model == rigid::DriveModel::PiTorque;
+  const std::string model = rigid::to_string(d.model), lags = "lag drives", pis = "pi_torque drives";
+  a.field("tau_s", d.tau_s,
+          Meta("s", "time constant of the lag").gt(0).only_for(lag, lags, model).required_for(lag, lags));
+  a.field("inertia_kg_m2", d.inertia_kg_m2,
+          Meta("kg m^2", "drum + motor inertia about the axis (at least the attached roots' nodal m r^2)")
+              .gt(0)
+              .only_for(pi, pis, model)
+              .required_for(pi, pis));
+  a.field("kp_N_m_s_rad", d.kp_N_m_s_rad, Meta("N m s/rad", "proportional gain").ge(0).only_for(pi, pis, model));
+  a.field("ki_N_m_rad", d.ki_N_m_rad, Meta("N m/rad", "integral gain").ge(0).only_for(pi, pis, model));
+  a.field(
+      "torque_limit_N_m", d.torque_limit_N_m,
+      Meta("N m", "motor torque limit (conditional-integration anti-windup); 0 = none").ge(0).only_for(pi, pis, model));
+  a.check([&](const Check& c) {
+    if (pi && !(d.kp_N_m_s_rad > 0.0 || d.ki_N_m_rad > 0.0))
+      c.fail("kp_N_m_s_rad", "a pi_torque drive needs kp_N_m_s_rad > 0 or ki_N_m_rad > 0");
+  });
+}
+
 template <class A>
 void visit(A& a, MotionSpec& s) {
   a.marks(s.has_translation)
@@ -509,6 +539,9 @@ void visit(A& a, MotionSpec& s) {
         t.field("pivot_m", s.pivot_m, Meta("m", "a world point of the axis at t = 0"));
         t.map_with("profile", Meta("", "angular rate profile").required().exactly_one_alternative(),
                    [&](auto& p) { visit(p, s.rotation, true); });
+        t.optional_map(
+            "drive", s.rotation_drive,
+            Meta("", "the drive that turns the profile (the command) into the actual rotation; none = ideal"));
       });
 }
 
@@ -650,11 +683,13 @@ inline void check_probe(const Check& c, const ProbeSpec& p, SceneNames& names) {
   const auto [it, fresh] = names.probe_names.emplace(p.name, c.path() + ".name");
   if (!fresh) c.fail("name", "duplicate probe name '" + p.name + "' (also " + it->second + ")");
   if (c.has("body")) {
-    const bool fe_only = p.kind != ProbeKind::BodyCenter;
-    const std::vector<std::string>& known = fe_only ? names.fe : names.all;
-    if (!SceneNames::in(p.body, known))
-      c.fail("body",
-             std::string("no ") + (fe_only ? "FE " : "") + "body named '" + p.body + "'" + suggestion(p.body, known));
+    const bool fe_only = p.kind != ProbeKind::BodyCenter && p.kind != ProbeKind::Drive;
+    const bool rigid_only = p.kind == ProbeKind::Drive;
+    const std::vector<std::string>& known = fe_only ? names.fe : rigid_only ? names.rigid : names.all;
+    if (!SceneNames::in(p.body, known)) {
+      const std::string which = fe_only ? "FE " : rigid_only ? "rigid " : "";
+      c.fail("body", "no " + which + "body named '" + p.body + "'" + suggestion(p.body, known));
+    }
   }
   // A finger_tip probe with neither: effective_node_set().
   if (p.kind == ProbeKind::Point && !c.has("node_set") && !c.has("nearest_to_m"))
@@ -703,15 +738,16 @@ void visit(A& a, ProbeSpec& p, SceneNames& names) {
                 Meta("",
                      "point / finger_tip: displacement of FE nodes; body_center: position of a body; contact_force: "
                      "normal, tangential force, stick, slip of a pair; max_stress: max von Mises of an FE body; "
-                     "energies: global energies")
+                     "energies: global energies; drive: commanded and actual angle and rate, motor and load torque "
+                     "of a kinematic body's rotation")
                     .required());
   // Which kinds take which keys, stated once here.
   using K = ProbeKind;
   const std::string kind = to_string(p.kind);
   const bool nodes = p.kind == K::Point || p.kind == K::FingerTip;
-  const bool has_body = nodes || p.kind == K::BodyCenter || p.kind == K::MaxStress;
+  const bool has_body = nodes || p.kind == K::BodyCenter || p.kind == K::MaxStress || p.kind == K::Drive;
   const std::string node_kinds = "point and finger_tip probes",
-                    body_kinds = "point, finger_tip, body_center and max_stress probes";
+                    body_kinds = "point, finger_tip, body_center, max_stress and drive probes";
   a.field("body", p.body,
           Meta("", "the body").name().only_for(has_body, body_kinds, kind).required_for(has_body, body_kinds));
   a.alternative().optional("node_set", p.node_set,
@@ -817,6 +853,11 @@ void visit(A& a, SceneSpec& s) {
       if (at && !SceneNames::in(at->body, names.rigid))
         c.fail(fe_paths[i] + ".attach_to.body",
                "no rigid body named '" + at->body + "'" + suggestion(at->body, names.rigid));
+      const auto& elastic = s.fe_bodies[i].constraints.elastic;
+      for (std::size_t e = 0; e < elastic.size(); ++e)
+        if (!elastic[e].body.empty() && !SceneNames::in(elastic[e].body, names.rigid))
+          c.fail(fe_paths[i] + ".constraints.elastic." + std::to_string(e) + ".body",
+                 "no rigid body named '" + elastic[e].body + "'" + suggestion(elastic[e].body, names.rigid));
     }
   });
   a.list("contacts", s.contacts, Meta("", "penalty contact pairs with Coulomb friction").with_when(),

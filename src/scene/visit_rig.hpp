@@ -49,11 +49,10 @@ void visit(A& a, ElasticSupportSpec& e) {
   a.field("c_N_s_m", e.c_N_s_m, Meta("N s/m", "dashpot on the mean translation").ge(0));
   a.field("c_rot_N_m_s_rad", e.c_rot_N_m_s_rad, Meta("N m s/rad", "dashpot on the mean rotation").ge(0));
   a.field("body", e.body,
-          Meta("", "reserved: tying the support to a rigid body is not implemented (give none: ground)").name());
-  a.check([&](const Check& c) {
-    if (!e.body.empty())
-      c.fail("body", "elastic supports tie to the ground only (a rigid body \"" + e.body + "\" is not supported)");
-  });
+          Meta("",
+               "rigid body the springs tie the set to (its reference carried by the body's motion; the body takes the "
+               "opposite forces: a dynamic one moves, a pi_torque drive feels them); none = the ground")
+              .name());
 }
 
 }  // namespace cosim::app::scene_detail
