@@ -158,8 +158,13 @@ TEST(CmdRunDrive, BadDriveValuesNameTheKeyAndLine) {
        "    type: static\n    motion: {rotation: {profile: {levels_rpm: [[0, 1]]}, drive: {model: lag, tau_s: 1}}}\n"
        "    shape: {box:",
        "motion"},
-      // What only the built model sees names the key: a drum lighter than the roots.
-      {"drive.inertia_kg_m2: 0.008", "drive.inertia_kg_m2: 1.0e-9",
+      // What only the built model sees names the key: a speed loop too stiff for the
+      // step, a drum lighter than the finger's roots.
+      {"drive.kp_N_m_s_rad: 0.5", "drive.kp_N_m_s_rad: 5000", "rigid_bodies.0.motion.rotation.drive.kp_N_m_s_rad",
+       false},
+      {"  drive.inertia_kg_m2: 0.008      # an aluminium drum 83 mm x 40 mm (2.3 kg), m r^2 / 2\n"
+       "  drive.kp_N_m_s_rad: 0.5\n",
+       "  drive.inertia_kg_m2: 1.0e-9\n  drive.kp_N_m_s_rad: 1.0e-9\n",
        "rigid_bodies.0.motion.rotation.drive.inertia_kg_m2", false},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
