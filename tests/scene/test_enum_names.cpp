@@ -76,7 +76,7 @@ TEST(SceneEnumNames, UnknownNameListsTheAllowedOnes) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
                  "unknown value 'body_centre' (did you mean 'body_center'?); allowed: point, finger_tip, "
-                 "body_center, contact_force, max_stress, energies");
+                 "body_center, contact_force, max_stress, energies, drive");
   }
   // In a scene file: a SceneError at the value, listing the values.
   const std::string scene =
@@ -91,7 +91,7 @@ TEST(SceneEnumNames, UnknownNameListsTheAllowedOnes) {
     EXPECT_EQ(e.key_path(), "probes.0.kind");
     EXPECT_EQ(e.message(),
               "unknown value 'energy'; allowed: point, finger_tip, body_center, contact_force, max_stress, "
-              "energies");
+              "energies, drive");
   }
   // Finger models on the command line: case-insensitive, unknown ones refused.
   EXPECT_EQ(parse_finger_model("sm-b"), FingerModel::SmB);

@@ -57,6 +57,7 @@ SceneSpec default_spec() {
   moving.type = RigidBodyType::Kinematic;
   MotionSpec motion;
   motion.has_translation = motion.has_rotation = true;
+  motion.rotation_drive = DriveSpec{};  // a drive block prints its keys
   moving.motion = motion;
   s.rigid_bodies.push_back(moving);
   ContactSpec contact;

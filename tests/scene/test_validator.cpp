@@ -166,7 +166,8 @@ TEST(SceneParserErrors, ProbeKinds) {
   const SceneError key = parse_error(box_scene("probes:\n  - {name: e, kind: energies, body: a}\n"));
   EXPECT_AT(key, 6, 37, "probes.0.body");
   EXPECT_TRUE(contains(key.message(),
-                       "applies to point, finger_tip, body_center and max_stress probes only (this one is energies)"))
+                       "applies to point, finger_tip, body_center, max_stress and drive probes only (this one is "
+                       "energies)"))
       << key.what();
   const SceneError nodes =
       parse_error(box_scene("probes:\n  - {name: m, kind: max_stress, body: a, node_set: xmin}\n"));
@@ -179,7 +180,7 @@ TEST(SceneParserErrors, ProbeKinds) {
   const SceneError body = parse_error(box_scene("probes:\n  - {name: s, kind: max_stress}\n"));
   EXPECT_AT(body, 6, 5, "probes.0.body");
   EXPECT_TRUE(contains(body.message(),
-                       "missing required key 'body' for point, finger_tip, body_center and max_stress "
+                       "missing required key 'body' for point, finger_tip, body_center, max_stress and drive "
                        "probes (this one is max_stress)"))
       << body.what();
   const SceneError point = parse_error(box_scene("probes:\n  - {name: p, kind: point, body: a}\n"));
