@@ -827,4 +827,10 @@ void ContactSolver::accumulate_work(double dt_avg) {
   ++steps_;
 }
 
+void ContactSolver::restart_works() {
+  work_fe_ = work_rigid_ = work_driven_ = friction_ = damping_ = 0.0;
+  energy_.friction_work = energy_.damping_work = 0.0;
+  energy_.work_on_fe = energy_.work_on_rigid = energy_.work_on_driven_rigid = 0.0;
+}
+
 }  // namespace cosim::coupling

@@ -285,6 +285,10 @@ class ContactSolver {
   // velocities (central-difference quadrature of fe::Model, dt_avg the step's
   // average of the previous and current dt).
   void accumulate_work(double dt_avg);
+  // Clears the accumulated works and dissipations (the stored penalty and stick
+  // energies stay, with the friction history): the end of an initial equilibrium stage,
+  // after which the energy balance starts again at t = 0.
+  void restart_works();
 
   // --- results ---
   const std::vector<ActiveContact>& contacts() const { return contacts_; }

@@ -1,6 +1,7 @@
 #include "coupling/cosimulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -126,7 +127,7 @@ void CoSimulation::step(double dt) {
   // 5-6: FE and rigid steps.
   for (Body& b : bodies_) b.model->step(dt);
   const Clock::time_point t3 = Clock::now();
-  if (rigid_) rigid_->step(dt);
+  if (rigid_ && !in_equilibrium_stage_) rigid_->step(dt);
   const Clock::time_point t4 = Clock::now();
   // Rigid energies at t_n as fe::Model reports its own: the staggered velocities'
   // t_{n-1/2} and t_{n+1/2} values averaged (works: through step n-1 plus half of
@@ -165,7 +166,7 @@ void CoSimulation::step(double dt) {
                      std::abs(E.contact.damping_work), std::abs(E.contact.work_on_fe)});
 
   last_dt_ = dt;
-  time_ += dt;
+  if (!in_equilibrium_stage_) time_ += dt;
   ++steps_;
 }
 
@@ -202,6 +203,102 @@ void CoSimulation::run_until(double end_time, const std::function<void(const CoS
     step(std::min(next_time_step(), end_time - time_));
     if (after_step) after_step(*this);
   }
+}
+
+// ---- the initial equilibrium stage (cosimulation.hpp, EquilibriumStageOptions) ----
+EquilibriumStageReport CoSimulation::run_equilibrium_stage(const EquilibriumStageOptions& o) {
+  if (!initialized_ || steps_ != 0)
+    throw ContactError("CoSimulation: the equilibrium stage runs after initialize() and before the first step()");
+  if (!(o.max_time > 0.0 && std::isfinite(o.max_time)))
+    throw InvalidContactParameter("equilibrium.max_time", "must be > 0 s");
+  if (!(o.damping_alpha >= 0.0) || !(o.kinetic_energy_tolerance >= 0.0) || !(o.hold_time >= 0.0))
+    throw InvalidContactParameter("equilibrium", "damping_alpha, kinetic_energy_tolerance and hold_time must be >= 0");
+  const std::size_t nb = bodies_.size();
+  for (const Body& b : bodies_)
+    if (!b.model->rigid_clusters().empty())
+      throw ContactError("CoSimulation: FE body " + b.name +
+                         " has rigid clusters, which the equilibrium stage cannot relax");
+  // Set aside the initial velocities and start every body at rest (the stage's own
+  // step runs the central difference from v = 0, the rest state it relaxes towards).
+  std::vector<std::array<std::vector<double>, 3>> initial_velocities(nb), start_positions(nb);
+  for (std::size_t k = 0; k < nb; ++k) {
+    fe::Model& m = *bodies_[k].model;
+    initial_velocities[k] = m.velocities();
+    start_positions[k] = m.positions();
+    std::array<std::vector<double>, 3> zero;
+    for (int c = 0; c < 3; ++c) zero[c].assign(static_cast<std::size_t>(m.num_nodes()), 0.0);
+    m.restart_clock(zero);
+    m.set_clock_frozen(true);
+  }
+  if (rigid_) rigid_->hold_at_rest(true);
+  in_equilibrium_stage_ = true;
+
+  EquilibriumStageReport report;
+  double below_since = 0.0;  // pseudo-time since the kinetic energy went below the tolerance
+  bool below = false;
+  try {
+    while (report.pseudo_time < o.max_time) {
+      if (o.before_step) o.before_step();
+      step(next_time_step());
+      const double dt = last_dt_;
+      report.pseudo_time += dt;
+      ++report.steps;
+      // Mass-proportional damping over the step: v *= exp(-alpha dt).
+      const double factor = std::exp(-o.damping_alpha * dt);
+      double kinetic = 0.0;
+      for (Body& b : bodies_) {
+        b.model->scale_velocities(factor);
+        kinetic += b.model->energies().kinetic;
+      }
+      report.peak_kinetic = std::max(report.peak_kinetic, kinetic);
+      if (kinetic <= o.kinetic_energy_tolerance * report.peak_kinetic) {
+        if (!below) below_since = report.pseudo_time;
+        below = true;
+        if (report.pseudo_time - below_since >= o.hold_time) {
+          report.converged = true;
+          break;
+        }
+      } else {
+        below = false;
+      }
+    }
+  } catch (...) {
+    in_equilibrium_stage_ = false;
+    if (rigid_) rigid_->hold_at_rest(false);
+    throw;
+  }
+  in_equilibrium_stage_ = false;
+  if (rigid_) rigid_->hold_at_rest(false);
+
+  // The report, then t = 0 from the relaxed state with the initial velocities.
+  for (std::size_t k = 0; k < nb; ++k) {
+    fe::Model& m = *bodies_[k].model;
+    const double kinetic = m.energies().kinetic;
+    report.final_kinetic += kinetic;
+    report.body_kinetic.push_back(kinetic);
+    const auto& x = m.positions();
+    const std::vector<double>& mass = m.nodal_mass();
+    double largest = 0.0, total = 0.0;
+    Vec3 centre = Vec3::Zero();
+    for (fe::Index i = 0; i < m.num_nodes(); ++i) {
+      const Vec3 d(x[0][i] - start_positions[k][0][i], x[1][i] - start_positions[k][1][i],
+                   x[2][i] - start_positions[k][2][i]);
+      largest = std::max(largest, d.norm());
+      centre += mass[i] * d;
+      total += mass[i];
+    }
+    report.settle_displacement.push_back(largest);
+    report.centre_displacement.push_back(total > 0.0 ? Vec3(centre / total) : Vec3::Zero());
+    m.restart_clock(initial_velocities[k]);
+  }
+  contact_.restart_works();
+  initial_fe_ = 0.0;
+  for (const Body& b : bodies_) initial_fe_ += b.model->energies().initial_total;
+  time_ = 0.0;
+  steps_ = 0;
+  last_dt_ = 0.0;
+  energy_ = CoSimEnergy{};
+  return report;
 }
 
 }  // namespace cosim::coupling

@@ -92,6 +92,41 @@ struct StepTimings {
   double rigid = 0.0;              // rigid system step
 };
 
+// The initial equilibrium stage (run_equilibrium_stage): dynamic relaxation in
+// pseudo-time, as LS-DYNA's *CONTROL_DYNAMIC_RELAXATION (Keyword User's Manual vol. I;
+// Underwood, "Dynamic relaxation", in Belytschko & Hughes (eds.), Computational Methods
+// for Transient Analysis, 1983, ch. 5). The scene is frozen at t = 0: static and
+// kinematic rigid bodies at their t = 0 pose and at rest, dynamic rigid bodies held
+// where they are, time histories at t = 0, gravity on, the FE bodies' initial
+// velocities not yet applied. Each explicit step multiplies the FE velocities by
+// exp(-damping_alpha dt): mass-proportional damping alpha M on absolute velocities
+// (LS-DYNA's velocity scaling factor DRFCTR = exp(-alpha dt), here a rate so the
+// stage does not depend on the step); alpha = 2 w of the slowest mode to settle is
+// critical damping of it (Underwood's choice). The stage ends when the FE kinetic
+// energy has stayed at or below kinetic_energy_tolerance times its peak in the stage
+// for hold_time (a single low value is no test: an oscillation passes through zero
+// kinetic energy twice a period), or when max_time passes (report.converged false).
+// Then every velocity is zeroed, the initial velocities are applied and the clock
+// starts at t = 0 from the relaxed positions, stress state (viscoelastic variables)
+// and contact friction springs (stick state).
+struct EquilibriumStageOptions {
+  double max_time = 1.0;                   // pseudo-time limit (s), > 0
+  double damping_alpha = 0.0;              // (1/s), >= 0
+  double kinetic_energy_tolerance = 1e-3;  // (-) of the stage's peak FE kinetic energy, LS-DYNA's DRTOL default
+  double hold_time = 0.01;                 // (s) the tolerance must hold this long, >= 0
+  std::function<void()> before_step;       // e.g. the applied loads at t = 0 (may be empty)
+};
+struct EquilibriumStageReport {
+  bool converged = false;
+  double pseudo_time = 0.0;  // (s)
+  std::int64_t steps = 0;
+  double peak_kinetic = 0.0;                // (J) FE bodies, the largest in the stage
+  double final_kinetic = 0.0;               // (J) FE bodies, at the stage's end (before the initial velocities)
+  std::vector<double> body_kinetic;         // (J) per FE body at the stage's end
+  std::vector<double> settle_displacement;  // (m) per FE body: largest nodal |x_end - x_start|
+  std::vector<Vec3> centre_displacement;    // (m) per FE body: its centre of mass's displacement
+};
+
 class CoSimulation {
  public:
   explicit CoSimulation(CoSimulationOptions options = {});
@@ -112,6 +147,10 @@ class CoSimulation {
   void step();           // one step of the global stable dt
   void step(double dt);  // one step of at most dt (contact limit still applies)
   void run_until(double end_time, const std::function<void(const CoSimulation&)>& after_step = {});
+  // The initial equilibrium stage (EquilibriumStageOptions) from the initialized
+  // state at t = 0, before the first step(); throws ContactError otherwise, and for
+  // FE bodies with rigid clusters. Needs a rigid system that can hold at rest (or none).
+  EquilibriumStageReport run_equilibrium_stage(const EquilibriumStageOptions& options);
 
   double time() const { return time_; }
   std::int64_t step_count() const { return steps_; }
@@ -140,6 +179,7 @@ class CoSimulation {
   };
   void require_setup(const char* what) const;
 
+  bool in_equilibrium_stage_ = false;  // step(): the clock frozen, rigid bodies held
   CoSimulationOptions options_;
   std::vector<Body> bodies_;
   RigidSystem* rigid_ = nullptr;

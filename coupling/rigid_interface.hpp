@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>  // cross products
 #include <cstddef>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -132,6 +133,14 @@ class RigidSystem {
   virtual void set_kinematics(double time) = 0;
   // Advances dynamic bodies by dt under the accumulated forces, then clears them.
   virtual void step(double dt) = 0;
+
+  // The initial equilibrium stage (CoSimulation::run_equilibrium_stage): while held,
+  // every body stays where it is at rest (point velocities zero, contact forces on it
+  // dropped, step() not called), so that FE bodies settle against a scene frozen at
+  // t = 0. A system that cannot hold refuses (the default).
+  virtual void hold_at_rest(bool hold) {
+    if (hold) throw std::logic_error("this rigid system cannot be held at rest for an equilibrium stage");
+  }
 
   // Kinetic + potential energy of the dynamic bodies (J), and work of forces other
   // than contact on them (J); both 0 when there are none.

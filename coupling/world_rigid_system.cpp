@@ -40,6 +40,7 @@ RigidMotion WorldRigidSystem::motion(std::size_t body) const {
 Pose WorldRigidSystem::pose(std::size_t body) const { return convert(world_.pose(id(body))); }
 
 Vec3 WorldRigidSystem::point_velocity(std::size_t body, const Vec3& world_point) const {
+  if (held_) return Vec3::Zero();
   return world_.point_velocity(id(body), world_point);
 }
 
@@ -85,6 +86,7 @@ Aabb WorldRigidSystem::world_aabb(std::size_t body) const {
 }
 
 void WorldRigidSystem::add_force_at_point(std::size_t body, const Vec3& force, const Vec3& world_point) {
+  if (held_) return;  // held at rest: the hold takes the force
   world_.add_force_at_point(id(body), force, world_point);
 }
 

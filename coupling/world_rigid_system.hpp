@@ -41,6 +41,8 @@ class WorldRigidSystem final : public RigidSystem {
   ShapeInstance shape_instance(std::size_t body) const override { return {&world_.shape(id(body)), pose(body)}; }
   void add_force_at_point(std::size_t body, const Vec3& force, const Vec3& world_point) override;
   void set_kinematics(double time) override;
+  // Held: point_velocity() is zero and contact forces are dropped (not accumulated).
+  void hold_at_rest(bool hold) override { held_ = hold; }
   void step(double dt) override { world_.step(dt); }
   double mechanical_energy() const override;
   double external_work() const override;
@@ -51,6 +53,7 @@ class WorldRigidSystem final : public RigidSystem {
   rigid::BodyId id(std::size_t body) const;
   rigid::World& world_;
   WorldRigidSystemOptions options_;
+  bool held_ = false;
 };
 
 }  // namespace cosim::coupling

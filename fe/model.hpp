@@ -216,6 +216,24 @@ class Model {
   void set_gravity_scale(double scale);
   double gravity_scale() const { return gravity_scale_; }
 
+  // --- initial equilibrium stage (coupling::CoSimulation::run_equilibrium_stage) ---
+  // With the clock frozen, step() does not advance time(): prescribed poses, releases
+  // and the damping reference are evaluated at the frozen time, so that a pseudo-time
+  // relaxation sees the scene as it stands at t = 0 (LS-DYNA
+  // *CONTROL_DYNAMIC_RELAXATION: time does not advance during the relaxation phase).
+  void set_clock_frozen(bool frozen) { clock_frozen_ = frozen; }
+  bool clock_frozen() const { return clock_frozen_; }
+  // Multiplies every node's velocity by `factor` (the relaxation's velocity scaling,
+  // LS-DYNA's DRFCTR). Refused for bodies with rigid clusters, whose motion is not
+  // nodal state.
+  void scale_velocities(double factor);
+  // Ends a relaxation: velocities set to `velocities` (the constraints' components
+  // kept at zero), the clock and step count back to 0, works cleared and the energy
+  // report started again from the current state (kinetic + internal + hourglass as
+  // initial_total), as initialize() does. Positions, the stress state (viscoelastic
+  // variables) and the global estimate's factor are kept.
+  void restart_clock(const std::array<std::vector<double>, 3>& velocities);
+
   // --- rig supports --------------------------------------------------------------
   int num_releases() const { return static_cast<int>(releases_.size()); }
   // Total reaction (N) of release r on the body in the last step, and in the last step
@@ -397,7 +415,8 @@ class Model {
   double time_ = 0.0;
   std::int64_t step_count_ = 0;
   bool initialized_ = false;
-  bool serial_loops_ = false;  // the element loops on one thread (set during small estimates)
+  bool serial_loops_ = false;
+  bool clock_frozen_ = false;  // set_clock_frozen()  // the element loops on one thread (set during small estimates)
 
   // Accumulated works through the previous step (the current step's half is added
   // in the report, see EnergyReport).
@@ -406,5 +425,14 @@ class Model {
   double added_mass_fraction_ = 0.0, physical_mass_ = 0.0;
   double frequency_range_modulus_scale_ = 1.0, frequency_range_zeta_error_ = 0.0;
 };
+
+// The mean rigid velocity field of a body from its nodal momenta: v_cm = P / M and
+// w = I_cm^-1 L_cm, with P, L_cm the linear and angular momentum about the centre of
+// mass x_cm and I_cm the nodal masses' inertia tensor about it (rigid-body kinematics,
+// e.g. Goldstein, Classical Mechanics, 3rd ed., eqs. 5.1-5.7), centre = x_cm. A body
+// whose inertia is singular (all nodes on a line) gets w = 0. No allocation: it runs
+// every step as the damping reference of a body damped relative to its own rigid
+// motion (src/model/scene_model.cpp, damping.alpha_relative_to: self).
+RigidVelocity mean_rigid_velocity(const Model& model);
 
 }  // namespace cosim::fe

@@ -113,7 +113,7 @@ void Model::step(double dt) {
   const double damp_minus = 1.0 - 0.5 * alpha * dt_avg;
   const double inv_damp_plus = 1.0 / (1.0 + 0.5 * alpha * dt_avg);  // divisions hoisted out of the node loop
   const Index n = num_nodes();
-  const double t_next = time_ + dt;
+  const double t_next = clock_frozen_ ? time_ : time_ + dt;  // frozen: an equilibrium stage's pseudo-time
   // gravity * 1 is exact: without a gravity history the products are today's.
   const Vec3 gravity = options_.gravity * gravity_scale_;
 
@@ -136,7 +136,8 @@ void Model::step(double dt) {
   // exactly, so only the elastic energy's quadrature error shows in the balance.
   // Relative damping: the reference velocity at the node, mid-step.
   const bool relative = alpha > 0.0 && static_cast<bool>(damping_reference_);
-  const RigidVelocity reference = relative ? damping_reference_(time_ + 0.5 * dt) : RigidVelocity{};
+  const RigidVelocity reference =
+      relative ? damping_reference_(clock_frozen_ ? time_ : time_ + 0.5 * dt) : RigidVelocity{};
   double kinetic = 0.0, external = 0.0, alpha_work = 0.0, finite_probe = 0.0;
   // Rigid clusters first: their nodes' next positions from the cluster's motion.
   for (std::size_t k = 0; k < clusters_.size(); ++k) {
@@ -259,6 +260,71 @@ void Model::step(double dt) {
   if (options_.global_step_estimate && step_count_ % options_.global_step_interval == 0) update_global_estimate(true);
   compute_step_end_forces(dt);
   require_usable_step();
+}
+
+void Model::scale_velocities(double factor) {
+  if (!clusters_.empty())
+    throw InvalidParameter("scale_velocities", "a body with rigid clusters cannot be relaxed by velocity scaling");
+  for (int c = 0; c < 3; ++c)
+    for (double& v : v_[c]) v *= factor;
+}
+
+void Model::restart_clock(const std::array<std::vector<double>, 3>& velocities) {
+  if (!initialized_) throw InvalidParameter("model", "initialize() must be called before restart_clock()");
+  const Index n = num_nodes();
+  for (int c = 0; c < 3; ++c) {
+    if (static_cast<Index>(velocities[c].size()) != n)
+      throw InvalidParameter("restart_clock", "velocities must have one entry per node");
+    for (Index i = 0; i < n; ++i)
+      v_[c][i] = (fixed_mask_[i] >> c & 1u) || prescribed_index_[i] >= 0 ? 0.0 : velocities[c][i];
+  }
+  time_ = 0.0;
+  step_count_ = 0;
+  previous_dt_ = 0.0;
+  work_external_ = work_damping_ = work_hourglass_ = 0.0;
+  clock_frozen_ = false;
+  // The report of initialize(), from the relaxed state.
+  double kinetic = 0.0;
+  for (Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) kinetic += 0.5 * mass_[i] * v_[c][i] * v_[c][i];
+  energies_ = EnergyReport{};
+  energies_.kinetic = kinetic;
+  energies_.internal = elastic_energy_ + nodal_volumetric_energy_;
+  if (!elastic_supports_.empty()) energies_.internal += evaluate_support_forces();
+  energies_.hourglass = hourglass_stored_;
+  energies_.initial_total = kinetic + energies_.internal + energies_.hourglass;
+  energies_.peak = std::max({std::abs(kinetic), std::abs(energies_.internal), std::abs(energies_.hourglass)});
+}
+
+RigidVelocity mean_rigid_velocity(const Model& model) {
+  const auto& x = model.positions();
+  const auto& v = model.velocities();
+  const std::vector<double>& m = model.nodal_mass();
+  const Index n = model.num_nodes();
+  double total = 0.0;
+  Vec3 centre = Vec3::Zero(), momentum = Vec3::Zero();
+  for (Index i = 0; i < n; ++i) {
+    total += m[i];
+    centre += m[i] * Vec3(x[0][i], x[1][i], x[2][i]);
+    momentum += m[i] * Vec3(v[0][i], v[1][i], v[2][i]);
+  }
+  RigidVelocity out;
+  if (!(total > 0.0)) return out;
+  centre /= total;
+  out.centre = centre;
+  out.linear = momentum / total;
+  // L_cm = sum m r x v, I_cm = sum m (|r|^2 1 - r r^T), r = x - x_cm.
+  Vec3 angular_momentum = Vec3::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  for (Index i = 0; i < n; ++i) {
+    const Vec3 r = Vec3(x[0][i], x[1][i], x[2][i]) - centre;
+    angular_momentum += m[i] * r.cross(Vec3(v[0][i], v[1][i], v[2][i]));
+    inertia += m[i] * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+  }
+  const double scale = inertia.trace();
+  if (!(scale > 0.0) || std::abs(inertia.determinant()) < 1e-12 * scale * scale * scale) return out;
+  out.angular = inertia.inverse() * angular_momentum;
+  return out;
 }
 
 }  // namespace cosim::fe

@@ -111,7 +111,13 @@ parameters:
   football.rho: ${football.mass_kg / (4 / 3 * pi * football.a_m * football.b_m * football.b_m)}
   football.E: 6.1e6
   football.nu: 0.49
-  football.alpha: 0
+  # Football damping (reading 8): mass-proportional, relative to its own mean rigid
+  # motion (alpha_relative_to: self), so its ride on the pallet and its flight are not
+  # damped. The paper's rubber is one material (assumption 3) whose identified alpha is
+  # 1.1 times critical at the 4.5-in finger's first mode (Table 6: 180 / 160); the same
+  # ratio at the football's first mode on the pallet (its bounce, 35 Hz, w = 220 rad/s)
+  # gives 1.1 x 2 x 220 = 480 1/s. 0 = the former undamped football.
+  football.alpha: 480
   football.divisions: 10
   football.rigid_damping: 0.5     # rigid football: contact damping ratio on the pallet (its only damping)
   # conveyor (reading 4, 6)
@@ -131,6 +137,11 @@ parameters:
 simulation:
   end_time_s: 3.0
   dt_scale: 0.9
+  # Start from rest (README: Starting from rest): the football settles onto the pallet
+  # and the fingers sag under gravity in damped pseudo-time before t = 0; alpha = 2 w of
+  # the football's bounce (critical), the tolerance LS-DYNA's default DRTOL.
+  equilibrium: {enabled: true, max_time_s: 0.5, damping_alpha: 440, kinetic_energy_tolerance: 1.0e-3,
+                hold_time_s: 0.01}
 
 fe_bodies:
   # ---- fingers: root at the drum surface, attached to the drum ----
@@ -206,7 +217,7 @@ fe_bodies:
     mesh: {ellipsoid: {semi_axes_m: ["${football.a_m}", "${football.b_m}", "${football.b_m}"],
                        divisions: "${football.divisions}", half: "-z"}}
     material: {model: neo-hookean, E: "${football.E}", nu: "${football.nu}", rho: "${football.rho}"}
-    damping: {alpha: "${football.alpha}"}
+    damping: {alpha: "${football.alpha}", alpha_relative_to: self}
     placement: {translation_m: ["${football.x_m}", "${football.y_m}", "${football.z_m}"]}
     constraints:
       symmetry_planes: [{normal: z, at_m: "${football.z_m}", tolerance_m: 1.0e-6}]

@@ -78,6 +78,7 @@ cosim_app_test_suite(scene cosim_scene
 # test_schema reads the JSON writer's output back as YAML.
 target_link_libraries(test_scene PRIVATE yaml-cpp)
 cosim_app_test_suite(model cosim_model
+  model/test_equilibrium_stage.cpp
   model/test_fe_mesh_builder.cpp
   model/test_scene_model.cpp
 )

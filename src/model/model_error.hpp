@@ -43,6 +43,22 @@ class FeStateError : public Error {
   }
 };
 
+// The initial equilibrium stage did not settle within its pseudo-time limit: the
+// context names the setting and the FE body that holds the most kinetic energy.
+class EquilibriumStageError : public Error {
+ public:
+  EquilibriumStageError(std::string key, std::string body, const std::string& message)
+      : Error(context_for(std::move(key), std::move(body)), message) {}
+
+ private:
+  static ErrorContext context_for(std::string key, std::string body) {
+    ErrorContext c;
+    c.key = std::move(key);
+    c.body = std::move(body);
+    return c;
+  }
+};
+
 // "list.index" or "list.index.rest": a list entry's key in --set syntax.
 std::string list_key(const std::string& list, std::size_t index, const std::string& rest = "");
 

@@ -264,6 +264,12 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
         });
       }
     }
+    // Alpha relative to the body's own mean rigid motion: a loose body (the football)
+    // is damped in its deformation, not in its flight or its ride on the pallet.
+    if (b.alpha_relative_to == AlphaReference::Self && b.damping.alpha > 0.0) {
+      const fe::Model* self = &model;
+      model.set_damping_reference([self](double) { return fe::mean_rigid_velocity(*self); });
+    }
   }
 
   // ---- contacts ----
@@ -400,9 +406,43 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
   } catch (const coupling::ContactError& e) {
     throw SceneRuntimeError("contacts", e.what());
   }
+  if (spec_.simulation.equilibrium.enabled) run_equilibrium_stage();
 }
 
 SceneModel::~SceneModel() = default;
+
+void SceneModel::run_equilibrium_stage() {
+  const EquilibriumSpec& e = spec_.simulation.equilibrium;
+  coupling::EquilibriumStageOptions o;
+  o.max_time = e.max_time_s;
+  o.damping_alpha = e.damping_alpha;
+  o.kinetic_energy_tolerance = e.kinetic_energy_tolerance;
+  o.hold_time = e.hold_time_s;
+  o.before_step = [this] { apply_loads(0.0); };  // time histories frozen at t = 0
+  coupling::EquilibriumStageReport r;
+  try {
+    with_fe_state_errors([&] { r = sim_->run_equilibrium_stage(o); });
+  } catch (const coupling::ContactError& error) {
+    throw SceneRuntimeError("simulation.equilibrium", error.what());
+  } catch (const fe::InvalidParameter& error) {
+    throw SceneRuntimeError("simulation.equilibrium", error.what());
+  }
+  if (!r.converged) {
+    std::size_t moving = 0;
+    for (std::size_t k = 1; k < r.body_kinetic.size(); ++k)
+      if (r.body_kinetic[k] > r.body_kinetic[moving]) moving = k;
+    const std::string body = r.body_kinetic.empty() ? std::string() : fe_name(static_cast<int>(moving));
+    throw EquilibriumStageError(
+        "simulation.equilibrium.max_time_s", body,
+        "the equilibrium stage did not settle in " + format_number(r.pseudo_time, 6) + " s of pseudo-time (" +
+            std::to_string(r.steps) + " steps): kinetic energy " + format_number(r.final_kinetic, 6) + " J, above " +
+            format_number(e.kinetic_energy_tolerance, 6) + " of its peak " + format_number(r.peak_kinetic, 6) + " J; " +
+            (body.empty() ? std::string("no FE body") : "FE body " + body) + " holds " +
+            format_number(r.body_kinetic.empty() ? 0.0 : r.body_kinetic[moving], 6) +
+            " J (raise max_time_s or damping_alpha)");
+  }
+  equilibrium_ = std::move(r);
+}
 
 int SceneModel::fe_index(const std::string& name) const {
   for (std::size_t f = 0; f < spec_.fe_bodies.size(); ++f)

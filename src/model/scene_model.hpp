@@ -16,6 +16,7 @@
 // SceneRuntimeError naming the scene key in --set syntax ("fe_bodies.0.constraints.fixed.1").
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,7 +73,15 @@ class SceneModel {
   // step on exactly as the saved one.
   void visit_state(state::StateArchive& archive);
 
+  // The initial equilibrium stage's report (simulation.equilibrium, run by the
+  // constructor before t = 0); empty when the stage is off. A restart runs the stage
+  // again (deterministic: the same state) before the checkpoint overwrites it.
+  const std::optional<coupling::EquilibriumStageReport>& equilibrium() const { return equilibrium_; }
+
  private:
+  // simulation.equilibrium: coupling::CoSimulation::run_equilibrium_stage with the
+  // loads at t = 0; EquilibriumStageError when it does not settle.
+  void run_equilibrium_stage();
   // An engine's InvertedElementError / NonFiniteStateError as FeStateError naming the
   // body's setting, the body, the step and the time.
   template <class EngineError>
@@ -105,6 +114,7 @@ class SceneModel {
   std::unique_ptr<coupling::CoSimulation> sim_;
   std::vector<ProbeDefinition> probes_;
   std::vector<AppliedLoad> loads_;
+  std::optional<coupling::EquilibriumStageReport> equilibrium_;
 };
 
 }  // namespace cosim::app

@@ -72,6 +72,17 @@ struct HistorySpec {
   fe::TimeHistory history() const;  // what runs (copies the table)
 };
 
+// The initial equilibrium stage (coupling::EquilibriumStageOptions): damped
+// pseudo-time before t = 0 until the kinetic energy falls below a tolerance.
+// Units, ranges and docs: its visit in src/scene/visit.hpp.
+struct EquilibriumSpec {
+  bool enabled = false;
+  double max_time_s = 0.5;
+  double damping_alpha = 200.0;  // (1/s) mass-proportional pseudo-damping
+  double kinetic_energy_tolerance = 1e-3;
+  double hold_time_s = 0.01;
+};
+
 struct SimulationSpec {
   double end_time_s = 0.0;
   double dt_scale = 0.9;  // a in dt = a min dt_i (paper eq. 4)
@@ -85,6 +96,7 @@ struct SimulationSpec {
   std::optional<HistorySpec> gravity_history;  // none = constant gravity
   fe::BulkViscosity bulk_viscosity;
   RunGuardsSpec guards;
+  EquilibriumSpec equilibrium;
 };
 
 // ---- placement (FE bodies) and pose (rigid bodies) --------------------------------
@@ -199,6 +211,14 @@ inline constexpr NameTable<TetFormulationChoice, 3> kTetFormulationChoiceNames{
      {TetFormulationChoice::ConstantStrain, "constant-strain"},
      {TetFormulationChoice::NodalPressure, "nodal-pressure"}}};
 
+// What a body's mass-proportional damping (alpha) is relative to: Auto = the ground,
+// or the carrying body's rigid motion for an attached body (LS-DYNA *DAMPING_RELATIVE);
+// Self = the body's own mean rigid motion (fe::mean_rigid_velocity): it damps the
+// deformation, not the free flight or the sliding of a loose body.
+enum class AlphaReference { Auto, Self };
+inline constexpr NameTable<AlphaReference, 2> kAlphaReferenceNames{
+    {{AlphaReference::Auto, "auto"}, {AlphaReference::Self, "self"}}};
+
 // The hex hourglass forms by their scene names (fe::to_string gives the same names).
 inline constexpr NameTable<fe::HourglassForm, 2> kHourglassFormNames{
     {{fe::HourglassForm::AssumedStrain, "assumed-strain"},
@@ -309,6 +329,7 @@ struct FeBodySpec {
   fe::MaterialParameters material;  // defaults: the paper's rubber (Table 8), fe/material.hpp
   fe::HourglassControl hourglass;
   fe::RayleighDamping damping;
+  AlphaReference alpha_relative_to = AlphaReference::Auto;
   fe::FrequencyRangeDamping frequency_range;
   PlacementSpec placement;
   ConstraintSpec constraints;

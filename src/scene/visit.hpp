@@ -58,6 +58,29 @@ void visit(A& a, RunGuardsSpec& s) {
               .ge(0));
 }
 
+// The initial equilibrium stage (coupling/cosimulation.hpp, EquilibriumStageOptions), one block.
+template <class A>
+void visit(A& a, EquilibriumSpec& s) {
+  a.field("enabled", s.enabled,
+          Meta("", "relax the scene in damped pseudo-time before t = 0 (LS-DYNA *CONTROL_DYNAMIC_RELAXATION)"));
+  a.field("max_time_s", s.max_time_s,
+          Meta("s", "pseudo-time limit: a stage still moving then is an error naming the body that moves").gt(0));
+  a.field("damping_alpha", s.damping_alpha,
+          Meta("1/s",
+               "mass-proportional pseudo-damping on absolute velocities, v *= exp(-alpha dt) each step; about 2 w "
+               "of the slowest mode to settle damps it critically")
+              .ge(0));
+  a.field("kinetic_energy_tolerance", s.kinetic_energy_tolerance,
+          Meta("-", "converged at FE kinetic energy <= this fraction of its peak in the stage (LS-DYNA DRTOL)")
+              .gt(0)
+              .lt(1));
+  a.field("hold_time_s", s.hold_time_s,
+          Meta("s", "the kinetic energy must stay below the tolerance this long (an oscillation passes zero)").ge(0));
+  a.check([&](const Check& c) {
+    if (s.enabled && !(s.hold_time_s < s.max_time_s)) c.fail("hold_time_s", "must be below max_time_s");
+  });
+}
+
 template <class A>
 void visit(A& a, SimulationSpec& s) {
   a.field("end_time_s", s.end_time_s, Meta("s", "simulated time").required().gt(0));
@@ -81,6 +104,7 @@ void visit(A& a, SimulationSpec& s) {
                  Meta("", "factor on gravity in time (FE bodies), in the loads' history vocabulary; none = constant"));
   a.map("bulk_viscosity", s.bulk_viscosity, Meta("", "bulk viscosity of the solid elements (Table 1 Q)"));
   a.map("guards", s.guards, Meta("", "limits that stop a run going wrong (README: Failure modes)"));
+  a.map("equilibrium", s.equilibrium, Meta("", "the initial equilibrium stage: settle under gravity before t = 0"));
 }
 
 // ---- placement and pose ---------------------------------------------------------------
@@ -414,6 +438,10 @@ void visit(A& a, FeBodySpec& b) {
   a.map_with("damping", Meta("", "Rayleigh damping C = alpha M + beta K (paper eq. 5), and frequency-range damping"),
              [&](auto& d) {
                visit(d, b.damping);
+               d.enumeration("alpha_relative_to", b.alpha_relative_to, kAlphaReferenceNames,
+                             Meta("",
+                                  "what alpha damps motion relative to: auto (the ground, or the carrying body of "
+                                  "attach_to) or self (the body's own mean rigid motion from its momenta)"));
                d.map("frequency_range", b.frequency_range,
                      Meta("",
                           "a nearly constant damping ratio from f_low_hz to f_high_hz (LS-DYNA "

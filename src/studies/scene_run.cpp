@@ -87,6 +87,17 @@ std::unique_ptr<CheckpointFile> open_restart(const SceneSpec& spec, const SceneR
   return checkpoint;
 }
 
+// The equilibrium stage in one line (stderr, before the run's progress).
+std::string equilibrium_line(const SceneModel& model, const coupling::EquilibriumStageReport& e) {
+  std::string line = "equilibrium stage settled in " + number(e.pseudo_time) + " s of pseudo-time (" +
+                     std::to_string(e.steps) + " steps), kinetic energy " + number(e.final_kinetic) + " J (peak " +
+                     number(e.peak_kinetic) + " J); largest settle displacement:";
+  for (std::size_t b = 0; b < e.settle_displacement.size(); ++b)
+    line +=
+        (b ? ", " : " ") + model.fe_name(static_cast<int>(b)) + " " + number(e.settle_displacement[b] * 1e3) + " mm";
+  return line;
+}
+
 }  // namespace
 
 SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
@@ -96,6 +107,8 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
   if (spec.output.fields.every_s > 0.0) field_bodies = field_output_bodies(rt.model());
   check_added_mass(rt.model());
   SceneRunResult r;
+  r.equilibrium = rt.model().equilibrium();
+  if (r.equilibrium) std::fprintf(stderr, "cosim run: %s\n", equilibrium_line(rt.model(), *r.equilibrium).c_str());
   const double first_step = rt.simulation().next_time_step();
   const double end_time = spec.simulation.end_time_s;
   check_sampling(end_time, spec.output.every_s, first_step, spec.output.max_samples, "output.every_s",
@@ -159,6 +172,17 @@ SceneRunResult run_scene(const SceneSpec& spec, const SceneRunOptions& o) {
                  (dir / (stem + "_fields")).c_str());
   Attributes attributes = scene_attributes(spec);
   attributes.emplace_back("scene_stem", stem);
+  if (r.equilibrium) {
+    const coupling::EquilibriumStageReport& e = *r.equilibrium;
+    std::vector<std::string> names;
+    for (int b = 0; b < rt.num_fe_bodies(); ++b) names.push_back(rt.fe_name(b));
+    attributes.emplace_back("equilibrium_pseudo_time_s", e.pseudo_time);
+    attributes.emplace_back("equilibrium_steps", static_cast<std::int64_t>(e.steps));
+    attributes.emplace_back("equilibrium_final_kinetic_J", e.final_kinetic);
+    attributes.emplace_back("equilibrium_peak_kinetic_J", e.peak_kinetic);
+    attributes.emplace_back("equilibrium_bodies", names);
+    attributes.emplace_back("equilibrium_settle_displacement_m", e.settle_displacement);
+  }
   if (restart) {
     attributes.emplace_back("restarted_from", restart->path().string());
     attributes.emplace_back("restarted_at_s", restart->time_s());
@@ -343,6 +367,23 @@ Json scene_run_summary(const SceneSpec& spec, const SceneRunResult& r, const std
     for (const auto& [name, f] : r.release_reaction_N)
       reactions.set(name, Json::array_of(std::vector<double>(f.begin(), f.end())));
     summary.set("release_reaction_N", std::move(reactions));
+  }
+  if (r.equilibrium) {
+    const coupling::EquilibriumStageReport& e = *r.equilibrium;
+    Json settle = Json::object(), centre = Json::object();
+    for (std::size_t b = 0; b < r.fe_bodies.size() && b < e.settle_displacement.size(); ++b) {
+      settle.set(r.fe_bodies[b], e.settle_displacement[b] * 1e3);
+      const Eigen::Vector3d d = e.centre_displacement[b] * 1e3;
+      centre.set(r.fe_bodies[b], Json::array_of(std::vector<double>{d.x(), d.y(), d.z()}));
+    }
+    Json stage = Json::object();
+    stage.set("pseudo_time_s", e.pseudo_time)
+        .set("steps", static_cast<long>(e.steps))
+        .set("final_kinetic_J", e.final_kinetic)
+        .set("peak_kinetic_J", e.peak_kinetic)
+        .set("settle_displacement_mm", std::move(settle))
+        .set("centre_displacement_mm", std::move(centre));
+    summary.set("equilibrium", std::move(stage));
   }
   if (!r.notes.empty()) summary.set("notes", Json::array_of(r.notes));
   summary.set("completed", r.completed).set("stop_reason", r.stop_reason);

@@ -42,6 +42,7 @@
 #include <array>
 #include <atomic>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,8 @@ struct SceneRunResult {
   // Each support release's total reaction (N, on the body) in the last step it held
   // fully, keyed "<body>.<release index>" (constraints.release).
   std::vector<std::pair<std::string, std::array<double, 3>>> release_reaction_N;
+  // The initial equilibrium stage (simulation.equilibrium), when it ran.
+  std::optional<coupling::EquilibriumStageReport> equilibrium;
   std::vector<std::string> notes;  // said once on stderr (a sampling interval below the step)
   bool completed = true;           // reached end_time_s
   std::string stop_reason;         // "" | "guard <name>: <message>" | "signal SIGINT"

@@ -310,3 +310,33 @@ TEST(CmdRunRestart, RigidClusterRestartsBitForBit) {
   for (const char* p : {"/time", "/energies", "/probes/m0", "/probes/m2", "/probes/m5"})
     EXPECT_TRUE(h5::read_doubles(fa.get(), p) == h5::read_doubles(fc.get(), p)) << p << " differs";
 }
+
+// With the initial equilibrium stage on, a checkpoint holds the state after it (the
+// stage's relaxed positions, stress state and friction springs, the clock from its
+// end): the restart (which runs the stage again before the checkpoint overwrites
+// the state) ends bit for bit as the uninterrupted run, and both report the stage.
+TEST(CmdRunRestart, EquilibriumStageRestartsBitForBit) {
+  TempDir dir("cosim-restart");
+  const fs::path scene = write_scene(dir);
+  const fs::path a = dir.path() / "a", b = dir.path() / "b", c = dir.path() / "c";
+  const std::vector<std::string> stage{"--set", "simulation.equilibrium.enabled=true"};
+  auto run = [&](const fs::path& out, std::vector<std::string> extra) {
+    std::vector<std::string> args{"run", scene.string(), "--out", out.string(), "--quiet", "--json"};
+    args.insert(args.end(), stage.begin(), stage.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_cosim(args);
+  };
+  const CommandResult plain = run(a, {"--set", "output.checkpoint_every_s=0"});
+  ASSERT_EQ(plain.exit_code, 0) << describe(plain);
+  EXPECT_NE(plain.out.find("\"equilibrium\": "), std::string::npos) << plain.out;
+  EXPECT_NE(plain.out.find("\"pseudo_time_s\": "), std::string::npos) << plain.out;
+  ASSERT_EQ(run(b, {}).exit_code, 0);
+  const fs::path checkpoint = b / "cube.checkpoint.h5";
+  ASSERT_TRUE(fs::exists(checkpoint));
+  EXPECT_NEAR(checkpoint_time(checkpoint), 0.04, 2e-5);
+  expect_same_history(a / "cube.h5", b / "cube.h5");
+  const CommandResult restarted = run(c, {"--restart", checkpoint.string()});
+  ASSERT_EQ(restarted.exit_code, 0) << describe(restarted);
+  expect_same_history(a / "cube.h5", c / "cube.h5");
+  EXPECT_EQ(comparable_summary(plain.out), comparable_summary(restarted.out));
+}

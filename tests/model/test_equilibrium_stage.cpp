@@ -1,0 +1,99 @@
+// The initial equilibrium stage (simulation.equilibrium; coupling::CoSimulation::
+// run_equilibrium_stage, run by SceneModel's constructor): a rubber box placed on a
+// plane with its bottom touching starts at rest carrying its weight, and a stage cut
+// short fails with its typed error.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "src/model/model_error.hpp"
+#include "src/model/scene_model.hpp"
+#include "src/scene/parser.hpp"
+
+namespace cosim::app {
+namespace {
+
+// 20 x 10 x 20 mm rubber box (rho 1000: m = 4 g) standing on the plane y = 0, no
+// initial gap: without the stage it would sink into the penalty spring and bounce.
+std::string resting_box(const std::string& equilibrium) {
+  return "simulation:\n"
+         "  end_time_s: 1\n"
+         "  gravity: [0, -9.81, 0]\n"
+         "  equilibrium: " +
+         equilibrium +
+         "\n"
+         "fe_bodies:\n"
+         "  - name: box\n"
+         "    mesh: {box: {lengths_m: [0.02, 0.01, 0.02], divisions: [4, 2, 4], origin_m: [-0.01, 0, -0.01]}}\n"
+         "    material: {model: neo-hookean, E: 6.1e6, nu: 0.49, rho: 1000}\n"
+         "rigid_bodies:\n"
+         "  - {name: ground, type: static, shape: {plane: {}}}\n"
+         "contacts:\n"
+         "  - {pair: [box, ground], mu_static: 0.4, mu_dynamic: 0.3, penalty_scale: 0.1}\n";
+}
+
+constexpr double kWeight = 1000 * 0.02 * 0.01 * 0.02 * 9.81;  // N
+
+double normal_force(const SceneModel& m) { return m.simulation().pair_outputs().at(0).normal_force; }
+
+// After the stage the box carries its weight from the first step (0.5%) and goes on
+// doing so for 0.1 s (2%): no alpha damping on the box, so any energy the stage left
+// would show as the bounce the issue describes (0 to 2 W). The stage's final kinetic
+// energy is within its tolerance of the peak, the clock starts at 0.
+TEST(EquilibriumStage, BoxRestsOnThePlaneCarryingItsWeight) {
+  SceneModel model(parse_scene(
+      resting_box("{enabled: true, max_time_s: 0.5, damping_alpha: 1500, kinetic_energy_tolerance: 1.0e-4}"),
+      "box.yaml"));
+  ASSERT_TRUE(model.equilibrium().has_value());
+  const coupling::EquilibriumStageReport& r = *model.equilibrium();
+  EXPECT_TRUE(r.converged);
+  EXPECT_GT(r.steps, 0);
+  EXPECT_GT(r.peak_kinetic, 0.0);
+  EXPECT_LE(r.final_kinetic, 1e-4 * r.peak_kinetic);
+  ASSERT_EQ(r.settle_displacement.size(), 1u);
+  EXPECT_GT(r.settle_displacement[0], 0.0);
+  EXPECT_LT(r.centre_displacement[0].y(), 0.0);  // it sank into the spring and sagged
+  EXPECT_EQ(model.time(), 0.0);
+  EXPECT_EQ(model.simulation().step_count(), 0);
+
+  model.advance(1.0);
+  EXPECT_NEAR(normal_force(model), kWeight, 0.005 * kWeight);
+  double low = normal_force(model), high = low;
+  while (model.time() < 0.1) {
+    model.advance(0.1);
+    low = std::min(low, normal_force(model));
+    high = std::max(high, normal_force(model));
+  }
+  EXPECT_GT(low, 0.98 * kWeight) << "min " << low << " N, weight " << kWeight << " N";
+  EXPECT_LT(high, 1.02 * kWeight) << "max " << high << " N, weight " << kWeight << " N";
+}
+
+// The same box without the stage bounces: the force leaves the 2% band (the test
+// above can fail).
+TEST(EquilibriumStage, WithoutTheStageTheBoxBounces) {
+  SceneModel model(parse_scene(resting_box("{enabled: false}"), "box.yaml"));
+  EXPECT_FALSE(model.equilibrium().has_value());
+  double low = 1e9, high = 0.0;
+  while (model.time() < 0.02) {
+    model.advance(0.02);
+    low = std::min(low, normal_force(model));
+    high = std::max(high, normal_force(model));
+  }
+  EXPECT_TRUE(low < 0.98 * kWeight || high > 1.02 * kWeight) << low << " " << high;
+}
+
+// A stage too short to settle: EquilibriumStageError naming the setting and the body.
+TEST(EquilibriumStage, StageThatDoesNotSettleIsATypedError) {
+  try {
+    SceneModel model(parse_scene(resting_box("{enabled: true, max_time_s: 0.002, hold_time_s: 0.001}"), "box.yaml"));
+    FAIL() << "the stage should not settle in 2 ms";
+  } catch (const EquilibriumStageError& e) {
+    EXPECT_EQ(e.context().key, "simulation.equilibrium.max_time_s");
+    EXPECT_EQ(e.context().body, "box");
+    EXPECT_NE(std::string(e.what()).find("did not settle"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace cosim::app
