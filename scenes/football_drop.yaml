@@ -9,6 +9,9 @@ parameters:
   football.rho: ${football.mass_kg / (4 / 3 * pi * football.a_m * football.b_m * football.b_m)}
   football.divisions: 10
   football.alpha: 480             # the grasp's value (lbts.yaml), relative to its own rigid motion
+  football.contact_damping: 0.0   # the grasp's football-pallet contact has none
+  football.prony_g: 0.3
+  football.prony_tau_s: 0.002
   drop.height_m: 0.02
 simulation:
   end_time_s: 1.0
@@ -17,7 +20,8 @@ fe_bodies:
   - name: football
     mesh: {ellipsoid: {semi_axes_m: ["${football.a_m}", "${football.b_m}", "${football.b_m}"],
                        divisions: "${football.divisions}", half: "-z"}}
-    material: {model: neo-hookean, E: 6.1e6, nu: 0.49, rho: "${football.rho}"}
+    material: {model: neo-hookean, E: 6.1e6, nu: 0.49, rho: "${football.rho}",
+               prony: [{g: "${football.prony_g}", tau_s: "${football.prony_tau_s}"}]}
     damping: {alpha: "${football.alpha}", alpha_relative_to: self}
     placement: {translation_m: [0, "${football.b_m + drop.height_m}", 0]}
     constraints:
@@ -25,7 +29,8 @@ fe_bodies:
 rigid_bodies:
   - {name: ground, type: static, shape: {plane: {}}}
 contacts:
-  - {name: ground, pair: [football, ground], mu_static: 0.4, mu_dynamic: 0.3}
+  - {name: ground, pair: [football, ground], mu_static: 0.4, mu_dynamic: 0.3,
+     damping_ratio: "${football.contact_damping}"}
 probes:
   - {name: football, kind: body_center, body: football}
   - {name: contact_ground, kind: contact_force, pair: [football, ground]}

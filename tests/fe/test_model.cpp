@@ -496,3 +496,57 @@ TEST(ExplicitModel, NodalPressureTetPatchTestWithInteriorNodes) {
   model.step(1e-12);  // the report's stored energies are those of this state
   EXPECT_NEAR(model.energies().internal / expected, 1.0, 1e-9);
 }
+
+// fe::mean_rigid_velocity recovers a rigid velocity field exactly, and alpha damping
+// relative to it (damping.alpha_relative_to: self) damps the deformation of a free body
+// but neither its linear momentum (exactly: the damping forces sum to zero, see
+// Model::step's update) nor its spin, where alpha against the ground would stop both.
+TEST(ExplicitModel, AlphaRelativeToOwnRigidMotionDampsOnlyTheDeformation) {
+  const Vec3 linear(0.3, -0.2, 0.1), angular(5.0, -3.0, 8.0);
+  struct Outcome {
+    Vec3 momentum, angular_momentum;
+    double deformation_kinetic;
+  };
+  // `relative`: 0 = no damping, 1 = alpha relative to the ground, 2 = to its own motion.
+  auto run = [&](int relative, bool check_fit) {
+    BoxMeshSpec spec;
+    spec.lx = spec.ly = spec.lz = 0.02;
+    spec.nx = spec.ny = spec.nz = 4;
+    ModelOptions options;
+    options.rayleigh.alpha = relative == 0 ? 0.0 : 500.0;
+    Model model(make_box_mesh(spec), {BlockSettings{}}, options);
+    const Vec3 centre(0.01, 0.01, 0.01);  // of the uniform box
+    for (Index i = 0; i < model.num_nodes(); ++i)
+      model.set_initial_velocity(i, linear + angular.cross(model.position(i) - centre));
+    if (relative == 2) model.set_damping_reference([&model](double) { return mean_rigid_velocity(model); });
+    model.initialize();
+    if (check_fit) {
+      const RigidVelocity fit = mean_rigid_velocity(model);
+      EXPECT_LT((fit.linear - linear).norm(), 1e-12 * linear.norm());
+      EXPECT_LT((fit.angular - angular).norm(), 1e-12 * angular.norm());
+      EXPECT_LT((fit.centre - centre).norm(), 1e-15);
+    }
+    // Add a deformation: the top layer moves up, the bottom down (no net momentum).
+    std::array<std::vector<double>, 3> v = model.velocities();
+    for (Index i = 0; i < model.num_nodes(); ++i)
+      v[1][i] += model.position(i).y() > 0.015 ? 0.05 : model.position(i).y() < 0.005 ? -0.05 : 0.0;
+    model.restart_clock(v);
+    for (int s = 0; s < 400; ++s) model.step(model.stable_time_step());
+    const RigidVelocity rigid = mean_rigid_velocity(model);
+    Outcome out{Vec3::Zero(), Vec3::Zero(), 0.0};
+    for (Index i = 0; i < model.num_nodes(); ++i) {
+      const double m = model.nodal_mass()[i];
+      const Vec3 vi = model.velocity(i), r = model.position(i) - rigid.centre;
+      out.momentum += m * vi;
+      out.angular_momentum += m * r.cross(vi);
+      out.deformation_kinetic += 0.5 * m * (vi - rigid.at(model.position(i))).squaredNorm();
+    }
+    return out;
+  };
+  const Outcome free = run(0, true), ground = run(1, false), self = run(2, false);
+  EXPECT_LT((self.momentum - free.momentum).norm(), 1e-12 * free.momentum.norm());
+  EXPECT_LT((self.angular_momentum - free.angular_momentum).norm(), 1e-3 * free.angular_momentum.norm());
+  EXPECT_LT(self.deformation_kinetic, 0.5 * free.deformation_kinetic);
+  EXPECT_LT(ground.momentum.norm(), 0.9 * free.momentum.norm());  // the ground drags the free body
+  EXPECT_LT(ground.angular_momentum.norm(), 0.9 * free.angular_momentum.norm());
+}
