@@ -8,9 +8,9 @@ parameters:
   football.mass_kg: 0.425
   football.rho: ${football.mass_kg / (4 / 3 * pi * football.a_m * football.b_m * football.b_m)}
   football.divisions: 10
-  football.alpha: 480             # the grasp's value (lbts.yaml), relative to its own rigid motion
+  football.alpha: 0               # the grasp's value (lbts.yaml); relative to its own rigid motion
   football.contact_damping: 0.0   # the grasp's football-pallet contact has none
-  football.prony_g: 0.3
+  football.prony_g: 0.5           # the grasp's Prony term (lbts.yaml, reading 8)
   football.prony_tau_s: 0.002
   drop.height_m: 0.02
 simulation:

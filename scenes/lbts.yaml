@@ -111,13 +111,19 @@ parameters:
   football.rho: ${football.mass_kg / (4 / 3 * pi * football.a_m * football.b_m * football.b_m)}
   football.E: 6.1e6
   football.nu: 0.49
-  # Football damping (reading 8): mass-proportional, relative to its own mean rigid
-  # motion (alpha_relative_to: self), so its ride on the pallet and its flight are not
-  # damped. The paper's rubber is one material (assumption 3) whose identified alpha is
-  # 1.1 times critical at the 4.5-in finger's first mode (Table 6: 180 / 160); the same
-  # ratio at the football's first mode on the pallet (its bounce, 35 Hz, w = 220 rad/s)
-  # gives 1.1 x 2 x 220 = 480 1/s. 0 = the former undamped football.
-  football.alpha: 480
+  # Football damping (reading 8): the rubber's own loss, a Prony term on its isochoric
+  # stress (material.prony, fe/viscoelastic.hpp; E stays the instantaneous modulus, so
+  # the step does not change). g = 0.5 relaxes the shear modulus to half and gives the
+  # largest loss, tan(delta) = g / (2 sqrt(1 - g)) = 0.35, at w tau = 1 / sqrt(1 - g): with
+  # tau = 2 ms that is the 5 to 10 ms impact of the football on the pallet. Our reading,
+  # not the paper's (it gives no damping for the football). Mass damping cannot do it:
+  # alpha = 480 1/s relative to the ball's own rigid motion (alpha_relative_to: self)
+  # took 5% of the energy per bounce in scenes/football_drop.yaml, since the bounce
+  # stores its energy in the small contact zone; against the ground it would drag the
+  # ball off the moving pallet. alpha stays available, relative to the ball's own motion.
+  football.prony_g: 0.5
+  football.prony_tau_s: 0.002
+  football.alpha: 0
   football.divisions: 10
   football.rigid_damping: 0.5     # rigid football: contact damping ratio on the pallet (its only damping)
   # conveyor (reading 4, 6)
@@ -216,7 +222,8 @@ fe_bodies:
     when: "${football.model} == deformable"
     mesh: {ellipsoid: {semi_axes_m: ["${football.a_m}", "${football.b_m}", "${football.b_m}"],
                        divisions: "${football.divisions}", half: "-z"}}
-    material: {model: neo-hookean, E: "${football.E}", nu: "${football.nu}", rho: "${football.rho}"}
+    material: {model: neo-hookean, E: "${football.E}", nu: "${football.nu}", rho: "${football.rho}",
+               prony: [{g: "${football.prony_g}", tau_s: "${football.prony_tau_s}"}]}
     damping: {alpha: "${football.alpha}", alpha_relative_to: self}
     placement: {translation_m: ["${football.x_m}", "${football.y_m}", "${football.z_m}"]}
     constraints:

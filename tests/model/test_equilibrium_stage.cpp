@@ -10,6 +10,7 @@
 #include "src/model/model_error.hpp"
 #include "src/model/scene_model.hpp"
 #include "src/scene/parser.hpp"
+#include "src/scene/spec.hpp"
 
 namespace cosim::app {
 namespace {
@@ -93,6 +94,32 @@ TEST(EquilibriumStage, StageThatDoesNotSettleIsATypedError) {
     EXPECT_EQ(e.context().body, "box");
     EXPECT_NE(std::string(e.what()).find("did not settle"), std::string::npos) << e.what();
   }
+}
+
+// The grasp's football (scenes/football_drop.yaml, coarser: 6 divisions) dropped 20 mm
+// onto a plane comes to rest through its Prony term (g = 0.5, tau = 2 ms; alpha 0).
+// Bound: a bouncing ball of restitution e comes to rest after the fall sqrt(2 h / g)
+// plus the flights 2 e v1 / (g (1 - e)), v1 = sqrt(2 g h): 0.575 s for e = 0.8 (the
+// Prony term's loss at the impact is tan(delta) <= 0.35, e = exp(-pi zeta) = 0.57 at
+// zeta = tan(delta) / 2; e = 0.8 is zeta = 0.07, 40% of that), plus about 10 ms for
+// each of the impacts: 0.65 s. Measured: e about 0.7, at rest from about 0.45 s. From
+// then on the normal force is the mesh's weight within 2% (the mesh's mass, slightly
+// less than the analytic half ellipsoid's).
+TEST(EquilibriumStage, DroppedFootballComesToRest) {
+  SceneModel model(load_scene(std::string(COSIM_SOURCE_DIR) + "/scenes/football_drop.yaml",
+                              {"football.divisions=6", "simulation.end_time_s=0.75"}));
+  const double weight = model.fe_model(0).physical_mass() * 9.80665;
+  const double h = 0.02, g = 9.80665, e = 0.8, v1 = std::sqrt(2 * g * h);
+  const double bound = std::sqrt(2 * h / g) + 2 * e * v1 / (g * (1 - e)) + 0.075;
+  ASSERT_NEAR(bound, 0.65, 0.005);
+  double last_outside = 0.0;
+  while (model.time() < 0.75) {
+    model.advance(0.75);
+    if (std::abs(normal_force(model) / weight - 1.0) > 0.02) last_outside = model.time();
+  }
+  EXPECT_GT(last_outside, 0.3);  // it did bounce
+  EXPECT_LT(last_outside, bound) << "at rest (within 2% of the weight " << weight << " N) only from " << last_outside
+                                 << " s";
 }
 
 }  // namespace
