@@ -4,13 +4,17 @@
 // short fails with its typed error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "src/model/model_error.hpp"
 #include "src/model/scene_model.hpp"
 #include "src/scene/parser.hpp"
 #include "src/scene/spec.hpp"
+#include "tests/support/run_command.hpp"
 
 namespace cosim::app {
 namespace {
@@ -94,6 +98,20 @@ TEST(EquilibriumStage, StageThatDoesNotSettleIsATypedError) {
     EXPECT_EQ(e.context().body, "box");
     EXPECT_NE(std::string(e.what()).find("did not settle"), std::string::npos) << e.what();
   }
+}
+
+// Through the command: exit code 1, one line naming the setting and the body, no
+// file left (the stage runs before any file exists).
+TEST(EquilibriumStage, CommandRefusesAStageThatDoesNotSettle) {
+  cosim::test::TempDir dir("cosim-equilibrium");
+  const std::filesystem::path scene = dir.path() / "box.yaml", out = dir.path() / "out";
+  std::ofstream(scene) << resting_box("{enabled: true, max_time_s: 0.002, hold_time_s: 0.001}");
+  const cosim::test::CommandResult r = cosim::test::run_cosim({"run", scene.string(), "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 1) << cosim::test::describe(r);
+  EXPECT_NE(r.err.find("simulation.equilibrium.max_time_s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("body box"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 // The grasp's football (scenes/football_drop.yaml, coarser: 6 divisions) dropped 20 mm
