@@ -147,6 +147,14 @@ class RigidSystem {
   // Advances dynamic bodies by dt under the accumulated forces, then clears them.
   virtual void step(double dt) = 0;
 
+  // The initial equilibrium stage (CoSimulation::run_equilibrium_stage): while held,
+  // every body stays where it is at rest (point velocities zero, contact forces on it
+  // dropped, step() not called), so that FE bodies settle against a scene frozen at
+  // t = 0. A system that cannot hold refuses (the default).
+  virtual void hold_at_rest(bool hold) {
+    if (hold) throw std::logic_error("this rigid system cannot be held at rest for an equilibrium stage");
+  }
+
   // Kinetic + potential energy of the dynamic bodies (J), and work of forces other
   // than contact on them (J); both 0 when there are none.
   virtual double mechanical_energy() const = 0;

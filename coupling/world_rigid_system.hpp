@@ -44,6 +44,8 @@ class WorldRigidSystem final : public RigidSystem {
   bool driven(std::size_t body) const override { return world_.driven(id(body)); }
   void advance_drives(double dt) override { world_.advance_drives(dt); }
   void set_kinematics(double time) override;
+  // Held: point_velocity() is zero and contact forces are dropped (not accumulated).
+  void hold_at_rest(bool hold) override { held_ = hold; }
   void step(double dt) override { world_.step(dt); }
   double mechanical_energy() const override;
   double external_work() const override;
@@ -54,6 +56,7 @@ class WorldRigidSystem final : public RigidSystem {
   rigid::BodyId id(std::size_t body) const;
   rigid::World& world_;
   WorldRigidSystemOptions options_;
+  bool held_ = false;
 };
 
 }  // namespace cosim::coupling

@@ -111,6 +111,20 @@ parameters:
   football.rho: ${football.mass_kg / (4 / 3 * pi * football.a_m * football.b_m * football.b_m)}
   football.E: 6.1e6
   football.nu: 0.49
+  # Football damping (reading 8): the rubber's own loss, a Prony term on its isochoric
+  # stress (material.prony, fe/viscoelastic.hpp; E stays the instantaneous modulus, so
+  # the step does not change). g = 0.5 relaxes the shear modulus to half and gives the
+  # largest loss, tan(delta) = g / (2 sqrt(1 - g)) = 0.35, at w tau = 1 / sqrt(1 - g): with
+  # tau = 2 ms that is the 5 to 10 ms impact of the football on the pallet. Our reading,
+  # not the paper's (it gives no damping for the football). Mass damping cannot do it:
+  # alpha = 480 1/s relative to the ball's own rigid motion (alpha_relative_to: self)
+  # took 5% of the energy per bounce in scenes/football_drop.yaml, since the bounce
+  # stores its energy in the small contact zone; against the ground it would drag the
+  # ball off the moving pallet. alpha stays available, relative to the ball's own motion.
+  # Off by default until the full 3 s grasp has been re-run with it (the published
+  # grasp results are without it): --set football.prony_g=0.5 switches it on.
+  football.prony_g: 0.0
+  football.prony_tau_s: 0.002
   football.alpha: 0
   football.divisions: 10
   football.rigid_damping: 0.5     # rigid football: contact damping ratio on the pallet (its only damping)
@@ -131,6 +145,14 @@ parameters:
 simulation:
   end_time_s: 3.0
   dt_scale: 0.9
+  # Start from rest (README: Starting from rest): the football settles onto the pallet
+  # and the fingers sag under gravity in damped pseudo-time before t = 0; alpha = 2 w of
+  # the football's bounce (critical), the tolerance LS-DYNA's default DRTOL. Off by
+  # default like reading 8 (--set simulation.equilibrium.enabled=true): it adds about
+  # 0.22 s of pseudo-time (134 k steps) before every grasp, and the 3 s grasp has not
+  # been re-run with it.
+  equilibrium: {enabled: false, max_time_s: 0.5, damping_alpha: 440, kinetic_energy_tolerance: 1.0e-3,
+                hold_time_s: 0.01}
 
 fe_bodies:
   # ---- fingers: root at the drum surface, attached to the drum ----
@@ -205,8 +227,9 @@ fe_bodies:
     when: "${football.model} == deformable"
     mesh: {ellipsoid: {semi_axes_m: ["${football.a_m}", "${football.b_m}", "${football.b_m}"],
                        divisions: "${football.divisions}", half: "-z"}}
-    material: {model: neo-hookean, E: "${football.E}", nu: "${football.nu}", rho: "${football.rho}"}
-    damping: {alpha: "${football.alpha}"}
+    material: {model: neo-hookean, E: "${football.E}", nu: "${football.nu}", rho: "${football.rho}",
+               prony: [{g: "${football.prony_g}", tau_s: "${football.prony_tau_s}"}]}
+    damping: {alpha: "${football.alpha}", alpha_relative_to: self}
     placement: {translation_m: ["${football.x_m}", "${football.y_m}", "${football.z_m}"]}
     constraints:
       symmetry_planes: [{normal: z, at_m: "${football.z_m}", tolerance_m: 1.0e-6}]

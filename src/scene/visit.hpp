@@ -81,6 +81,7 @@ void visit(A& a, SimulationSpec& s) {
                  Meta("", "factor on gravity in time (FE bodies), in the loads' history vocabulary; none = constant"));
   a.map("bulk_viscosity", s.bulk_viscosity, Meta("", "bulk viscosity of the solid elements (Table 1 Q)"));
   a.map("guards", s.guards, Meta("", "limits that stop a run going wrong (README: Failure modes)"));
+  a.map("equilibrium", s.equilibrium, Meta("", "the initial equilibrium stage: settle under gravity before t = 0"));
 }
 
 // ---- placement and pose ---------------------------------------------------------------
@@ -416,6 +417,10 @@ void visit(A& a, FeBodySpec& b) {
   a.map_with("damping", Meta("", "Rayleigh damping C = alpha M + beta K (paper eq. 5), and frequency-range damping"),
              [&](auto& d) {
                visit(d, b.damping);
+               d.enumeration("alpha_relative_to", b.alpha_relative_to, kAlphaReferenceNames,
+                             Meta("",
+                                  "what alpha damps motion relative to: auto (the ground, or the carrying body of "
+                                  "attach_to) or self (the body's own mean rigid motion from its momenta)"));
                d.map("frequency_range", b.frequency_range,
                      Meta("",
                           "a nearly constant damping ratio from f_low_hz to f_high_hz (LS-DYNA "
@@ -495,34 +500,6 @@ void visit(A& a, rigid::MotionProfileSpec& p, bool rotation) {
       }
       c.fail(key, std::string(ex.what()).substr(param.size() + 2));
     }
-  });
-}
-
-// ---- drives of commanded rotations (rigid/drive.hpp), one block ----
-template <class A>
-void visit(A& a, DriveSpec& d) {
-  a.enumeration("model", d.model, kDriveModelNames,
-                Meta("",
-                     "ideal: the profile itself; lag: tau w' = w_cmd - w (motor + controller lag, a velocity source); "
-                     "pi_torque: I w' = clamp(kp e + ki int e, +-torque_limit) + T_load, e = w_cmd - w, loaded by "
-                     "the contacts and attached FE roots"));
-  const bool lag = d.model == rigid::DriveModel::Lag, pi = d.model == rigid::DriveModel::PiTorque;
-  const std::string model = rigid::to_string(d.model), lags = "lag drives", pis = "pi_torque drives";
-  a.field("tau_s", d.tau_s,
-          Meta("s", "time constant of the lag").gt(0).only_for(lag, lags, model).required_for(lag, lags));
-  a.field("inertia_kg_m2", d.inertia_kg_m2,
-          Meta("kg m^2", "drum + motor inertia about the axis (at least the attached roots' nodal m r^2)")
-              .gt(0)
-              .only_for(pi, pis, model)
-              .required_for(pi, pis));
-  a.field("kp_N_m_s_rad", d.kp_N_m_s_rad, Meta("N m s/rad", "proportional gain").ge(0).only_for(pi, pis, model));
-  a.field("ki_N_m_rad", d.ki_N_m_rad, Meta("N m/rad", "integral gain").ge(0).only_for(pi, pis, model));
-  a.field(
-      "torque_limit_N_m", d.torque_limit_N_m,
-      Meta("N m", "motor torque limit (conditional-integration anti-windup); 0 = none").ge(0).only_for(pi, pis, model));
-  a.check([&](const Check& c) {
-    if (pi && !(d.kp_N_m_s_rad > 0.0 || d.ki_N_m_rad > 0.0))
-      c.fail("kp_N_m_s_rad", "a pi_torque drive needs kp_N_m_s_rad > 0 or ki_N_m_rad > 0");
   });
 }
 
