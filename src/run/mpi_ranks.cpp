@@ -30,7 +30,7 @@ bool launched() {
 #ifdef COSIM_WITH_MPI
 enum Tag : int { kJob = 1, kResult = 2, kCancel = 3, kDone = 4 };
 
-// A job or a result as one buffer of NUL-separated fields.
+// A job or a result as one buffer: each field as its length, a colon, and its bytes.
 std::string pack(const std::vector<std::string>& fields) {
   std::string out;
   for (const std::string& f : fields) {
