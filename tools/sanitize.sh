@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # AddressSanitizer + UndefinedBehaviorSanitizer build of everything (build-asan/,
-# Debug at -O1: the sanitizers' usual level, compiles faster than -O2 and runs Eigen
-# code fast enough for the suite) and the quick suite run under it. Any report (a memory error, a leak,
+# Debug with assertions kept, at -O2: at -O1 Eigen's expression templates stay
+# un-inlined and the quick suite's physics tests ran 40 to 80 times slower than in
+# the release build, 2.5 hours on two cores) and the quick suite run under it. Any report (a memory error, a leak,
 # undefined behaviour) aborts the test it occurs in, so the exit code is non-zero.
 # Third-party false positives are suppressed only by the documented files in
 # tools/sanitize/ (lsan.supp: leaks inside system libraries we do not build).
@@ -13,7 +14,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 build_dir=${COSIM_ASAN_BUILD_DIR:-build-asan}
-flags="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+flags="-O2 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 mkdir -p "$build_dir"
 log="$build_dir/build.log"
 : >"$log"
