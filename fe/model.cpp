@@ -364,12 +364,21 @@ void Model::initialize() {
       require(fixed_mask_[i] == 0 && prescribed_index_[i] < 0, "rigid_cluster",
               "node " + std::to_string(i) + " of a rigid cluster is fixed or prescribed");
     cluster.initialize(x_, mass_, v_);
-    for (const Index i : cluster.nodes()) {
-      const Vec3 r = Vec3(x_[0][i], x_[1][i], x_[2][i]) - cluster.centre();
-      const Vec3 v = cluster.velocity() + cluster.angular_velocity().cross(r);
-      for (int c = 0; c < 3; ++c) v_[c][i] = v[c];
-    }
+    put_nodes_on_rigid_motion(cluster);
   }
+  reset_energy_report();
+  require_usable_step();
+}
+
+void Model::put_nodes_on_rigid_motion(const RigidCluster& cluster) {
+  for (const Index i : cluster.nodes()) {
+    const Vec3 r = Vec3(x_[0][i], x_[1][i], x_[2][i]) - cluster.centre();
+    const Vec3 v = cluster.velocity() + cluster.angular_velocity().cross(r);
+    for (int c = 0; c < 3; ++c) v_[c][i] = v[c];
+  }
+}
+
+void Model::reset_energy_report() {
   double kinetic = 0.0;
   for (Index i = 0; i < num_nodes(); ++i)
     for (int c = 0; c < 3; ++c) kinetic += 0.5 * mass_[i] * v_[c][i] * v_[c][i];
@@ -381,7 +390,6 @@ void Model::initialize() {
   energies_.hourglass = hourglass_stored_;
   energies_.initial_total = kinetic + energies_.internal + energies_.hourglass;
   energies_.peak = std::max({std::abs(kinetic), std::abs(energies_.internal), std::abs(energies_.hourglass)});
-  require_usable_step();
 }
 
 void Model::apply_prescribed(double time) {

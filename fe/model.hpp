@@ -337,6 +337,11 @@ class Model {
   bool is_prescribed(Index node) const { return prescribed_index_[node] >= 0; }
 
  private:
+  // v of a cluster's nodes from its rigid motion (centre velocity + w x r).
+  void put_nodes_on_rigid_motion(const RigidCluster& cluster);
+  // The energy report started from the current state: kinetic (the point masses'
+  // included), internal and hourglass as initial_total, the works at zero.
+  void reset_energy_report();
   template <int NodesPerElement, typename Kernel>
   void element_loop(BlockData& block, const Kernel& kernel);
   void apply_prescribed(double time);  // sets prescribed nodes to their pose

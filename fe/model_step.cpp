@@ -297,22 +297,18 @@ void Model::restart_clock(const std::array<std::vector<double>, 3>& velocities) 
     for (Index i = 0; i < n; ++i)
       v_[c][i] = (fixed_mask_[i] >> c & 1u) || prescribed_index_[i] >= 0 ? 0.0 : velocities[c][i];
   }
+  // A cluster's nodes move with its rigid motion: refit it to the new velocities from
+  // the relaxed pose, and put its nodes on that field (as initialize() does).
+  for (RigidCluster& cluster : clusters_) {
+    cluster.restart_motion(x_, mass_, v_);
+    put_nodes_on_rigid_motion(cluster);
+  }
   time_ = 0.0;
   step_count_ = 0;
   previous_dt_ = 0.0;
   work_external_ = work_damping_ = work_hourglass_ = 0.0;
   clock_frozen_ = false;
-  // The report of initialize(), from the relaxed state.
-  double kinetic = 0.0;
-  for (Index i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) kinetic += 0.5 * mass_[i] * v_[c][i] * v_[c][i];
-  energies_ = EnergyReport{};
-  energies_.kinetic = kinetic;
-  energies_.internal = elastic_energy_ + nodal_volumetric_energy_;
-  if (!elastic_supports_.empty()) energies_.internal += evaluate_support_forces();
-  energies_.hourglass = hourglass_stored_;
-  energies_.initial_total = kinetic + energies_.internal + energies_.hourglass;
-  energies_.peak = std::max({std::abs(kinetic), std::abs(energies_.internal), std::abs(energies_.hourglass)});
+  reset_energy_report();  // the report of initialize(), from the relaxed state
 }
 
 RigidVelocity mean_rigid_velocity(const Model& model) {

@@ -43,23 +43,43 @@ void RigidCluster::initialize(const std::array<std::vector<double>, 3>& x, const
   total_mass_ = m_nodes + point_.mass;
   centre_ = first_moment / total_mass_;
   const Eigen::Vector3d node_centre = (first_moment - point_.mass * point) / m_nodes;
-  const Eigen::Vector3d node_velocity = momentum / m_nodes;
   reference_.clear();
-  Eigen::Matrix3d node_inertia = Eigen::Matrix3d::Zero(), fit_inertia = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d fit_momentum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d node_inertia = Eigen::Matrix3d::Zero();
   for (const Index i : nodes_) {
     reference_.push_back(at(x, i) - centre_);
     node_inertia += point_inertia(mass[i], reference_.back());
-    const Eigen::Vector3d r = at(x, i) - node_centre;
-    fit_inertia += point_inertia(mass[i], r);
-    fit_momentum += mass[i] * r.cross(at(v, i) - node_velocity);
   }
   reference_point_ = point - centre_;
   inertia0_ = node_inertia + point_inertia(point_.mass, reference_point_) + point_.inertia;
   rotation_ = Eigen::Matrix3d::Identity();
+  fit_motion(x, mass, v, node_centre, momentum / m_nodes);
+}
+
+void RigidCluster::restart_motion(const std::array<std::vector<double>, 3>& x, const std::vector<double>& mass,
+                                  const std::array<std::vector<double>, 3>& v) {
+  double m_nodes = 0.0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero(), momentum = Eigen::Vector3d::Zero();
+  for (const Index i : nodes_) {
+    m_nodes += mass[i];
+    first_moment += mass[i] * Eigen::Vector3d(x[0][i], x[1][i], x[2][i]);
+    momentum += mass[i] * Eigen::Vector3d(v[0][i], v[1][i], v[2][i]);
+  }
+  fit_motion(x, mass, v, first_moment / m_nodes, momentum / m_nodes);
+}
+
+void RigidCluster::fit_motion(const std::array<std::vector<double>, 3>& x, const std::vector<double>& mass,
+                              const std::array<std::vector<double>, 3>& v, const Eigen::Vector3d& node_centre,
+                              const Eigen::Vector3d& node_velocity) {
   // The rigid motion nearest the nodes' velocities (least squares, mass-weighted):
-  // their mean velocity at their centre and w = I^-1 L about it; the point mass starts
-  // moving with that field.
+  // their mean velocity at their centre and w = I^-1 L about it; the point mass moves
+  // with that field.
+  Eigen::Matrix3d fit_inertia = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d fit_momentum = Eigen::Vector3d::Zero();
+  for (const Index i : nodes_) {
+    const Eigen::Vector3d r = Eigen::Vector3d(x[0][i], x[1][i], x[2][i]) - node_centre;
+    fit_inertia += point_inertia(mass[i], r);
+    fit_momentum += mass[i] * r.cross(Eigen::Vector3d(v[0][i], v[1][i], v[2][i]) - node_velocity);
+  }
   Eigen::Vector3d w = Eigen::Vector3d::Zero();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(fit_inertia);
   const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();
@@ -70,7 +90,8 @@ void RigidCluster::initialize(const std::array<std::vector<double>, 3>& x, const
   }
   velocity_ = node_velocity + w.cross(centre_ - node_centre);
   angular_velocity_ = w;
-  angular_momentum_ = inertia0_ * w;
+  // L = I_n w with I_n = R I_0 R^T (R is the identity at initialize()).
+  angular_momentum_ = rotation_ * inertia0_ * rotation_.transpose() * w;
 }
 
 Eigen::Vector3d RigidCluster::solve_angular_velocity(const Eigen::Vector3d& L) const {

@@ -45,6 +45,11 @@ class RigidCluster {
   // centre's velocity and w = I^-1 L, so momentum and angular momentum are kept).
   void initialize(const std::array<std::vector<double>, 3>& x, const std::vector<double>& mass,
                   const std::array<std::vector<double>, 3>& v);
+  // A new start from the current pose (after an equilibrium stage): keeps the centre,
+  // orientation and inertia, and takes the rigid motion that fits the nodes'
+  // velocities best, as initialize() does.
+  void restart_motion(const std::array<std::vector<double>, 3>& x, const std::vector<double>& mass,
+                      const std::array<std::vector<double>, 3>& v);
 
   // One step: `force(i, c)` gives f_ext - f_int of node nodes()[k] component c at t_n;
   // writes the nodes' positions at t_n+1 into `target` (3 per node). Returns the point
@@ -82,6 +87,9 @@ class RigidCluster {
                      double dt_avg, double dt, std::vector<double>& target);
   Eigen::Vector3d position_point() const { return centre_ + rotation_ * reference_point_; }
   Eigen::Vector3d solve_angular_velocity(const Eigen::Vector3d& L) const;
+  void fit_motion(const std::array<std::vector<double>, 3>& x, const std::vector<double>& mass,
+                  const std::array<std::vector<double>, 3>& v, const Eigen::Vector3d& node_centre,
+                  const Eigen::Vector3d& node_velocity);
 
   std::vector<Index> nodes_;
   ClusterMass point_;

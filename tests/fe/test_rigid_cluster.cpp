@@ -73,6 +73,50 @@ TEST(RigidCluster, FreeRotationKeepsAngularMomentum) {
   RecordProperty("angular_momentum_change", change);
 }
 
+// A new start after a relaxation (Model::restart_clock, the equilibrium stage's end):
+// the same cube and mass, spun for 500 steps, then restarted with a pure translation
+// v0 = (0.2, -0.1, 0.3) m/s. The cluster takes the new motion from its current pose
+// (no spin left, centre velocity v0 to rounding), every node moves with it, the
+// report's kinetic energy counts the point mass (1/2 (m_nodes + m_p) |v0|^2, its own
+// spin zero), and 500 free steps later the centre has moved by v0 t and L stays 0.
+TEST(RigidCluster, RestartTakesTheNewVelocitiesFromTheCurrentPose) {
+  BoxMeshSpec spec;
+  spec.lx = spec.ly = spec.lz = 0.01;
+  spec.nx = spec.ny = spec.nz = 2;
+  Model model(make_box_mesh(spec), {BlockSettings{}});
+  const Mesh& mesh = model.mesh();
+  ClusterMass mass;
+  mass.mass = 0.005;
+  mass.offset = Vec3(0.01, 0.003, 0.0);
+  mass.inertia = Vec3(1e-7, 3e-7, 5e-7).asDiagonal();
+  model.add_rigid_cluster(all_nodes(mesh), mass);
+  const Vec3 w0(5.0, 20.0, -3.0), c(0.005, 0.005, 0.005);
+  for (Index i = 0; i < mesh.num_nodes(); ++i)
+    model.set_initial_velocity(i, w0.cross(Vec3(mesh.x[i], mesh.y[i], mesh.z[i]) - c));
+  model.initialize();
+  for (int n = 0; n < 500; ++n) model.step(model.stable_time_step());
+  const RigidCluster& cluster = model.rigid_clusters().front();
+  ASSERT_GT(cluster.angular_velocity().norm(), 1.0);
+  const Vec3 v0(0.2, -0.1, 0.3);
+  std::array<std::vector<double>, 3> v;
+  for (int k = 0; k < 3; ++k) v[k].assign(static_cast<std::size_t>(mesh.num_nodes()), v0[k]);
+  const Eigen::Matrix3d pose = cluster.rotation();
+  const Vec3 centre = cluster.centre();
+  model.restart_clock(v);
+  EXPECT_LT((cluster.velocity() - v0).norm(), 1e-12 * v0.norm());
+  EXPECT_LT(cluster.angular_velocity().norm(), 1e-9) << "no spin left";
+  EXPECT_LT(cluster.angular_momentum().norm(), 1e-15);
+  EXPECT_EQ((cluster.rotation() - pose).norm(), 0.0) << "the pose is kept";
+  for (Index i = 0; i < mesh.num_nodes(); ++i)
+    EXPECT_LT((model.velocity(i) - v0).norm(), 1e-12 * v0.norm()) << "node " << i;
+  const double expected_kinetic = 0.5 * cluster.total_mass() * v0.squaredNorm();
+  EXPECT_NEAR(model.energies().kinetic, expected_kinetic, 1e-12 * expected_kinetic);
+  EXPECT_EQ(model.time(), 0.0);
+  for (int n = 0; n < 500; ++n) model.step(model.stable_time_step());
+  EXPECT_LT((cluster.centre() - centre - v0 * model.time()).norm(), 1e-12);
+  EXPECT_LT(model.energies().relative_balance_error(), 1e-9) << model.energies().balance_error();
+}
+
 // Static tip deflection by dynamic relaxation (critically damped first mode): a 2 g
 // mass on the tip face (a cluster) at offset e = 20 mm along the beam against e = 0,
 // the beam's own weight subtracted: (d_e - d_self) / (d_0 - d_self) = 1 + 3 e / (2 L)
