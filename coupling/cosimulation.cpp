@@ -105,14 +105,18 @@ void CoSimulation::initialize() {
   drives_ = false;
   for (std::size_t r = 0; rigid_ && r < rigid_->num_bodies(); ++r) drives_ = drives_ || rigid_->driven(r);
   contact_.initialize();
+  start_clock();
+  timings_ = StepTimings{};
+  initialized_ = true;
+}
+
+void CoSimulation::start_clock() {
   initial_fe_ = 0.0;
   for (const Body& b : bodies_) initial_fe_ += b.model->energies().initial_total;
   time_ = 0.0;
   steps_ = 0;
   last_dt_ = 0.0;
   energy_ = CoSimEnergy{};
-  timings_ = StepTimings{};
-  initialized_ = true;
 }
 
 double CoSimulation::next_time_step() const {
@@ -358,12 +362,7 @@ EquilibriumStageReport CoSimulation::run_equilibrium_stage(const EquilibriumStag
     m.restart_clock(initial_velocities[k]);
   }
   contact_.restart_works();
-  initial_fe_ = 0.0;
-  for (const Body& b : bodies_) initial_fe_ += b.model->energies().initial_total;
-  time_ = 0.0;
-  steps_ = 0;
-  last_dt_ = 0.0;
-  energy_ = CoSimEnergy{};
+  start_clock();  // the stage's steps are not counted; its timings stay in timings()
   return report;
 }
 

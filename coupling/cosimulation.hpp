@@ -186,6 +186,9 @@ class CoSimulation {
   void visit_state(state::StateArchive& archive);
 
  private:
+  // t = 0: the clock, step count and energy bookkeeping start from the bodies' current
+  // energy reports (initialize(), and the end of the equilibrium stage).
+  void start_clock();
   struct Body {
     fe::Model* model;
     std::string name;
