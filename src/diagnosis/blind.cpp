@@ -397,6 +397,8 @@ Json make_blind_set(const BlindMakeOptions& o) {
   Json::Array case_list, label_list;
   int runs = 0;
   const double margin = file.t0_max_s;
+  std::vector<std::vector<double>> since_release;  // each record's time axis from its release
+  for (const TemplateRecord& r : records) since_release.push_back(times_from_release(r));
   for (int k = 0; k < o.cases; ++k) {
     if (o.stop && o.stop->load()) throw StudyError("stopped by a signal: nothing was written");
     std::mt19937_64 rng = seeded(o.seed, {static_cast<std::uint32_t>(k) + 1});
@@ -435,7 +437,7 @@ Json make_blind_set(const BlindMakeOptions& o) {
     if (!without) throw StudyError(case_name(k) + ": the truth model without an effect failed its run guards");
     std::vector<std::vector<std::array<double, 3>>> u0(records.size()), u(records.size());
     for (std::size_t i = 0; i < records.size(); ++i) {
-      u0[i] = sample_channel((*without)[i], times_from_release(records[i]), d.offsets_s[i]);
+      u0[i] = sample_channel((*without)[i], since_release[i], d.offsets_s[i]);
       u[i] = u0[i];
     }
     double noise = 0.0;
@@ -454,7 +456,7 @@ Json make_blind_set(const BlindMakeOptions& o) {
         if (!t.post.empty()) {
           for (std::size_t i = 0; i < records.size(); ++i) {
             candidate[i] = u0[i];
-            apply_transform(t, d.value, times_from_release(records[i]), candidate[i],
+            apply_transform(t, d.value, since_release[i], candidate[i],
                             records[i].prepared.record.components);
           }
         } else {
@@ -470,11 +472,11 @@ Json make_blind_set(const BlindMakeOptions& o) {
             continue;
           }
           for (std::size_t i = 0; i < records.size(); ++i)
-            candidate[i] = sample_channel((*h)[i], times_from_release(records[i]), d.offsets_s[i]);
+            candidate[i] = sample_channel((*h)[i], since_release[i], d.offsets_s[i]);
         }
         double signature = 0.0;
         for (std::size_t i : diagnosed)
-          signature = std::max(signature, signature_rms(candidate[i], u0[i], times_from_release(records[i]),
+          signature = std::max(signature, signature_rms(candidate[i], u0[i], since_release[i],
                                                         records[i].prepared.record.components));
         if (signature >= o.signature_factor * noise || last) {
           d.signature_m = signature;
