@@ -321,6 +321,9 @@ probes:
 
 analysis:
   lift: {body: football, axis: y, threshold_m: 0.005, rest_time_s: 0.5}
+  # the football at rest on the pallet: the pallet carries its weight within 2% (from
+  # t = 0 until the fingers come, and from when it comes to rest after release)
+  rest: {body: football, support: pallet, tolerance: 0.02}
   release_contacts: [A, B, C, D, E]
 
 output:

@@ -14,6 +14,7 @@
 // --restart FILE resumes from a checkpoint (output.checkpoint_every_s; README
 // "Checkpoint and restart"): a checkpoint that is not one, is damaged, of another
 // version, of another structure or thread count is one error line, exit 1, no files.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -55,6 +56,22 @@ void print_summary(const SceneSpec& spec, const SceneRunResult& r, const std::st
     std::printf("  lift: max %.3g mm, %.3g s above %.3g mm (%.3g to %.3g s)\n", s.lift_max_m * 1e3, s.lift_duration_s,
                 spec.analysis.lift->threshold_m * 1e3, s.lift_start_s, s.lift_end_s);
   if (!spec.analysis.release_contacts.empty()) std::printf("  release: %.4g s\n", s.release_time_s);
+  if (s.has_rest) {
+    const auto& rest = *spec.analysis.rest;
+    std::printf("  rest on %s (weight %.4g N, within %.3g %%): ", rest.support.c_str(), s.rest_weight_N,
+                100.0 * rest.tolerance);
+    if (s.rest_steady_from_start_s > 0.0)
+      std::printf("from t = 0 to %.4g s", s.rest_steady_from_start_s);
+    else
+      std::printf("not at t = 0");
+    if (s.rest_from_s < 0.0)
+      std::printf("; not at the end\n");
+    else if (!spec.analysis.release_contacts.empty() && s.release_time_s >= 0.0)
+      std::printf("; from %.4g s to the end (%.3g s after release)\n", s.rest_from_s,
+                  std::max(0.0, s.rest_from_s - s.release_time_s));
+    else
+      std::printf("; from %.4g s to the end\n", s.rest_from_s);
+  }
   for (std::size_t b = 0; b < r.fe_bodies.size(); ++b)
     if (r.added_mass_fraction[b] > 0.0)
       std::printf("  mass scaling: %s +%.3g %% mass\n", r.fe_bodies[b].c_str(), 100.0 * r.added_mass_fraction[b]);

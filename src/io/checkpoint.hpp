@@ -27,7 +27,8 @@
 namespace cosim::app {
 
 // The version of the layout above; a checkpoint of another version is refused.
-inline constexpr std::int64_t kCheckpointVersion = 1;
+// 2: the run statistics carry analysis.rest's state.
+inline constexpr std::int64_t kCheckpointVersion = 2;
 
 // A checkpoint that cannot be used: not one, unreadable, another version, or one whose
 // state does not fit the model. what() starts with the file.

@@ -21,6 +21,18 @@ RunStatisticsObserver::RunStatisticsObserver(const SceneModel& model) : SampledO
     if (lift_fe_ < 0 && lift_rigid_ < 0) throw SceneRuntimeError("analysis.lift.body", "no body \"" + name + "\"");
     stats_.has_lift = true;
   }
+  if (const auto& rest = spec.analysis.rest) {
+    const int fe = model.fe_index(rest->body);
+    const int rigid = fe < 0 ? model.rigid_index(rest->body) : -1;
+    if (fe < 0 && rigid < 0) throw SceneRuntimeError("analysis.rest.body", "no body \"" + rest->body + "\"");
+    for (std::size_t c = 0; c < spec.contacts.size(); ++c)
+      if (spec.contacts[c].name == rest->support) rest_pair_ = static_cast<int>(c);
+    if (rest_pair_ < 0) throw SceneRuntimeError("analysis.rest.support", "no contact \"" + rest->support + "\"");
+    const double mass = fe >= 0 ? model.fe_model(fe).total_mass() : model.world().mass(rigid::BodyId{rigid});
+    const Vec3d& g = spec.simulation.gravity;
+    stats_.rest_weight_N = mass * std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    stats_.has_rest = true;
+  }
   for (const std::string& name : spec.analysis.release_contacts)
     for (std::size_t c = 0; c < spec.contacts.size(); ++c)
       if (spec.contacts[c].name == name) release_pairs_.push_back(static_cast<int>(c));
@@ -59,6 +71,11 @@ void RunStatisticsObserver::visit_state(state::StateArchive& a) {
   a.value("lift_start_s", s.lift_start_s);
   a.value("lift_end_s", s.lift_end_s);
   a.value("release_time_s", s.release_time_s);
+  a.value("rest_steady_from_start_s", s.rest_steady_from_start_s);
+  a.value("rest_from_s", s.rest_from_s);
+  a.value("rest_force_min_N", s.rest_force_min_N);
+  a.value("rest_force_max_N", s.rest_force_max_N);
+  a.value("rest_left_band", rest_left_band_);
   a.value("lift_rested", lift_rested_);
   a.value("lift_above_since", lift_above_since_);
 }
@@ -95,12 +112,35 @@ void RunStatisticsObserver::on_step(const SceneModel& model, StopToken& stop) {
   SampledObserver::on_step(model, stop);
 }
 
+// analysis.rest, every step: the force of step n acts over it, so an in-band step
+// counts up to its end time t.
+void RunStatisticsObserver::update_rest(double t, double dt, double force, double tolerance) {
+  const double weight = stats_.rest_weight_N;
+  const bool in_band = std::abs(force - weight) <= tolerance * weight;
+  if (!rest_left_band_) {
+    if (in_band) {
+      stats_.rest_force_min_N = stats_.rest_steady_from_start_s > 0.0 ? std::min(stats_.rest_force_min_N, force) : force;
+      stats_.rest_force_max_N = stats_.rest_steady_from_start_s > 0.0 ? std::max(stats_.rest_force_max_N, force) : force;
+      stats_.rest_steady_from_start_s = t;
+    } else {
+      rest_left_band_ = true;
+    }
+  }
+  if (!in_band)
+    stats_.rest_from_s = -1.0;
+  else if (stats_.rest_from_s < 0.0)
+    stats_.rest_from_s = t - dt;
+}
+
 // analysis: the lift of the lifted body and the release time, every step.
 void RunStatisticsObserver::update_analysis(const SceneModel& model) {
   const double t = model.time();
   const auto& outputs = model.simulation().pair_outputs();
   for (int c : release_pairs_)
     if (outputs[static_cast<std::size_t>(c)].normal_force > 0.0) stats_.release_time_s = t;
+  if (rest_pair_ >= 0)
+    update_rest(t, model.simulation().last_time_step(), outputs[static_cast<std::size_t>(rest_pair_)].normal_force,
+                model.spec().analysis.rest->tolerance);
   if (!stats_.has_lift) return;
   const LiftAnalysisSpec& spec = *model.spec().analysis.lift;
   const double height = model.body_center(lift_fe_, lift_rigid_)[spec.axis];

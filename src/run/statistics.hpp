@@ -2,7 +2,7 @@
 // What a run measured, over every step, and the observer that measures it: step
 // sizes, the energy balance, peak energies, contact impulses and forces, penetration,
 // peak stresses (at the sample times), and the scene's analysis block (lift of a
-// body, release time of the named contacts).
+// body, its rest on a support, release time of the named contacts).
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +32,15 @@ struct RunStatistics {
   double lift_start_s = -1.0, lift_end_s = -1.0;  // that interval (-1: none)
   // analysis.release_contacts: the last time any of them carried load (-1: never).
   double release_time_s = -1.0;
+  // analysis.rest (has_rest): the support's normal force within tolerance of the
+  // body's weight. steady_from_start: the end of the in-band steps from the first one
+  // (0 if the first is out of band); rest_from: the start of the in-band steps that
+  // last to the end of the run (-1 if the last step is out of band).
+  bool has_rest = false;
+  double rest_weight_N = 0.0;
+  double rest_steady_from_start_s = 0.0;
+  double rest_from_s = -1.0;
+  double rest_force_min_N = 0.0, rest_force_max_N = 0.0;  // over the in-band steps from the start
   double energy_error() const { return peak_energy_J > 0.0 ? max_abs_balance_error_J / peak_energy_J : 0.0; }
   double hourglass_ratio() const { return peak_internal_J > 0.0 ? peak_hourglass_J / peak_internal_J : 0.0; }
 };
@@ -52,12 +61,15 @@ class RunStatisticsObserver : public SampledObserver {
 
  private:
   void update_analysis(const SceneModel& model);
+  void update_rest(double t, double dt, double force, double tolerance);
 
   RunStatistics stats_;
   int lift_fe_ = -1, lift_rigid_ = -1;  // analysis.lift body
   bool lift_rested_ = false;
   double lift_above_since_ = -1.0;
   std::vector<int> release_pairs_;  // contact indices of analysis.release_contacts
+  int rest_pair_ = -1;              // contact index of analysis.rest.support
+  bool rest_left_band_ = false;     // the support force has left the band since t = 0
 };
 
 }  // namespace cosim::app

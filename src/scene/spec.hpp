@@ -519,8 +519,21 @@ struct LiftAnalysisSpec {
   double rest_time_s = 0.0;
 };
 
+// Rest on a support: the body is at rest on `support` (a contact naming it) while that
+// contact's normal force stays within `tolerance` of the body's weight m |g| (its FE or
+// rigid mass, point masses and added mass included; g = simulation.gravity). The
+// summary gives how long it stays at rest from t = 0 (a start from rest) and from when
+// it rests to the end of the run (after release_contacts let go: the time it takes to
+// come to rest).
+struct RestAnalysisSpec {
+  std::string body;     // FE or rigid
+  std::string support;  // contact name
+  double tolerance = 0.02;
+};
+
 struct AnalysisSpec {
   std::optional<LiftAnalysisSpec> lift;
+  std::optional<RestAnalysisSpec> rest;
   std::vector<std::string> release_contacts;  // contact names
 };
 

@@ -765,9 +765,22 @@ void visit(A& a, LiftAnalysisSpec& s) {
 }
 
 template <class A>
+void visit(A& a, RestAnalysisSpec& s) {
+  a.field("body", s.body, Meta("", "the resting body (FE or rigid)").name().required());
+  a.field("support", s.support, Meta("", "the contact (by name) between the body and its support").name().required());
+  a.field("tolerance", s.tolerance,
+          Meta("-", "at rest while the support's normal force is within this fraction of the body's weight")
+              .gt(0)
+              .le(1));
+}
+
+template <class A>
 void visit(A& a, AnalysisSpec& s) {
   a.optional_map("lift", s.lift,
                  Meta("", "lift of a body: its centre's rise above the resting height (lift_max_mm, lift_duration_s)"));
+  a.optional_map("rest", s.rest,
+                 Meta("", "rest of a body on a support: its weight carried steadily (rest_steady_from_start_s, "
+                          "rest_from_s, rest_after_release_s)"));
   a.field("release_contacts", s.release_contacts,
           Meta("", "contact names; release_time_s = the last time any of them carried load"));
 }
@@ -849,6 +862,18 @@ void visit(A& a, SceneSpec& s) {
     std::vector<std::string> named;
     for (const auto& ct : s.contacts)
       if (!ct.name.empty()) named.push_back(ct.name);
+    if (const auto& rest = s.analysis.rest) {
+      if (!SceneNames::in(rest->body, names.all))
+        c.fail("analysis.rest.body", "no body named '" + rest->body + "'" + suggestion(rest->body, names.all));
+      const auto support = std::find_if(s.contacts.begin(), s.contacts.end(),
+                                        [&](const ContactSpec& ct) { return ct.name == rest->support; });
+      if (support == s.contacts.end())
+        c.fail("analysis.rest.support",
+               "no contact named '" + rest->support + "'" + suggestion(rest->support, named));
+      else if (support->pair[0] != rest->body && support->pair[1] != rest->body)
+        c.fail("analysis.rest.support", "contact '" + rest->support + "' is between " + support->pair[0] + " and " +
+                                            support->pair[1] + ", not " + rest->body);
+    }
     for (std::size_t i = 0; i < s.analysis.release_contacts.size(); ++i) {
       const std::string& n = s.analysis.release_contacts[i];
       if (!SceneNames::in(n, named))

@@ -355,6 +355,18 @@ Json scene_run_summary(const SceneSpec& spec, const SceneRunResult& r, const std
   }
   if (!spec.analysis.release_contacts.empty())
     summary.set("release_time_s", s.release_time_s >= 0.0 ? Json(s.release_time_s) : Json());
+  if (s.has_rest) {
+    // rest_after_release_s: from the release to the rest that lasts to the end (null
+    // when it does not rest by the end, or nothing released it).
+    const bool rests = s.rest_from_s >= 0.0;
+    const bool released = !spec.analysis.release_contacts.empty() && s.release_time_s >= 0.0;
+    summary.set("rest_weight_N", s.rest_weight_N)
+        .set("rest_steady_from_start_s", s.rest_steady_from_start_s)
+        .set("rest_start_force_N", Json::array_of(std::vector<double>{s.rest_force_min_N, s.rest_force_max_N}))
+        .set("rest_from_s", rests ? Json(s.rest_from_s) : Json())
+        .set("rest_after_release_s",
+             rests && released ? Json(std::max(0.0, s.rest_from_s - s.release_time_s)) : Json());
+  }
   bool scaled = false;
   Json added = Json::object();
   for (std::size_t b = 0; b < r.fe_bodies.size(); ++b) {

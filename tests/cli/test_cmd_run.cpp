@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <string>
 #include <variant>
@@ -145,6 +146,51 @@ TEST_F(CmdRunBlockDrop, EnergyErrorBelowTwoPercent) {
   EXPECT_LT(json_number(result_->out, "max_penetration_mm"), 0.1);
   RecordProperty("energy_error", std::to_string(error));
   RecordProperty("hourglass_ratio", std::to_string(json_number(result_->out, "hourglass_ratio")));
+}
+
+// analysis.rest on the dropped box: the ground carries its weight m g = 0.004 x 9.81
+// N (rho V, to rounding) within 2%. Dropped 2 mm, it is out of band at the first step
+// (no contact yet), lands after sqrt(2 h / g) = 20 ms (later, with the air-drag alpha),
+// and is at rest from within 0.15 s to the end. With the equilibrium stage it starts
+// resting on the plane: in band from t = 0 to the end of the run.
+TEST(CmdRun, RestAnalysisTimesTheBoxComingToRest) {
+  std::ifstream in(kScene);
+  std::string scene((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = scene.find("  - pair: [box, ground]");
+  ASSERT_NE(at, std::string::npos);
+  scene.replace(at, 23, "  - name: ground\n    pair: [box, ground]");
+  scene += "\nanalysis: {rest: {body: box, support: ground, tolerance: 0.02}}\n";
+  TempDir dir("cosim-run-rest");
+  const fs::path path = dir.path() / "drop.yaml";
+  std::ofstream(path) << scene;
+  const double weight = 0.004 * 9.81;
+  {
+    const CommandResult r =
+        run_command({COSIM_BINARY, "run", path.string(), "--out", (dir.path() / "a").string(), "--json", "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << describe(r);
+    EXPECT_NEAR(json_number(r.out, "rest_weight_N") / weight, 1.0, 1e-9);
+    EXPECT_EQ(json_number(r.out, "rest_steady_from_start_s"), 0.0) << "falling at first";
+    const double from = json_number(r.out, "rest_from_s");
+    EXPECT_GT(from, std::sqrt(2.0 * 0.002 / 9.81));
+    EXPECT_LT(from, 0.15);
+    EXPECT_NE(r.out.find("\"rest_after_release_s\": null"), std::string::npos) << "no release contacts: " << r.out;
+    RecordProperty("rest_from_s", std::to_string(from));
+  }
+  {
+    const CommandResult r = run_command({COSIM_BINARY, "run", path.string(), "--out", (dir.path() / "b").string(),
+                                         "--set", "simulation.equilibrium.enabled=true", "--json", "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << describe(r);
+    EXPECT_NEAR(json_number(r.out, "rest_steady_from_start_s"), 0.2, 1e-9) << "at rest the whole run";
+    EXPECT_EQ(json_number(r.out, "rest_from_s"), 0.0);
+  }
+  {  // a support that is not a contact is refused with its key
+    std::string bad = scene;
+    bad.replace(bad.find("support: ground"), 15, "support: floor");
+    std::ofstream(path) << bad;
+    const CommandResult r = run_command({COSIM_BINARY, "check-scene", path.string()});
+    EXPECT_NE(r.exit_code, 0) << describe(r);
+    EXPECT_NE(r.err.find("analysis.rest"), std::string::npos) << r.err;
+  }
 }
 
 TEST(CmdRun, UnknownSetKeyFailsNamingSetAndWritesNoFile) {

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "src/io/checkpoint.hpp"
 #include "src/io/hdf5_support.hpp"
 #include "tests/support/carried_cube_scene.hpp"
 #include "tests/support/run_command.hpp"
@@ -205,9 +206,12 @@ TEST(CmdRunRestart, BadRestartsAreRefused) {
     h5::Handle f(H5Fopen(version.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
     ASSERT_TRUE(f);
     h5::Handle root(H5Gopen2(f.get(), "/", H5P_DEFAULT), H5Gclose);
-    h5::write_attribute(root.get(), "checkpoint_version", std::int64_t{2}, version.string());
+    h5::write_attribute(root.get(), "checkpoint_version", kCheckpointVersion + 1, version.string());
   }
-  expect_refused(restart(version), "checkpoint version 2, this cosim reads version 1", out);
+  expect_refused(restart(version),
+                 "checkpoint version " + std::to_string(kCheckpointVersion + 1) + ", this cosim reads version " +
+                     std::to_string(kCheckpointVersion),
+                 out);
 
   // Values may change (a material, the end time); another thread count with the flag.
   EXPECT_EQ(
