@@ -284,10 +284,6 @@ EquilibriumStageReport CoSimulation::run_equilibrium_stage(const EquilibriumStag
   if (!(o.damping_alpha >= 0.0) || !(o.kinetic_energy_tolerance >= 0.0) || !(o.hold_time >= 0.0))
     throw InvalidContactParameter("equilibrium", "damping_alpha, kinetic_energy_tolerance and hold_time must be >= 0");
   const std::size_t nb = bodies_.size();
-  for (const Body& b : bodies_)
-    if (!b.model->rigid_clusters().empty())
-      throw ContactError("CoSimulation: FE body " + b.name +
-                         " has rigid clusters, which the equilibrium stage cannot relax");
   // Set aside the initial velocities and start every body at rest (the stage's own
   // step runs the central difference from v = 0, the rest state it relaxes towards).
   std::vector<std::array<std::vector<double>, 3>> initial_velocities(nb), start_positions(nb);

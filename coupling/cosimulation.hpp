@@ -161,8 +161,8 @@ class CoSimulation {
   void step(double dt);  // one step of at most dt (contact limit still applies)
   void run_until(double end_time, const std::function<void(const CoSimulation&)>& after_step = {});
   // The initial equilibrium stage (EquilibriumStageOptions) from the initialized
-  // state at t = 0, before the first step(); throws ContactError otherwise, and for
-  // FE bodies with rigid clusters. Needs a rigid system that can hold at rest (or none).
+  // state at t = 0, before the first step(); throws ContactError otherwise. Needs a
+  // rigid system that can hold at rest (or none).
   EquilibriumStageReport run_equilibrium_stage(const EquilibriumStageOptions& options);
 
   double time() const { return time_; }

@@ -233,8 +233,7 @@ class Model {
   void set_clock_frozen(bool frozen) { clock_frozen_ = frozen; }
   bool clock_frozen() const { return clock_frozen_; }
   // Multiplies every node's velocity by `factor` (the relaxation's velocity scaling,
-  // LS-DYNA's DRFCTR). Refused for bodies with rigid clusters, whose motion is not
-  // nodal state.
+  // LS-DYNA's DRFCTR), and each rigid cluster's motion with them.
   void scale_velocities(double factor);
   // Ends a relaxation: velocities set to `velocities` (the constraints' components
   // kept at zero), the clock and step count back to 0, works cleared and the energy

@@ -282,10 +282,10 @@ void Model::step(double dt) {
 }
 
 void Model::scale_velocities(double factor) {
-  if (!clusters_.empty())
-    throw InvalidParameter("scale_velocities", "a body with rigid clusters cannot be relaxed by velocity scaling");
   for (int c = 0; c < 3; ++c)
     for (double& v : v_[c]) v *= factor;
+  // A cluster's nodes carry its rigid field v_c + w x r, which scales with it.
+  for (RigidCluster& cluster : clusters_) cluster.scale_motion(factor);
 }
 
 void Model::restart_clock(const std::array<std::vector<double>, 3>& velocities) {

@@ -51,6 +51,14 @@ class RigidCluster {
   void restart_motion(const std::array<std::vector<double>, 3>& x, const std::vector<double>& mass,
                       const std::array<std::vector<double>, 3>& v);
 
+  // Multiplies the rigid motion (velocity, angular momentum and velocity) by `factor`:
+  // a relaxation's velocity scaling (Model::scale_velocities).
+  void scale_motion(double factor) {
+    velocity_ *= factor;
+    angular_momentum_ *= factor;
+    angular_velocity_ *= factor;
+  }
+
   // One step: `force(i, c)` gives f_ext - f_int of node nodes()[k] component c at t_n;
   // writes the nodes' positions at t_n+1 into `target` (3 per node). Returns the point
   // mass's contributions over the step: its kinetic energy (1/2 m v- . v+ form, like

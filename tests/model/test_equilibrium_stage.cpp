@@ -74,6 +74,37 @@ TEST(EquilibriumStage, BoxRestsOnThePlaneCarryingItsWeight) {
   EXPECT_LT(high, 1.02 * kWeight) << "max " << high << " N, weight " << kWeight << " N";
 }
 
+// The box carrying a 4 g mass 5 mm above its top face (a rigid cluster with the top
+// nodes: offset and rotary inertia): the stage relaxes the cluster with the box, and
+// after it the plane carries both weights from the first step (0.5%) and for 0.1 s
+// (2%), as for the box alone. Before, such a body was refused.
+TEST(EquilibriumStage, BoxWithAnOffsetMassRestsCarryingBothWeights) {
+  std::string scene =
+      resting_box("{enabled: true, max_time_s: 0.5, damping_alpha: 1500, kinetic_energy_tolerance: 1.0e-4}");
+  const std::string material = "    material: {model: neo-hookean, E: 6.1e6, nu: 0.49, rho: 1000}\n";
+  scene.replace(scene.find(material), material.size(),
+                material +
+                    "    point_masses:\n"
+                    "      - {node_set: \"y>=0.00999\", mass_kg: 0.004, offset_m: [0, 0.005, 0], "
+                    "inertia_kg_m2: [1.0e-8, 1.0e-8, 1.0e-8]}\n");
+  SceneModel model(parse_scene(scene, "box.yaml"));
+  ASSERT_EQ(model.fe_model(0).rigid_clusters().size(), 1u);
+  ASSERT_TRUE(model.equilibrium().has_value());
+  EXPECT_TRUE(model.equilibrium()->converged);
+  EXPECT_LE(model.equilibrium()->final_kinetic, 1e-4 * model.equilibrium()->peak_kinetic);
+  const double weight = kWeight + 0.004 * 9.81;
+  model.advance(1.0);
+  EXPECT_NEAR(normal_force(model), weight, 0.005 * weight);
+  double low = normal_force(model), high = low;
+  while (model.time() < 0.1) {
+    model.advance(0.1);
+    low = std::min(low, normal_force(model));
+    high = std::max(high, normal_force(model));
+  }
+  EXPECT_GT(low, 0.98 * weight) << "min " << low << " N, weight " << weight << " N";
+  EXPECT_LT(high, 1.02 * weight) << "max " << high << " N, weight " << weight << " N";
+}
+
 // The same box without the stage bounces: the force leaves the 2% band (the test
 // above can fail).
 TEST(EquilibriumStage, WithoutTheStageTheBoxBounces) {
