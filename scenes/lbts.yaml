@@ -121,9 +121,8 @@ parameters:
   # took 5% of the energy per bounce in scenes/football_drop.yaml, since the bounce
   # stores its energy in the small contact zone; against the ground it would drag the
   # ball off the moving pallet. alpha stays available, relative to the ball's own motion.
-  # Off by default until the full 3 s grasp has been re-run with it (the published
-  # grasp results are without it): --set football.prony_g=0.5 switches it on.
-  football.prony_g: 0.0
+  # --set football.prony_g=0 gives the undamped football of the earlier grasp results.
+  football.prony_g: 0.5
   football.prony_tau_s: 0.002
   football.alpha: 0
   football.divisions: 10
@@ -147,11 +146,10 @@ simulation:
   dt_scale: 0.9
   # Start from rest (README: Starting from rest): the football settles onto the pallet
   # and the fingers sag under gravity in damped pseudo-time before t = 0; alpha = 2 w of
-  # the football's bounce (critical), the tolerance LS-DYNA's default DRTOL. Off by
-  # default like reading 8 (--set simulation.equilibrium.enabled=true): it adds about
-  # 0.22 s of pseudo-time (134 k steps) before every grasp, and the 3 s grasp has not
-  # been re-run with it.
-  equilibrium: {enabled: false, max_time_s: 0.5, damping_alpha: 440, kinetic_energy_tolerance: 1.0e-3,
+  # the football's bounce (critical), the tolerance LS-DYNA's default DRTOL. It adds
+  # 0.22 s of pseudo-time (134 k steps) before every grasp; --set
+  # simulation.equilibrium.enabled=false drops the football onto the pallet at t = 0.
+  equilibrium: {enabled: true, max_time_s: 0.5, damping_alpha: 440, kinetic_energy_tolerance: 1.0e-3,
                 hold_time_s: 0.01}
 
 fe_bodies:

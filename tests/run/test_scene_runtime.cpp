@@ -83,12 +83,13 @@ contacts:
 }
 
 // The grasp scene with the rigid football builds (fingers, drums, pallet, floor, and
-// the football's rigid-rigid pairs with pallet, drums and floor) and its first 50
+// the football's rigid-rigid pairs with pallet, drums and floor) and, without the
+// equilibrium stage (the football placed touching the pallet), its first 50
 // steps put the football's weight onto the pallet's springs without any finger or
 // drum contact (they start away from it): the pallet's impulse balances the
 // football's momentum and weight.
 TEST(SceneRigidContact, GraspSceneWithRigidFootballBuilds) {
-  SceneRuntime rt(load_scene(kLbts, {"football.model=rigid"}));
+  SceneRuntime rt(load_scene(kLbts, {"football.model=rigid", "simulation.equilibrium.enabled=false"}));
   const auto& pairs = rt.simulation().contact().pairs();
   int rigid_rigid = 0;
   for (const auto& d : pairs) rigid_rigid += d.rigid_rigid_pair();
