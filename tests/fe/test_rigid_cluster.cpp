@@ -14,6 +14,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 
 #include "fe/mesh_generators.hpp"
@@ -32,6 +33,27 @@ std::vector<Index> all_nodes(const Mesh& mesh) {
   return out;
 }
 
+// A 10 mm rubber cube (2 x 2 x 2 hexes), every node in one cluster with a 5 g mass
+// 10 mm off its centre and an anisotropic own inertia, spinning at w0 about its centre,
+// initialized.
+std::unique_ptr<Model> spinning_cube_with_offset_mass(const Vec3& w0) {
+  BoxMeshSpec spec;
+  spec.lx = spec.ly = spec.lz = 0.01;
+  spec.nx = spec.ny = spec.nz = 2;
+  auto model = std::make_unique<Model>(make_box_mesh(spec), std::vector<BlockSettings>{BlockSettings{}});
+  const Mesh& mesh = model->mesh();
+  ClusterMass mass;
+  mass.mass = 0.005;
+  mass.offset = Vec3(0.01, 0.003, 0.0);
+  mass.inertia = Vec3(1e-7, 3e-7, 5e-7).asDiagonal();
+  model->add_rigid_cluster(all_nodes(mesh), mass);
+  const Vec3 c(0.005, 0.005, 0.005);
+  for (Index i = 0; i < mesh.num_nodes(); ++i)
+    model->set_initial_velocity(i, w0.cross(Vec3(mesh.x[i], mesh.y[i], mesh.z[i]) - c));
+  model->initialize();
+  return model;
+}
+
 }  // namespace
 
 // A 10 mm rubber cube, every node in one cluster with a 5 g mass 10 mm off its centre
@@ -40,20 +62,10 @@ std::vector<Index> all_nodes(const Mesh& mesh) {
 // free, so L stays L_0 (the moments of the internal forces of a rigid motion vanish to
 // rounding) while w precesses; node distances stay fixed to 1e-12 m.
 TEST(RigidCluster, FreeRotationKeepsAngularMomentum) {
-  BoxMeshSpec spec;
-  spec.lx = spec.ly = spec.lz = 0.01;
-  spec.nx = spec.ny = spec.nz = 2;
-  Model model(make_box_mesh(spec), {BlockSettings{}});
+  const Vec3 w0(5.0, 20.0, -3.0);
+  const std::unique_ptr<Model> spinning = spinning_cube_with_offset_mass(w0);
+  Model& model = *spinning;
   const Mesh& mesh = model.mesh();
-  ClusterMass mass;
-  mass.mass = 0.005;
-  mass.offset = Vec3(0.01, 0.003, 0.0);
-  mass.inertia = Vec3(1e-7, 3e-7, 5e-7).asDiagonal();
-  model.add_rigid_cluster(all_nodes(mesh), mass);
-  const Vec3 w0(5.0, 20.0, -3.0), c(0.005, 0.005, 0.005);
-  for (Index i = 0; i < mesh.num_nodes(); ++i)
-    model.set_initial_velocity(i, w0.cross(Vec3(mesh.x[i], mesh.y[i], mesh.z[i]) - c));
-  model.initialize();
   const RigidCluster& cluster = model.rigid_clusters().front();
   const Vec3 L0 = cluster.angular_momentum();
   const double d0 = (model.position(0) - model.position(mesh.num_nodes() - 1)).norm();
@@ -80,20 +92,9 @@ TEST(RigidCluster, FreeRotationKeepsAngularMomentum) {
 // report's kinetic energy counts the point mass (1/2 (m_nodes + m_p) |v0|^2, its own
 // spin zero), and 500 free steps later the centre has moved by v0 t and L stays 0.
 TEST(RigidCluster, RestartTakesTheNewVelocitiesFromTheCurrentPose) {
-  BoxMeshSpec spec;
-  spec.lx = spec.ly = spec.lz = 0.01;
-  spec.nx = spec.ny = spec.nz = 2;
-  Model model(make_box_mesh(spec), {BlockSettings{}});
+  const std::unique_ptr<Model> spinning = spinning_cube_with_offset_mass(Vec3(5.0, 20.0, -3.0));
+  Model& model = *spinning;
   const Mesh& mesh = model.mesh();
-  ClusterMass mass;
-  mass.mass = 0.005;
-  mass.offset = Vec3(0.01, 0.003, 0.0);
-  mass.inertia = Vec3(1e-7, 3e-7, 5e-7).asDiagonal();
-  model.add_rigid_cluster(all_nodes(mesh), mass);
-  const Vec3 w0(5.0, 20.0, -3.0), c(0.005, 0.005, 0.005);
-  for (Index i = 0; i < mesh.num_nodes(); ++i)
-    model.set_initial_velocity(i, w0.cross(Vec3(mesh.x[i], mesh.y[i], mesh.z[i]) - c));
-  model.initialize();
   for (int n = 0; n < 500; ++n) model.step(model.stable_time_step());
   const RigidCluster& cluster = model.rigid_clusters().front();
   ASSERT_GT(cluster.angular_velocity().norm(), 1.0);

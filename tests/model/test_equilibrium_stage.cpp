@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "src/model/model_error.hpp"
 #include "src/model/scene_model.hpp"
@@ -42,6 +43,17 @@ constexpr double kWeight = 1000 * 0.02 * 0.01 * 0.02 * 9.81;  // N
 
 double normal_force(const SceneModel& m) { return m.simulation().pair_outputs().at(0).normal_force; }
 
+// The smallest and largest normal force over the steps up to `end` (s).
+std::pair<double, double> force_range_until(SceneModel& model, double end) {
+  double low = normal_force(model), high = low;
+  while (model.time() < end) {
+    model.advance(end);
+    low = std::min(low, normal_force(model));
+    high = std::max(high, normal_force(model));
+  }
+  return {low, high};
+}
+
 // After the stage the box carries its weight from the first step (0.5%) and goes on
 // doing so for 0.1 s (2%): no alpha damping on the box, so any energy the stage left
 // would show as the bounce the issue describes (0 to 2 W). The stage's final kinetic
@@ -64,12 +76,7 @@ TEST(EquilibriumStage, BoxRestsOnThePlaneCarryingItsWeight) {
 
   model.advance(1.0);
   EXPECT_NEAR(normal_force(model), kWeight, 0.005 * kWeight);
-  double low = normal_force(model), high = low;
-  while (model.time() < 0.1) {
-    model.advance(0.1);
-    low = std::min(low, normal_force(model));
-    high = std::max(high, normal_force(model));
-  }
+  const auto [low, high] = force_range_until(model, 0.1);
   EXPECT_GT(low, 0.98 * kWeight) << "min " << low << " N, weight " << kWeight << " N";
   EXPECT_LT(high, 1.02 * kWeight) << "max " << high << " N, weight " << kWeight << " N";
 }
@@ -95,12 +102,7 @@ TEST(EquilibriumStage, BoxWithAnOffsetMassRestsCarryingBothWeights) {
   const double weight = kWeight + 0.004 * 9.81;
   model.advance(1.0);
   EXPECT_NEAR(normal_force(model), weight, 0.005 * weight);
-  double low = normal_force(model), high = low;
-  while (model.time() < 0.1) {
-    model.advance(0.1);
-    low = std::min(low, normal_force(model));
-    high = std::max(high, normal_force(model));
-  }
+  const auto [low, high] = force_range_until(model, 0.1);
   EXPECT_GT(low, 0.98 * weight) << "min " << low << " N, weight " << weight << " N";
   EXPECT_LT(high, 1.02 * weight) << "max " << high << " N, weight " << weight << " N";
 }
