@@ -69,6 +69,7 @@ SceneSpec default_spec() {
   probe.sensor->frame = CaptureFrameSpec{};
   s.probes.push_back(probe);
   s.analysis.lift = LiftAnalysisSpec{};
+  s.analysis.rest = RestAnalysisSpec{};
   return s;
 }
 
