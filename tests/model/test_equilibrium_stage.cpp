@@ -54,6 +54,16 @@ std::pair<double, double> force_range_until(SceneModel& model, double end) {
   return {low, high};
 }
 
+// At rest from t = 0: the first step's normal force within 0.5% of `weight`, and
+// within 2% over every step to 0.1 s.
+void expect_rests_carrying(SceneModel& model, double weight) {
+  model.advance(1.0);
+  EXPECT_NEAR(normal_force(model), weight, 0.005 * weight);
+  const auto [low, high] = force_range_until(model, 0.1);
+  EXPECT_GT(low, 0.98 * weight) << "min " << low << " N, weight " << weight << " N";
+  EXPECT_LT(high, 1.02 * weight) << "max " << high << " N, weight " << weight << " N";
+}
+
 // After the stage the box carries its weight from the first step (0.5%) and goes on
 // doing so for 0.1 s (2%): no alpha damping on the box, so any energy the stage left
 // would show as the bounce the issue describes (0 to 2 W). The stage's final kinetic
@@ -74,11 +84,7 @@ TEST(EquilibriumStage, BoxRestsOnThePlaneCarryingItsWeight) {
   EXPECT_EQ(model.time(), 0.0);
   EXPECT_EQ(model.simulation().step_count(), 0);
 
-  model.advance(1.0);
-  EXPECT_NEAR(normal_force(model), kWeight, 0.005 * kWeight);
-  const auto [low, high] = force_range_until(model, 0.1);
-  EXPECT_GT(low, 0.98 * kWeight) << "min " << low << " N, weight " << kWeight << " N";
-  EXPECT_LT(high, 1.02 * kWeight) << "max " << high << " N, weight " << kWeight << " N";
+  expect_rests_carrying(model, kWeight);
 }
 
 // The box carrying a 4 g mass 5 mm above its top face (a rigid cluster with the top
@@ -100,11 +106,7 @@ TEST(EquilibriumStage, BoxWithAnOffsetMassRestsCarryingBothWeights) {
   EXPECT_TRUE(model.equilibrium()->converged);
   EXPECT_LE(model.equilibrium()->final_kinetic, 1e-4 * model.equilibrium()->peak_kinetic);
   const double weight = kWeight + 0.004 * 9.81;
-  model.advance(1.0);
-  EXPECT_NEAR(normal_force(model), weight, 0.005 * weight);
-  const auto [low, high] = force_range_until(model, 0.1);
-  EXPECT_GT(low, 0.98 * weight) << "min " << low << " N, weight " << weight << " N";
-  EXPECT_LT(high, 1.02 * weight) << "max " << high << " N, weight " << weight << " N";
+  expect_rests_carrying(model, weight);
 }
 
 // The same box without the stage bounces: the force leaves the 2% band (the test
