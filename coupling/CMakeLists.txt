@@ -6,6 +6,7 @@ add_library(cosim_coupling STATIC
   convex_contact.cpp
   cosimulation.cpp
   friction.cpp
+  rolling_resistance.cpp
   surface_samples.cpp
   world_rigid_system.cpp)
 target_include_directories(cosim_coupling PUBLIC ${PROJECT_SOURCE_DIR})

@@ -30,6 +30,9 @@ void ContactParameters::validate(const std::string& prefix) const {
   require(std::isfinite(search_depth_factor) && search_depth_factor > 0.0, prefix + ".search_depth_factor",
           "must be > 0");
   friction.validate(prefix + ".friction");
+  require(std::isfinite(rolling_resistance) && rolling_resistance >= 0.0, prefix + ".rolling_resistance_m",
+          "must be >= 0 m");
+  require(std::isfinite(rolling_band) && rolling_band > 0.0, prefix + ".rolling_band_rad_s", "must be > 0 rad/s");
 }
 
 void RigidRigidParameters::validate(const std::string& prefix) const {
@@ -214,6 +217,8 @@ int ContactSolver::add_pair(const ContactPairDefinition& d) {
   require(d.a.kind == BodyRef::Kind::Fe || d.b.kind == BodyRef::Kind::Rigid, prefix + ".a",
           "the first body of a pair must be an FE body, or both must be rigid");
   if (d.rigid_rigid_pair()) d.rigid_rigid.validate(prefix);
+  require(!(d.parameters.rolling_resistance > 0.0 && d.rigid_rigid_pair()), prefix + ".rolling_resistance_m",
+          "rolling resistance needs an FE body in the pair (rigid-rigid pairs: not modelled)");
   definitions_.push_back(d);
   return static_cast<int>(definitions_.size()) - 1;
 }
@@ -238,6 +243,10 @@ void ContactSolver::initialize() {
               prefix,
               "rigid bodies " + rigid_->body_name(d.a.index) + " and " + rigid_->body_name(d.b.index) +
                   " are both static or kinematic: neither can respond to their contact");
+    if (d.parameters.rolling_resistance > 0.0 && rigid)
+      require(rigid_->motion(d.b.index) != RigidMotion::Dynamic, prefix + ".rolling_resistance_m",
+              "rolling resistance against the dynamic rigid body " + rigid_->body_name(d.b.index) +
+                  " is not modelled (only against FE, static or kinematic bodies)");
     const std::pair<int, int> key = std::minmax(a, b);
     require(std::find(seen.begin(), seen.end(), key) == seen.end(), prefix,
             "the two bodies already have a contact definition");
@@ -325,6 +334,21 @@ void ContactSolver::initialize() {
   pass_nodes_.reserve(capacity);
   pass_pairs_.reserve(1024);
   outputs_.assign(definitions_.size(), ContactPairOutput{});
+  // Rolling resistance puts a torque on its FE bodies' every node (rolling_resistance.cpp).
+  rolling_.assign(definitions_.size(), RollingPair{});
+  any_rolling_ = false;
+  rigid_torques_.reserve(2 * definitions_.size());
+  for (std::size_t p = 0; p < definitions_.size(); ++p) {
+    const ContactPairDefinition& d = definitions_[p];
+    if (!(d.parameters.rolling_resistance > 0.0)) continue;
+    rolling_[p].enabled = any_rolling_ = true;
+    for (const BodyRef& ref : {d.a, d.b}) {
+      if (ref.kind != BodyRef::Kind::Fe) continue;
+      FeBody& body = fe_[static_cast<std::size_t>(ref.index)];
+      body.touched.reserve(static_cast<std::size_t>(body.model->num_nodes()));
+      body.velocity_before.reserve(static_cast<std::size_t>(body.model->num_nodes()));
+    }
+  }
   initialized_ = true;
 }
 
@@ -677,6 +701,7 @@ void ContactSolver::apply_forces(double dt, double dt_avg) {
   const int nfe = num_fe_bodies();
   for (ContactPairOutput& o : outputs_) o = ContactPairOutput{};
   rigid_forces_.clear();
+  rigid_torques_.clear();
   energy_.penalty = energy_.stick = 0.0;
   step_friction_ = 0.0;
 
@@ -765,6 +790,7 @@ void ContactSolver::apply_forces(double dt, double dt_avg) {
     o.max_penetration = std::max(o.max_penetration, -c.gap);
     o.min_time_step = std::min(o.min_time_step, contact_critical_step(c.stiffness, c.mass, params.damping_ratio));
   }
+  if (any_rolling_) apply_rolling_resistance(dt);
 
   for (FeBody& b : fe_) {
     auto& f = b.model->coupling_forces();
@@ -794,6 +820,7 @@ void ContactSolver::accumulate_work(double dt_avg) {
     }
     d_damp += -c.damping_force * v_rel.dot(c.normal) * dt_avg;
   }
+  if (any_rolling_) accumulate_rolling_work(dt_avg, d_damp, w_rigid, w_driven);
   for (FeBody& b : fe_) {
     for (std::size_t k = 0; k < b.touched.size(); ++k) {
       const fe::Index n = b.touched[k];

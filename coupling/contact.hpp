@@ -110,6 +110,11 @@ struct ContactParameters {
   double tangential_stiffness_ratio = 1.0;  // k_t / k (-), > 0 (LS-DYNA uses k_t = k)
   double search_depth_factor = 0.5;         // FE-FE search depth over the master element thickness V / A
   FrictionLaw friction;
+  // Rolling resistance of the pair (coupling/rolling_resistance.cpp): the length eta
+  // (m) of the moment eta N, >= 0, 0 = none (today's contact exactly); and the rolling
+  // rate (rad/s, > 0) below which the moment is viscous, eta N w / w_band.
+  double rolling_resistance = 0.0;
+  double rolling_band = 0.01;
   void validate(const std::string& prefix) const;
 };
 
@@ -207,6 +212,7 @@ struct ContactPairOutput {
   Vec3 force_on_a = Vec3::Zero();                                  // resultant contact force on body a (N)
   double max_penetration = 0.0;                                    // max(-g) (m)
   double min_time_step = std::numeric_limits<double>::infinity();  // min dt_c with damping (s)
+  double rolling_moment = 0.0;                                     // |M| of the rolling resistance on a (N m)
 };
 
 // Contact energies (J), reported at t_n like fe::EnergyReport: stored energies at
@@ -340,6 +346,34 @@ class ContactSolver {
     std::int32_t body;
     Vec3 force, point, velocity_before;
   };
+  struct RigidTorque {  // a rolling-resistance torque put on a rigid body this step
+    std::int32_t body;
+    Vec3 torque, angular_before;
+  };
+  // Rolling resistance of one definition this step (coupling/rolling_resistance.cpp).
+  struct RollingPair {
+    bool enabled = false;              // eta > 0
+    Vec3 moment = Vec3::Zero();        // on a (N m)
+    Vec3 normal = Vec3::Zero();        // the pair's mean contact normal, towards a
+    Vec3 rate_before = Vec3::Zero();   // rolling rate at t_{n-1/2} (rad/s)
+    double normal_force = 0.0;         // sums over the step's active contacts
+    Vec3 normal_sum = Vec3::Zero(), point_sum = Vec3::Zero();
+    int contacts = 0;
+  };
+  // Rotation of a pair's body: FE bodies' mean rigid motion (fe::nodal_rigid_body),
+  // static or kinematic rigid bodies' own.
+  struct BodyRotation {
+    Vec3 angular = Vec3::Zero(), centre = Vec3::Zero();
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+    double mass = 0.0;
+    bool fe = false, invertible = false;
+  };
+  BodyRotation body_rotation(const BodyRef& ref) const;
+  void add_body_torque(const BodyRef& ref, const BodyRotation& rotation, const Vec3& torque);
+  void apply_rolling_resistance(double dt);
+  // Contributions of the step's rolling resistance to the works: its dissipation and
+  // its torques' work on rigid bodies, at the mid-step rates.
+  void accumulate_rolling_work(double dt_avg, double& dissipated, double& work_rigid, double& work_driven);
 
   void narrow_rigid(int pair, int slave, int rigid_body, const std::vector<CandidatePair>& candidates);
   void narrow_fe(int pair, int slave, int master, const std::vector<CandidatePair>& candidates);
@@ -362,6 +396,9 @@ class ContactSolver {
 
   std::vector<ActiveContact> contacts_, previous_;
   std::vector<RigidForce> rigid_forces_;
+  std::vector<RigidTorque> rigid_torques_;
+  std::vector<RollingPair> rolling_;  // per definition
+  bool any_rolling_ = false;
   std::vector<ContactPairOutput> outputs_;
   std::vector<std::int32_t> pass_nodes_;                           // slave boundary nodes seen in a pass
   std::vector<std::pair<std::int32_t, std::int32_t>> pass_pairs_;  // (master patch, slave patch)

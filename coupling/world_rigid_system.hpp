@@ -40,7 +40,9 @@ class WorldRigidSystem final : public RigidSystem {
   // rigid::World's shape; its frame is the body frame.
   ShapeInstance shape_instance(std::size_t body) const override { return {&world_.shape(id(body)), pose(body)}; }
   void add_force_at_point(std::size_t body, const Vec3& force, const Vec3& world_point) override;
-  void add_torque(std::size_t body, const Vec3& torque) override { world_.add_torque(id(body), torque); }
+  void add_torque(std::size_t body, const Vec3& torque) override {
+    if (!held_) world_.add_torque(id(body), torque);  // held at rest: the hold takes it
+  }
   bool driven(std::size_t body) const override { return world_.driven(id(body)); }
   void advance_drives(double dt) override { world_.advance_drives(dt); }
   void set_kinematics(double time) override;

@@ -15,6 +15,7 @@
 
 #include "fe/error.hpp"
 #include "fe/model.hpp"
+#include "fe/nodal_rigid_body.hpp"
 
 namespace cosim::fe {
 
@@ -311,7 +312,9 @@ void Model::restart_clock(const std::array<std::vector<double>, 3>& velocities) 
   reset_energy_report();  // the report of initialize(), from the relaxed state
 }
 
-RigidVelocity mean_rigid_velocity(const Model& model) {
+RigidVelocity mean_rigid_velocity(const Model& model) { return nodal_rigid_body(model).velocity; }
+
+NodalRigidBody nodal_rigid_body(const Model& model) {
   const auto& x = model.positions();
   const auto& v = model.velocities();
   const std::vector<double>& m = model.nodal_mass();
@@ -323,11 +326,12 @@ RigidVelocity mean_rigid_velocity(const Model& model) {
     centre += m[i] * Vec3(x[0][i], x[1][i], x[2][i]);
     momentum += m[i] * Vec3(v[0][i], v[1][i], v[2][i]);
   }
-  RigidVelocity out;
+  NodalRigidBody out;
   if (!(total > 0.0)) return out;
+  out.mass = total;
   centre /= total;
-  out.centre = centre;
-  out.linear = momentum / total;
+  out.velocity.centre = centre;
+  out.velocity.linear = momentum / total;
   // L_cm = sum m r x v, I_cm = sum m (|r|^2 1 - r r^T), r = x - x_cm.
   Vec3 angular_momentum = Vec3::Zero();
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
@@ -336,9 +340,11 @@ RigidVelocity mean_rigid_velocity(const Model& model) {
     angular_momentum += m[i] * r.cross(Vec3(v[0][i], v[1][i], v[2][i]));
     inertia += m[i] * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
   }
+  out.inertia = inertia;
   const double scale = inertia.trace();
   if (!(scale > 0.0) || std::abs(inertia.determinant()) < 1e-12 * scale * scale * scale) return out;
-  out.angular = inertia.inverse() * angular_momentum;
+  out.invertible = true;
+  out.velocity.angular = inertia.inverse() * angular_momentum;
   return out;
 }
 

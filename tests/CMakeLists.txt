@@ -82,6 +82,7 @@ target_link_libraries(test_scene PRIVATE yaml-cpp)
 cosim_app_test_suite(model cosim_model
   model/test_equilibrium_stage.cpp
   model/test_fe_mesh_builder.cpp
+  model/test_rolling_resistance.cpp
   model/test_scene_model.cpp
 )
 cosim_app_test_suite(run cosim_run

@@ -346,6 +346,8 @@ SceneModel::SceneModel(const SceneSpec& spec) : spec_(spec) {
     }
     d.parameters.penalty_scale = cs.penalty_scale;
     d.parameters.damping_ratio = cs.damping_ratio;
+    d.parameters.rolling_resistance = cs.rolling_resistance_m;
+    d.parameters.rolling_band = cs.rolling_band_rad_s;
     d.parameters.friction = {cs.mu_static, cs.mu_dynamic, cs.decay,
                              cs.friction_convention == FrictionConvention::LsDyna
                                  ? coupling::FrictionConvention::LsDyna

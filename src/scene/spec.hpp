@@ -444,6 +444,9 @@ struct ContactSpec {
   double penalty_scale = 0.1;
   double damping_ratio = 0.0;
   double thickness_m = 0.0;
+  // Rolling resistance (coupling/rolling_resistance.cpp): limit moment eta N; 0: none.
+  double rolling_resistance_m = 0.0;
+  double rolling_band_rad_s = 0.01;
   // Rigid-rigid pairs (coupling::RigidRigidParameters): k_i = K_f A_i per sample
   // (sampled), the pair's k shared by its manifold points (narrow_phase).
   double sample_spacing_m = 0.004;
