@@ -124,6 +124,15 @@ parameters:
   # --set football.prony_g=0 gives the undamped football of the earlier grasp results.
   football.prony_g: 0.5
   football.prony_tau_s: 0.002
+  # Rolling resistance on the pallet (reading 9, coupling/rolling_resistance.cpp): set
+  # down tilted after release, the football rocks about its contact line with a 0.46 s
+  # period; the Prony term (tuned to the 5 to 10 ms impact) takes 7% a cycle of that
+  # and contact damping nothing (README: Starting from rest). A viscoelastic body rolls
+  # against a moment eta N with eta of the order of the loss tangent times the contact
+  # half-length (K. L. Johnson, Contact Mechanics, 1985, sec. 9.2): tan(delta) 0.35 of
+  # reading 8 and a 20 to 25 mm half-length give eta = 8 mm. Our reading, not the
+  # paper's. 0 gives the earlier contact exactly.
+  football.rolling_resistance_m: 0.008
   football.alpha: 0
   football.divisions: 10
   football.rigid_damping: 0.5     # rigid football: contact damping ratio on the pallet (its only damping)
@@ -288,7 +297,7 @@ contacts:
   - {name: D, pair: [finger_D, football], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}"}
   - {name: E, pair: [finger_E, football], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}"}
   - {name: pallet, pair: [football, pallet], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}",
-     when: "${football.model} == deformable"}
+     rolling_resistance_m: "${football.rolling_resistance_m}", when: "${football.model} == deformable"}
   - {name: pallet, pair: [football, pallet], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}",
      damping_ratio: "${football.rigid_damping}", when: "${football.model} == rigid"}
   - {name: drum_upper, pair: [football, drum_upper], mu_static: "${friction.static}", mu_dynamic: "${friction.dynamic}"}
