@@ -614,16 +614,11 @@ void visit(A& a, ContactSpec& c, SceneNames& names) {
   a.field("thickness_m", c.thickness_m, Meta("m", "contact thickness (gap at which contact starts)").ge(0));
   const bool rigid_rigid = names.rigid_pair(c.pair);
   a.field("rolling_resistance_m", c.rolling_resistance_m,
-          Meta("m",
-               "rolling resistance length eta: a moment eta N resists the pair's relative rolling (the "
-               "rolling resistance coefficient times the rolling radius; Ai et al. 2011, Chrono SMC); 0: none")
-              .ge(0)
-              .only_for(!rigid_rigid, "pairs with an FE body"));
+          Meta("m", "rolling resistance length eta: a moment eta N against the pair's relative rolling; 0: none")
+              .ge(0).only_for(!rigid_rigid, "pairs with an FE body"));
   a.field("rolling_band_rad_s", c.rolling_band_rad_s,
-          Meta("rad/s", "rolling rate below which the rolling moment is viscous, eta N w / w_band (with "
-                        "rolling_resistance_m > 0; Karnopp's band)")
-              .gt(0)
-              .only_for(!rigid_rigid, "pairs with an FE body"));
+          Meta("rad/s", "rolling rate below which the rolling moment is viscous (eta N w / w_band)")
+              .gt(0).only_for(!rigid_rigid, "pairs with an FE body"));
   a.field("sample_spacing_m", c.sample_spacing_m,
           Meta("m", "spacing of the points sampled on the slave body's surface")
               .gt(0)
