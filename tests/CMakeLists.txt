@@ -104,6 +104,7 @@ cosim_app_test_suite(io cosim_io
 cosim_app_test_suite(studies cosim_studies
   studies/test_damping.cpp
   studies/test_impulse_preset.cpp
+  studies/test_least_squares.cpp
   studies/test_modal.cpp
   studies/test_ring_down.cpp
   studies/test_timestep.cpp

@@ -20,8 +20,8 @@
 #include "src/scene/parser.hpp"
 #include "src/scene/records_file.hpp"
 #include "src/scene/sweep_grid.hpp"
+#include "src/studies/least_squares.hpp"
 #include "src/studies/measured_record.hpp"
-#include "src/studies/nelder_mead.hpp"
 #include "src/studies/study_input.hpp"
 
 namespace cosim::app::diagnosis {
@@ -98,6 +98,28 @@ double rss_of(const Outcome& o, const std::vector<std::string>& roles) {
   double sum = 0.0;
   for (const std::string& r : roles) sum += rss_of(o, r);
   return sum;
+}
+
+// Residual vectors (simulated - measured, the roles' compared components stacked) of
+// a batch's outcomes; none for a failed candidate.
+std::vector<std::optional<Eigen::VectorXd>> residuals_of(const std::vector<Outcome>& outcomes,
+                                                         const std::vector<std::string>& roles) {
+  std::vector<std::optional<Eigen::VectorXd>> out;
+  for (const Outcome& o : outcomes)
+    out.push_back(o.ok ? std::optional<Eigen::VectorXd>(stacked(o, roles, false) - stacked(o, roles, true))
+                       : std::nullopt);
+  return out;
+}
+
+// The fits' Levenberg-Marquardt settings: `budget` candidates; as many trial steps per
+// iteration as the workers take at once beside a candidate's `roles` records (one job
+// each), so that a trial never waits for a free worker.
+LeastSquaresOptions least_squares_options(int budget, int jobs, std::size_t roles) {
+  LeastSquaresOptions l;
+  l.max_evaluations = budget;
+  l.difference_step = 0.03;
+  l.trial_steps = std::max(1, jobs / static_cast<int>(std::max<std::size_t>(roles, 1)));
+  return l;
 }
 
 // Runs candidates as `cosim diagnose evaluate` jobs, caching them by their arguments.
@@ -337,13 +359,16 @@ Json diagnose(const DiagnoseOptions& o) {
       for (std::size_t i = 0; i < u.size(); ++i) v.push_back(value_at(lib.calibrate[i], u[i]));
       return v;
     };
-    auto f = [&](const std::vector<double>& u) {
-      return rss_of(runner.run_one({calibration_set(values_of(u)), {"calibrate"}}), "calibrate");
-    };
     std::vector<double> u0;
     for (const EffectParameter& p : lib.calibrate) u0.push_back(unit_of(p, p.baseline));
-    const std::vector<double> best = minimize_in_unit_box(
-        f, u0, [&] { return runner.runs() - before < o.max_calibration_runs; }, 4 * o.max_calibration_runs);
+    const LeastSquaresResult fit = least_squares_in_unit_box(
+        [&](const std::vector<std::vector<double>>& points) {
+          std::vector<Candidate> batch;
+          for (const std::vector<double>& u : points) batch.push_back({calibration_set(values_of(u)), {"calibrate"}});
+          return residuals_of(runner.run(batch), {"calibrate"});
+        },
+        u0, least_squares_options(o.max_calibration_runs, o.jobs, 1));
+    const std::vector<double>& best = fit.x;
     calibrated = values_of(best);
     const Outcome c = runner.run_one({calibration_set(calibrated), {"calibrate"}});
     if (!c.ok) throw StudyError("calibration: the calibrated baseline's run failed: " + c.failure);
@@ -371,11 +396,12 @@ Json diagnose(const DiagnoseOptions& o) {
   const Eigen::VectorXd sim0 = stacked(base_fit, fit_roles, false), meas = stacked(base_fit, fit_roles, true);
   const Eigen::VectorXd residual = meas - sim0;
   std::vector<Candidate> screen;
-  std::vector<double> steps;
+  std::vector<double> steps, unit_steps;  // each candidate's step in value and in unit coordinates
   for (std::size_t i = 0; i < lib.calibrate.size(); ++i) {
     std::vector<double> v = calibrated;
     v[i] = perturbed(lib.calibrate[i], calibrated[i], o.screen_step);
     steps.push_back(v[i] - calibrated[i]);
+    unit_steps.push_back(unit_of(lib.calibrate[i], v[i]) - unit_of(lib.calibrate[i], calibrated[i]));
     screen.push_back({calibration_set(v), fit_roles});
   }
   auto effect_set = [&](const Effect& e, const std::vector<double>& calibration, double v0) {
@@ -389,6 +415,7 @@ Json diagnose(const DiagnoseOptions& o) {
   for (const Effect& e : lib.effects) {
     const double v0 = perturbed(e.parameters[0], e.parameters[0].baseline, o.screen_step);
     steps.push_back(v0 - e.parameters[0].baseline);
+    unit_steps.push_back(unit_of(e.parameters[0], v0) - unit_of(e.parameters[0], e.parameters[0].baseline));
     screen.push_back({effect_set(e, calibrated, v0), fit_roles});
   }
   log("screening " + std::to_string(lib.effects.size()) + " effects (" + std::to_string(screen.size()) +
@@ -413,6 +440,22 @@ Json diagnose(const DiagnoseOptions& o) {
     return rank ? Eigen::VectorXd(x - Q * (Q.transpose() * x)) : x;
   };
   const Eigen::VectorXd pr = project(residual);
+  // The model's Jacobian in unit coordinates from the screening's signatures (no runs):
+  // the columns of the screened candidates `first` (effects' indices into `screened`),
+  // then the calibrated parameters'; none where a signature is missing.
+  auto unit_jacobian = [&](const std::vector<std::size_t>& first) -> std::optional<Eigen::MatrixXd> {
+    std::vector<std::size_t> columns = first;
+    for (std::size_t i = 0; i < k; ++i) columns.push_back(i);
+    Eigen::MatrixXd J(residual.size(), static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const std::size_t j = columns[c];
+      const auto s = signature(screened[j], steps[j]);
+      if (!s || !(unit_steps[j] != 0.0)) return std::nullopt;
+      J.col(static_cast<Eigen::Index>(c)) = *s * (steps[j] / unit_steps[j]);
+    }
+    if (!J.allFinite()) return std::nullopt;
+    return J;
+  };
   struct Screen {
     std::size_t effect = 0;
     double score = 0.0;
@@ -472,21 +515,12 @@ Json diagnose(const DiagnoseOptions& o) {
       calibration.clear();
       for (std::size_t i = 0; i < k; ++i) calibration.push_back(value_at(lib.calibrate[i], u[i + 1]));
     };
-    std::vector<std::pair<double, double>> evaluated;  // (value, rss)
-    const int before = runner.runs();
-    auto f = [&](const std::vector<double>& u) {
-      double value;
-      std::vector<double> calibration;
-      point(u, value, calibration);
-      const double rss = rss_of(runner.run_one({effect_set(e, calibration, value), fit_roles}), fit_roles);
-      evaluated.emplace_back(value, rss);
-      return rss;
-    };
     // Start from the Gauss-Newton step of the screening's signatures: the least-squares
     // [dc, dp] of r ~ S_c dc + s_e dp, clamped into the ranges (no extra runs).
     std::vector<double> u0{unit_of(p, perturbed(p, p.baseline, o.screen_step))};
     for (std::size_t i = 0; i < k; ++i) u0.push_back(unit_of(lib.calibrate[i], calibrated[i]));
-    if (const auto s_e = signature(screened[k + order[t]], steps[k + order[t]])) {
+    const std::optional<Eigen::VectorXd> s_e = signature(screened[k + order[t]], steps[k + order[t]]);
+    if (s_e) {
       Eigen::MatrixXd A(residual.size(), static_cast<Eigen::Index>(k + 1));
       A.leftCols(static_cast<Eigen::Index>(k)) = Sc;
       A.col(static_cast<Eigen::Index>(k)) = *s_e;
@@ -501,24 +535,55 @@ Json diagnose(const DiagnoseOptions& o) {
         }
       }
     }
-    const std::vector<double> best_u = minimize_in_unit_box(
-        f, u0, [&] { return (runner.runs() - before) < o.fit_runs * static_cast<int>(fit_roles.size()); },
-        4 * o.fit_runs);
+    // Levenberg-Marquardt (src/studies/least_squares.hpp) from there, its model's
+    // Jacobian the screening's signatures in unit coordinates (no extra runs), which the
+    // fit's own steps then update.
+    LeastSquaresOptions options = least_squares_options(o.fit_runs, o.jobs, fit_roles.size());
+    options.initial_jacobian = unit_jacobian({k + order[t]});
+    const LeastSquaresResult result = least_squares_in_unit_box(
+        [&](const std::vector<std::vector<double>>& points) {
+          std::vector<Candidate> batch;
+          for (const std::vector<double>& u : points) {
+            double value;
+            std::vector<double> calibration;
+            point(u, value, calibration);
+            batch.push_back({effect_set(e, calibration, value), fit_roles});
+          }
+          return residuals_of(runner.run(batch), fit_roles);
+        },
+        u0, options);
+    const std::vector<double>& best_u = result.x;
     Fit fit;
     fit.effect = order[t];
     point(best_u, fit.value, fit.calibration);
     fit.set = effect_set(e, fit.calibration, fit.value);
-    const Outcome best = runner.run_one({fit.set, fit_roles});
+    const Outcome best = runner.run_one({fit.set, fit_roles});  // cached
     fit.rss = rss_of(best, fit_roles);
     fit.rss_diagnose = rss_of(best, "diagnose");
-    fit.runs = static_cast<int>(evaluated.size());
-    // Interval: the evaluated values within the likelihood-ratio threshold (chi2_1(0.95) = 3.841).
-    const double threshold = fit.rss * (1.0 + 3.841 / std::max(1.0, n_eff - 1.0));
+    fit.runs = result.evaluations;
+    // Interval: the values whose RSS, the other parameters re-fitted, stays within the
+    // likelihood-ratio threshold RSS_min (1 + chi2_1(0.95) / (n_eff - 1)), chi2_1(0.95) =
+    // 3.841: on the fit's quadratic model RSS = RSS_min + du^2 / C_00, C = (J^T J)^-1
+    // (the profile of a Gauss-Newton model), together with every evaluated value inside it.
+    const double allowance = 3.841 / std::max(1.0, n_eff - 1.0);
+    const double threshold = fit.rss * (1.0 + allowance);
     fit.low = fit.high = fit.value;
-    for (const auto& [value, rss] : evaluated)
+    if (result.jacobian.size() > 0) {
+      const Eigen::MatrixXd A = result.jacobian.transpose() * result.jacobian;
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+      if (lu.isInvertible()) {
+        const double c00 = lu.inverse()(0, 0);
+        if (c00 > 0.0 && std::isfinite(fit.rss)) {
+          const double du = std::sqrt(allowance * fit.rss * c00);
+          fit.low = std::min(fit.low, value_at(p, best_u[0] - du));
+          fit.high = std::max(fit.high, value_at(p, best_u[0] + du));
+        }
+      }
+    }
+    for (const auto& [u, rss] : result.evaluated)
       if (rss <= threshold) {
-        fit.low = std::min(fit.low, value);
-        fit.high = std::max(fit.high, value);
+        fit.low = std::min(fit.low, value_at(p, u[0]));
+        fit.high = std::max(fit.high, value_at(p, u[0]));
       }
     fit.shrinkage =
         std::isfinite(fit.rss_diagnose) && rss_diag0 > 0.0 ? 1.0 - std::sqrt(fit.rss_diagnose / rss_diag0) : 0.0;
@@ -569,12 +634,16 @@ Json diagnose(const DiagnoseOptions& o) {
     std::vector<double> u0{unit_of(a.parameters[0], fits[0].value), unit_of(b.parameters[0], b.parameters[0].baseline)};
     for (std::size_t i = 0; i < k; ++i) u0.push_back(unit_of(lib.calibrate[i], fits[0].calibration[i]));
     const int before = runner.runs();
-    const std::vector<double> best_u = minimize_in_unit_box(
-        [&](const std::vector<double>& u) {
-          return rss_of(runner.run_one({pair_set(u), fit_roles}), fit_roles);
-        },
-        u0, [&] { return (runner.runs() - before) < o.fit_pair_runs * static_cast<int>(fit_roles.size()); },
-        4 * o.fit_pair_runs);
+    LeastSquaresOptions options = least_squares_options(o.fit_pair_runs, o.jobs, fit_roles.size());
+    options.initial_jacobian = unit_jacobian({k + fits[0].effect, k + fits[1].effect});
+    const std::vector<double> best_u = least_squares_in_unit_box(
+                                           [&](const std::vector<std::vector<double>>& points) {
+                                             std::vector<Candidate> batch;
+                                             for (const auto& u : points) batch.push_back({pair_set(u), fit_roles});
+                                             return residuals_of(runner.run(batch), fit_roles);
+                                           },
+                                           u0, options)
+                                           .x;
     PairFit fit;
     fit.effects = {fits[0].effect, fits[1].effect};
     fit.values = {value_at(a.parameters[0], best_u[0]), value_at(b.parameters[0], best_u[1])};

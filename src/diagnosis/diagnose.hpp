@@ -12,8 +12,9 @@
 // compared samples of |d_sim - d_meas|^2 (each record aligned in time on its own).
 //
 //  1. Calibrate the library's `calibrate` parameters on the calibration records:
-//     Nelder-Mead on the unit box (log or linear per parameter, src/studies/
-//     nelder_mead.hpp), at most `max_calibration_runs` runs.
+//     bounded Levenberg-Marquardt on the unit box (log or linear per parameter,
+//     src/studies/least_squares.hpp: each iteration's runs go to the workers as one
+//     batch), at most `max_calibration_runs` candidates.
 //  2. Where: the calibrated baseline on the diagnosed and held-out records: each
 //     record's gap (windows, bands, features, noise, onset: src/diagnosis/gap.hpp).
 //  3. Which: the signature of each effect parameter and each calibrated parameter, a
@@ -28,13 +29,15 @@
 //     effects whose projected signatures have |cos| > `collinear_cosine` are reported
 //     as indistinguishable on these records.
 //  4. Fit the `fit_top` best-screened effects one at a time with the full simulator:
-//     their first parameter and the calibrated parameters together (Nelder-Mead,
-//     `fit_runs` candidates, started from the Gauss-Newton step of the screening's
-//     signatures) on the calibration and diagnosed records; the interval is
-//     the range of evaluated values whose RSS stays below RSS_min (1 + chi2_1(0.95) /
-//     (n_eff - 1)), n_eff the residual's AR(1) effective sample count.
+//     their first parameter and the calibrated parameters together (Levenberg-
+//     Marquardt, at most `fit_runs` candidates, started from the Gauss-Newton step of
+//     the screening's signatures, which are also its first Jacobian) on the
+//     calibration and diagnosed records; the interval is the range of values whose
+//     RSS, the others re-fitted, stays below RSS_min (1 + chi2_1(0.95) / (n_eff - 1))
+//     on the fit's quadratic model (and every evaluated value below it), n_eff the
+//     residual's AR(1) effective sample count.
 //     Then the two best-fitting effects together (both first parameters and the
-//     calibrated ones, `fit_pair_runs` candidates from the single fits): `pair`.
+//     calibrated ones, at most `fit_pair_runs` candidates from the single fits): `pair`.
 //  5. How much: RMS gap before and after, per record and role; shrinkage
 //     1 - rms_after / rms_before on the diagnosed and (run for each fitted effect) on
 //     the held-out records.

@@ -5,6 +5,7 @@ add_library(cosim_studies STATIC
   impulse_preset.cpp
   measured_record.cpp
   modal.cpp
+  least_squares.cpp
   nelder_mead.cpp
   record_comparison.cpp
   ring_down.cpp
