@@ -54,7 +54,10 @@ description: >-
 parameters:
   football.model: deformable      # deformable (FE, 500 hexes) | rigid (Bullet)
   finger.model: SM-A              # default finger model: SM-A | SM-B | SM-C | DM
-  finger.section_map: elliptical-grid  # graded: the section graded ring by ring, step 1.24x (README)
+  # The fingers' section grid: graded (the recipe's boundary, the inner rings graded: the
+  # smallest cell's step 1.24 times the elliptical grid's, the grasp within 1% of it,
+  # README) or elliptical-grid (the recipes' own, as Table 5 is reproduced).
+  finger.section_map: graded
   A.model: ${finger.model}
   B.model: ${finger.model}
   C.model: ${finger.model}
