@@ -19,6 +19,18 @@ Eigen::VectorXd as_vector(const std::vector<double>& u) {
   return Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
 }
 
+// The index of the residual below `rss` with the smallest |r|^2 and the right length;
+// rs.size() when none is.
+std::size_t best_below(const std::vector<std::optional<Eigen::VectorXd>>& rs, Eigen::Index length, double rss) {
+  std::size_t best = rs.size();
+  for (std::size_t i = 0; i < rs.size(); ++i)
+    if (rs[i] && rs[i]->size() == length && rs[i]->squaredNorm() < rss) {
+      best = i;
+      rss = rs[i]->squaredNorm();
+    }
+  return best;
+}
+
 }  // namespace
 
 LeastSquaresResult least_squares_in_unit_box(const BatchResiduals& residuals, std::vector<double> x0,
@@ -76,17 +88,10 @@ LeastSquaresResult least_squares_in_unit_box(const BatchResiduals& residuals, st
     }
     // A difference point better than x becomes the iterate: J holds its secant exactly
     // (the column through it), so the model stays consistent and no run is wasted.
-    std::size_t best = points.size();
-    double best_rss = out.rss;
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (rs[i] && rs[i]->size() == r_at.size() && rs[i]->squaredNorm() < best_rss) {
-        best = i;
-        best_rss = rs[i]->squaredNorm();
-      }
-    if (best < points.size()) {
+    if (const std::size_t best = best_below(rs, r_at.size(), out.rss); best < points.size()) {
       x = as_vector(points[best]);
       r = *rs[best];
-      out.rss = best_rss;
+      out.rss = r.squaredNorm();
       out.x = points[best];
     }
     return J;
@@ -129,13 +134,7 @@ LeastSquaresResult least_squares_in_unit_box(const BatchResiduals& residuals, st
     }
     if (points.empty()) break;
     const auto rs = evaluate(points);
-    std::size_t best = points.size();
-    double best_rss = out.rss;
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (rs[i] && rs[i]->size() == r.size() && rs[i]->squaredNorm() < best_rss) {
-        best = i;
-        best_rss = rs[i]->squaredNorm();
-      }
+    const std::size_t best = best_below(rs, r.size(), out.rss);
     if (best == points.size()) {
       // The model failed. Steps already shorter than the tolerance: x is the minimiser
       // as far as runs can tell. Otherwise a Broyden model is refreshed from
@@ -157,7 +156,7 @@ LeastSquaresResult least_squares_in_unit_box(const BatchResiduals& residuals, st
     }
     const Eigen::VectorXd x_new = as_vector(points[best]);
     const Eigen::VectorXd dx = x_new - x, dr = *rs[best] - r;
-    const double decrease = (out.rss - best_rss) / out.rss;
+    const double best_rss = rs[best]->squaredNorm(), decrease = (out.rss - best_rss) / out.rss;
     J += (dr - J * dx) * dx.transpose() / dx.squaredNorm();  // Broyden's rank-one update
     fresh = false;
     x = x_new;
