@@ -303,6 +303,25 @@ void Model::initialize() {
       const double nodal = k.density * volume / npe;  // row-sum lumped mass
       for (int i = 0; i < npe; ++i) mass_[nodes[i]] += nodal;
     }
+    // The batched kernel, with the constants final (mass scaling, hourglass damping).
+    block.hex_batches.clear();
+    block.hex_batch_kernel = nullptr;
+    if (options_.batched_hex_kernel && block.type == ElementType::Hex8 &&
+        hex8_batch_covers(block.model, !block.viscoelastic_state.empty())) {
+      block.hex_batch_kernel = hex8_batch_kernel(block.model, blocks_[b].hourglass.form);
+      block.hex_batches.resize(static_cast<std::size_t>((ne + kHex8BatchLanes - 1) / kHex8BatchLanes));
+      for (std::size_t k = 0; k < block.hex_batches.size(); ++k) {
+        const Index first_lane = static_cast<Index>(k) * kHex8BatchLanes;
+        const int count = static_cast<int>(std::min<Index>(kHex8BatchLanes, ne - first_lane));
+        const Hex8Reference* refs[kHex8BatchLanes];
+        const SolidElementConstants* constants[kHex8BatchLanes];
+        for (int l = 0; l < count; ++l) {
+          refs[l] = &block.hex[first_lane + l];
+          constants[l] = &block.constants[first_lane + l];
+        }
+        pack_hex8_batch(refs, constants, count, block.hex_batches[k]);
+      }
+    }
     if (block.type == ElementType::Tet4 && block.tet_formulation == TetFormulation::NodalPressure) {
       nodal_volume0_.assign(num_nodes(), 0.0);
       nodal_volume_.assign(num_nodes(), 0.0);
@@ -501,7 +520,9 @@ void Model::compute_internal_forces() {
     if (!material.prony.empty())
       block.viscoelastic_step.set(material.prony, material.shear_modulus(), material.bulk_modulus(), viscoelastic_dt_,
                                   viscoelastic_commit_);
-    if (block.type == ElementType::Hex8) {
+    if (block.hex_batch_kernel != nullptr) {
+      batched_hex_loop(block);
+    } else if (block.type == ElementType::Hex8) {
       if (block.model == MaterialModel::NeoHookean)
         element_loop<8>(block, [&](Index e, const double(*x)[8], const double(*v)[8], SolidElementResult& r) {
           const ViscoelasticPoint p = block.viscoelastic_point(e);
@@ -797,7 +818,10 @@ void Model::run_until(double end_time) {
 
 double estimated_model_bytes(ElementType type, double elements, double nodes) {
   const double npe = nodes_per_element(type);
-  const double reference = type == ElementType::Hex8 ? sizeof(Hex8Reference) : sizeof(Tet4Reference);
+  // Hex8 blocks may also hold the batched kernel's packed copy (a quarter batch each).
+  const double reference = type == ElementType::Hex8
+                               ? sizeof(Hex8Reference) + static_cast<double>(sizeof(Hex8Batch)) / kHex8BatchLanes
+                               : sizeof(Tet4Reference);
   // Per element: connectivity, reference data, constants, von Mises and stable step,
   // the per-corner force scratch (3 doubles a corner), four scalars, the corner index.
   const double per_element = npe * sizeof(Index) + reference + sizeof(SolidElementConstants) + 2 * sizeof(double) +

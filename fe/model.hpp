@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "fe/frequency_range_damping.hpp"
+#include "fe/hex8_batch.hpp"
 #include "fe/material.hpp"
 #include "fe/mesh.hpp"
 #include "fe/rigid_cluster.hpp"
@@ -114,6 +115,11 @@ struct ModelOptions {
   // The serial and threaded loops sum in the same order, so results are bitwise
   // the same either way. 0 = always threaded.
   Index serial_estimate_below_elements = 16384;
+  // Hex8 blocks the batched kernel covers (fe/hex8_batch.hpp: Neo-Hookean or linear
+  // elastic, no Prony series) run four elements per SIMD vector; the results equal
+  // the scalar reference kernel's to round-off. false: every block on the scalar
+  // kernel (the reference path, for tests and comparisons).
+  bool batched_hex_kernel = true;
   std::string name;  // the body's name in errors ("" = unnamed)
 };
 
@@ -323,6 +329,11 @@ class Model {
     // viscoelastic_state_size(terms) doubles (empty without a series).
     ViscoelasticStep viscoelastic_step;
     std::vector<double> viscoelastic_state;
+    // Batched hex8 kernel (fe/hex8_batch.hpp): the packed data of elements 4 k ..
+    // 4 k + 3 per batch k and the kernel, set in initialize(); empty and nullptr for
+    // blocks on the scalar kernel.
+    std::vector<Hex8Batch> hex_batches;
+    Hex8BatchKernel hex_batch_kernel = nullptr;
     ViscoelasticPoint viscoelastic_point(Index e) {
       if (viscoelastic_state.empty()) return {};
       return {&viscoelastic_step, viscoelastic_state.data() +
@@ -331,6 +342,8 @@ class Model {
     }
   };
   const std::vector<BlockData>& block_data() const { return block_data_; }
+  // Whether block b runs the batched hex8 kernel (after initialize()).
+  bool uses_batched_hex_kernel(std::size_t b) const { return block_data_.at(b).hex_batch_kernel != nullptr; }
   const std::vector<unsigned char>& fixed_mask() const { return fixed_mask_; }
   // True for nodes driven by prescribe_motion.
   bool is_prescribed(Index node) const { return prescribed_index_[node] >= 0; }
@@ -343,6 +356,9 @@ class Model {
   void reset_energy_report();
   template <int NodesPerElement, typename Kernel>
   void element_loop(BlockData& block, const Kernel& kernel);
+  // element_loop for a block on the batched hex8 kernel: the same outputs, sums in
+  // the same (element) order.
+  void batched_hex_loop(BlockData& block);
   void apply_prescribed(double time);  // sets prescribed nodes to their pose
   void check_finite() const;
   // Throws StableStepError unless stable_step_ is finite and > 0.

@@ -35,6 +35,7 @@ cosim_test_suite(fe cosim_fe
   fe/test_material.cpp
   fe/test_viscoelastic.cpp
   fe/test_frequency_range_damping.cpp
+  fe/test_hex8_batch.cpp
   fe/test_mesh_generators.cpp
   fe/test_mesh_io.cpp
   fe/test_modal.cpp
