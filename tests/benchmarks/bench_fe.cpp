@@ -1,10 +1,12 @@
 // Throughput of the explicit FE core: the hex8 Neo-Hookean internal-force kernel
-// alone, the whole force evaluation of a model, and one full explicit step of the
-// 725-element SM-A finger (5 x 5 x 29 hexes), reported as element-updates per second.
+// alone (scalar, and batched four elements per SIMD vector), the whole force evaluation of a model, and one full
+// explicit step of the 725-element SM-A finger (5 x 5 x 29 hexes), reported as element-updates per second.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 
+#include "fe/hex8_batch.hpp"
 #include "fe/mesh_generators.hpp"
 #include "fe/model.hpp"
 
@@ -95,6 +97,86 @@ static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
 }
 BENCHMARK(BM_Hex8NeoHookeanKernel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// The batched kernel (fe/hex8_batch.hpp) on the same elements, four per call, with
+// the data already in its lane-major layout (the model gathers x[c][a][lane] per
+// step): the upper bound of the batched path. Same Arg as above.
+static void BM_Hex8NeoHookeanBatchKernel(benchmark::State& state) {
+  const Mesh mesh = sm_a_finger();
+  const ElementBlock& block = mesh.blocks[0];
+  const Index ne = block.num_elements();
+  const bool fb = state.range(0) == 0;
+  MaterialParameters m;
+  const double nu = m.poisson_ratio;
+  const SolidElementConstants k{m.shear_modulus(),
+                                m.lame_lambda(),
+                                m.bulk_modulus(),
+                                dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio),
+                                m.density,
+                                0.0,
+                                BulkViscosity{},
+                                fb ? 10.0 : 0.0,
+                                0.0,
+                                fb ? HourglassForm::FlanaganBelytschko : HourglassForm::AssumedStrain,
+                                m.youngs_modulus,
+                                m.youngs_modulus / (1.0 - nu * nu),
+                                nu,
+                                2.0 * m.shear_modulus(),
+                                0.0,
+                                0.0};
+  const Index num_batches = (ne + kHex8BatchLanes - 1) / kHex8BatchLanes;
+  std::vector<Hex8Batch> batches(num_batches);
+  struct alignas(32) Nodal {
+    double x[3][8][4], v[3][8][4];
+  };
+  std::vector<Nodal> nodal(num_batches);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> jitter(-1e-4, 1e-4);
+  std::vector<Hex8Reference> refs(ne);
+  for (Index e = 0; e < ne; ++e) {
+    double X[8][3];
+    for (int a = 0; a < 8; ++a) {
+      const Index n = block.element_nodes(e)[a];
+      X[a][0] = mesh.x[n];
+      X[a][1] = mesh.y[n];
+      X[a][2] = mesh.z[n];
+      for (int c = 0; c < 3; ++c) {
+        nodal[e / 4].x[c][a][e % 4] = X[a][c] + jitter(rng);
+        nodal[e / 4].v[c][a][e % 4] = 1e3 * jitter(rng);
+      }
+    }
+    refs[e] = make_hex8_reference(X);
+  }
+  for (Index b = 0; b < num_batches; ++b) {
+    const int count = static_cast<int>(std::min<Index>(kHex8BatchLanes, ne - b * kHex8BatchLanes));
+    const Hex8Reference* r[kHex8BatchLanes];
+    const SolidElementConstants* c[kHex8BatchLanes];
+    for (int l = 0; l < kHex8BatchLanes; ++l) {
+      const Index e = b * kHex8BatchLanes + std::min(l, count - 1);
+      r[l] = &refs[e];
+      c[l] = &k;
+      if (l >= count)  // padded lanes repeat the last element
+        for (int i = 0; i < 3; ++i)
+          for (int a = 0; a < 8; ++a) {
+            nodal[b].x[i][a][l] = nodal[b].x[i][a][count - 1];
+            nodal[b].v[i][a][l] = nodal[b].v[i][a][count - 1];
+          }
+    }
+    pack_hex8_batch(r, c, count, batches[b]);
+  }
+  const Hex8BatchKernel kernel = hex8_batch_kernel(
+      MaterialModel::NeoHookean, fb ? HourglassForm::FlanaganBelytschko : HourglassForm::AssumedStrain);
+  std::vector<Hex8BatchResult> results(num_batches);
+  for (auto _ : state) {
+    for (Index b = 0; b < num_batches; ++b) kernel(batches[b], nodal[b].x, nodal[b].v, results[b]);
+    benchmark::DoNotOptimize(results.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(to_string(best_hex8_batch_isa()));
+  state.counters["element_updates_per_s"] =
+      benchmark::Counter(static_cast<double>(ne) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Hex8NeoHookeanBatchKernel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 // Gather -> kernel -> scatter over the whole finger (internal forces only).
 static void BM_FingerInternalForces(benchmark::State& state) {
   Model model = finger_model(static_cast<int>(state.range(0)));
@@ -105,7 +187,8 @@ static void BM_FingerInternalForces(benchmark::State& state) {
 BENCHMARK(BM_FingerInternalForces)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // One full explicit step: forces, Rayleigh damping, gravity, constraints, energies,
-// stable step, NaN check.
+// stable step, NaN check. The model's defaults: the finger's Neo-Hookean block runs
+// the batched hex8 kernel (ModelOptions::batched_hex_kernel).
 static void BM_FingerExplicitStep(benchmark::State& state) {
   Model model = finger_model(static_cast<int>(state.range(0)));
   const double dt = model.stable_time_step();
