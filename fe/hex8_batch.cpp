@@ -44,8 +44,8 @@ Hex8BatchKernel hex8_batch_kernel(MaterialModel model, HourglassForm form, Hex8B
   return table.kernel[law][hourglass];
 }
 
-void pack_hex8_batch(const Hex8Reference* const refs[], const SolidElementConstants* const constants[], int count,
-                     Hex8Batch& out) {
+void pack_hex8_batch(const Hex8Reference* const refs[], const SolidElementConstants* const constants[],
+                     const std::int32_t* const nodes[], int count, Hex8Batch& out) {
   if (count < 1 || count > kHex8BatchLanes) throw std::invalid_argument("pack_hex8_batch: count must be in [1, 4]");
   out = Hex8Batch{};
   bool any_damping = false;
@@ -55,6 +55,7 @@ void pack_hex8_batch(const Hex8Reference* const refs[], const SolidElementConsta
     const SolidElementConstants& k = *constants[e];
     if (k.beta != constants[0]->beta) throw std::invalid_argument("pack_hex8_batch: beta differs between lanes");
     for (int a = 0; a < 8; ++a) {
+      out.node[a][l] = nodes[e][a];
       for (int j = 0; j < 3; ++j) out.grad[a][j][l] = r.grad4[a][j];
       for (int m = 0; m < 4; ++m) out.gamma[a][m][l] = r.gamma_t[a][m];
     }

@@ -56,6 +56,7 @@ struct alignas(32) Hex8Batch {
   double hourglass_damping[4];                                           // viscous form d (N s/m)
   double hourglass_plane[4], hourglass_poisson[4], hourglass_two_mu[4];  // assumed strain
   double beta[4];                                                        // Rayleigh beta (s), the same in every lane
+  std::int32_t node[8][4];  // the elements' node indices (the kernel gathers them)
   // Batch-wide switches (the same in every lane, or "any lane"): padded to 32 bytes.
   double has_beta;               // beta != 0 (1 or 0)
   double has_hourglass_damping;  // some lane has d != 0 (1 or 0)
@@ -70,9 +71,14 @@ struct alignas(32) Hex8BatchResult {
   double stable_step[4], jacobian[4], von_mises_squared[4], pressure[4];
 };
 
-// x, v: the four elements' nodal positions and velocities, x[c][a][lane].
-using Hex8BatchKernel = void (*)(const Hex8Batch& batch, const double (*x)[8][4], const double (*v)[8][4],
-                                 Hex8BatchResult& out);
+// Nodal positions and velocities, structure-of-arrays x[c][node] (the model's own
+// arrays): the kernel gathers its four elements' nodes itself, straight into lane
+// vectors, which spares a round trip through memory in another layout.
+struct Hex8BatchNodes {
+  const double* x[3];
+  const double* v[3];
+};
+using Hex8BatchKernel = void (*)(const Hex8Batch& batch, const Hex8BatchNodes& nodes, Hex8BatchResult& out);
 
 enum class Hex8BatchIsa { Portable, Avx2 };
 const char* to_string(Hex8BatchIsa isa);  // "portable" | "avx2"
@@ -87,11 +93,12 @@ bool hex8_batch_covers(MaterialModel model, bool has_prony_series);
 // The kernel for a covered law and hourglass form; nullptr if not covered.
 Hex8BatchKernel hex8_batch_kernel(MaterialModel model, HourglassForm form, Hex8BatchIsa isa = best_hex8_batch_isa());
 
-// Packs the reference data and constants of up to four elements into `out`
-// (count < 4: the last element is repeated into the padded lanes, whose outputs the
-// caller discards). All elements must share beta (the model's).
-void pack_hex8_batch(const Hex8Reference* const refs[], const SolidElementConstants* const constants[], int count,
-                     Hex8Batch& out);
+// Packs the reference data, constants and node indices (8 per element) of up to
+// four elements into `out` (count < 4: the last element is repeated into the padded
+// lanes, whose outputs the caller discards). All elements must share beta (the
+// model's).
+void pack_hex8_batch(const Hex8Reference* const refs[], const SolidElementConstants* const constants[],
+                     const std::int32_t* const nodes[], int count, Hex8Batch& out);
 
 namespace detail {
 // The kernels of one instruction-set variant, [law][form] with law 0 = Neo-Hookean,

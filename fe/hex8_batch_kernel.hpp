@@ -11,6 +11,7 @@
 // and its sources.
 #pragma once
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #if defined(__AVX__)
@@ -120,17 +121,27 @@ COSIM_LANE_INLINE Lane lane_assumed_strain_gradient(const Hex8Batch& b, const La
 // The batch kernel. LinearElastic: the small-strain law (else Neo-Hookean);
 // AssumedStrain: that hourglass form (else Flanagan-Belytschko).
 template <bool LinearElastic, bool AssumedStrain>
-void hex8_batch_force(const Hex8Batch& b, const double (*__restrict x)[8][4], const double (*__restrict v)[8][4],
-                      Hex8BatchResult& __restrict out) {
+void hex8_batch_force(const Hex8Batch& b, const Hex8BatchNodes& nodes, Hex8BatchResult& __restrict out) {
   const bool has_beta = b.has_beta != 0.0;
   const bool hourglass_rates = has_beta || b.has_hourglass_damping != 0.0;
+  // Gather: x[c][a] holds component c of node a of the four elements.
+  Lane x[3][8], v[3][8];
+  for (int a = 0; a < 8; ++a) {
+    const std::int32_t n0 = b.node[a][0], n1 = b.node[a][1], n2 = b.node[a][2], n3 = b.node[a][3];
+    for (int c = 0; c < 3; ++c) {
+      const double* xc = nodes.x[c];
+      const double* vc = nodes.v[c];
+      x[c][a] = Lane{xc[n0], xc[n1], xc[n2], xc[n3]};
+      v[c][a] = Lane{vc[n0], vc[n1], vc[n2], vc[n3]};
+    }
+  }
   // F = sum_a x_a (x) b_a, Fdot likewise, hourglass amplitudes q = sum_a x_a gamma_a:
   // one component row at a time keeps the accumulators in registers.
   Lane F[3][3], Fd[3][3], q[3][4], qd[3][4];
   for (int i = 0; i < 3; ++i) {
     Lane f0 = {}, f1 = {}, f2 = {}, d0 = {}, d1 = {}, d2 = {}, q0 = {}, q1 = {}, q2 = {}, q3 = {};
     for (int a = 0; a < 8; ++a) {
-      const Lane xa = load(x[i][a]), va = load(v[i][a]);
+      const Lane xa = x[i][a], va = v[i][a];
       const Lane g0 = load(b.grad[a][0]), g1 = load(b.grad[a][1]), g2 = load(b.grad[a][2]);
       f0 += xa * g0;
       f1 += xa * g1;
@@ -149,7 +160,7 @@ void hex8_batch_force(const Hex8Batch& b, const double (*__restrict x)[8][4], co
     Lane r0 = {}, r1 = {}, r2 = {}, r3 = {};
     if (hourglass_rates)
       for (int a = 0; a < 8; ++a) {
-        const Lane va = load(v[i][a]);
+        const Lane va = v[i][a];
         r0 += va * load(b.gamma[a][0]);
         r1 += va * load(b.gamma[a][1]);
         r2 += va * load(b.gamma[a][2]);
@@ -182,8 +193,8 @@ void hex8_batch_force(const Hex8Batch& b, const double (*__restrict x)[8][4], co
   for (const auto& f : faces) {
     Lane d1[3], d2[3];
     for (int c = 0; c < 3; ++c) {
-      d1[c] = load(x[c][f[2]]) - load(x[c][f[0]]);
-      d2[c] = load(x[c][f[3]]) - load(x[c][f[1]]);
+      d1[c] = x[c][f[2]] - x[c][f[0]];
+      d2[c] = x[c][f[3]] - x[c][f[1]];
     }
     const Lane n0 = d1[1] * d2[2] - d1[2] * d2[1];
     const Lane n1 = d1[2] * d2[0] - d1[0] * d2[2];

@@ -315,11 +315,13 @@ void Model::initialize() {
         const int count = static_cast<int>(std::min<Index>(kHex8BatchLanes, ne - first_lane));
         const Hex8Reference* refs[kHex8BatchLanes];
         const SolidElementConstants* constants[kHex8BatchLanes];
+        const Index* nodes[kHex8BatchLanes];
         for (int l = 0; l < count; ++l) {
           refs[l] = &block.hex[first_lane + l];
           constants[l] = &block.constants[first_lane + l];
+          nodes[l] = mb.element_nodes(first_lane + l);
         }
-        pack_hex8_batch(refs, constants, count, block.hex_batches[k]);
+        pack_hex8_batch(refs, constants, nodes, count, block.hex_batches[k]);
       }
     }
     if (block.type == ElementType::Tet4 && block.tet_formulation == TetFormulation::NodalPressure) {

@@ -22,25 +22,12 @@ void Model::batched_hex_loop(BlockData& block) {
   double failed_jacobian = 0.0;
   double min_step = std::numeric_limits<double>::infinity();
 
-  // Gathers the batch's nodes into x[c][a][lane] (padded lanes repeat the last
-  // element) and runs the kernel; returns the number of real lanes.
+  // Runs the kernel on batch k (it gathers its nodes itself; padded lanes repeat the
+  // last element); returns the number of real lanes.
+  const Hex8BatchNodes nodal{{x_[0].data(), x_[1].data(), x_[2].data()}, {v_[0].data(), v_[1].data(), v_[2].data()}};
   auto evaluate = [&](Index k, Hex8BatchResult& r) {
-    alignas(32) double x[3][8][lanes], v[3][8][lanes];
-    const Index first_lane = k * lanes;
-    const int count = static_cast<int>(std::min<Index>(lanes, ne - first_lane));
-    for (int l = 0; l < lanes; ++l) {
-      const Index* nodes = mb.element_nodes(first_lane + (l < count ? l : count - 1));
-      for (int c = 0; c < 3; ++c) {
-        const double* xc = x_[c].data();
-        const double* vc = v_[c].data();
-        for (int a = 0; a < 8; ++a) {
-          x[c][a][l] = xc[nodes[a]];
-          v[c][a][l] = vc[nodes[a]];
-        }
-      }
-    }
-    block.hex_batch_kernel(block.hex_batches[static_cast<std::size_t>(k)], x, v, r);
-    return count;
+    block.hex_batch_kernel(block.hex_batches[static_cast<std::size_t>(k)], nodal, r);
+    return static_cast<int>(std::min<Index>(lanes, ne - k * lanes));
   };
 
   if (options_.threads == 1 || serial_loops_) {

@@ -125,10 +125,14 @@ static void BM_Hex8NeoHookeanBatchKernel(benchmark::State& state) {
                                 0.0};
   const Index num_batches = (ne + kHex8BatchLanes - 1) / kHex8BatchLanes;
   std::vector<Hex8Batch> batches(num_batches);
-  struct alignas(32) Nodal {
-    double x[3][8][4], v[3][8][4];
-  };
-  std::vector<Nodal> nodal(num_batches);
+  // Each element its own eight nodes (8 e .. 8 e + 7), structure-of-arrays, with the
+  // same jittered positions and velocities as the scalar benchmark's.
+  std::vector<double> x[3], v[3];
+  std::vector<std::array<Index, 8>> own_nodes(ne);
+  for (int c = 0; c < 3; ++c) {
+    x[c].resize(8 * ne);
+    v[c].resize(8 * ne);
+  }
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> jitter(-1e-4, 1e-4);
   std::vector<Hex8Reference> refs(ne);
@@ -139,9 +143,10 @@ static void BM_Hex8NeoHookeanBatchKernel(benchmark::State& state) {
       X[a][0] = mesh.x[n];
       X[a][1] = mesh.y[n];
       X[a][2] = mesh.z[n];
+      own_nodes[e][a] = 8 * e + a;
       for (int c = 0; c < 3; ++c) {
-        nodal[e / 4].x[c][a][e % 4] = X[a][c] + jitter(rng);
-        nodal[e / 4].v[c][a][e % 4] = 1e3 * jitter(rng);
+        x[c][8 * e + a] = X[a][c] + jitter(rng);
+        v[c][8 * e + a] = 1e3 * jitter(rng);
       }
     }
     refs[e] = make_hex8_reference(X);
@@ -150,24 +155,20 @@ static void BM_Hex8NeoHookeanBatchKernel(benchmark::State& state) {
     const int count = static_cast<int>(std::min<Index>(kHex8BatchLanes, ne - b * kHex8BatchLanes));
     const Hex8Reference* r[kHex8BatchLanes];
     const SolidElementConstants* c[kHex8BatchLanes];
-    for (int l = 0; l < kHex8BatchLanes; ++l) {
-      const Index e = b * kHex8BatchLanes + std::min(l, count - 1);
-      r[l] = &refs[e];
+    const Index* n[kHex8BatchLanes];
+    for (int l = 0; l < count; ++l) {
+      r[l] = &refs[b * kHex8BatchLanes + l];
       c[l] = &k;
-      if (l >= count)  // padded lanes repeat the last element
-        for (int i = 0; i < 3; ++i)
-          for (int a = 0; a < 8; ++a) {
-            nodal[b].x[i][a][l] = nodal[b].x[i][a][count - 1];
-            nodal[b].v[i][a][l] = nodal[b].v[i][a][count - 1];
-          }
+      n[l] = own_nodes[b * kHex8BatchLanes + l].data();
     }
-    pack_hex8_batch(r, c, count, batches[b]);
+    pack_hex8_batch(r, c, n, count, batches[b]);
   }
+  const Hex8BatchNodes nodal{{x[0].data(), x[1].data(), x[2].data()}, {v[0].data(), v[1].data(), v[2].data()}};
   const Hex8BatchKernel kernel = hex8_batch_kernel(
       MaterialModel::NeoHookean, fb ? HourglassForm::FlanaganBelytschko : HourglassForm::AssumedStrain);
   std::vector<Hex8BatchResult> results(num_batches);
   for (auto _ : state) {
-    for (Index b = 0; b < num_batches; ++b) kernel(batches[b], nodal[b].x, nodal[b].v, results[b]);
+    for (Index b = 0; b < num_batches; ++b) kernel(batches[b], nodal, results[b]);
     benchmark::DoNotOptimize(results.data());
     benchmark::ClobberMemory();
   }

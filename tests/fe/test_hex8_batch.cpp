@@ -130,19 +130,30 @@ void expect_batch_matches_scalar(Hex8BatchKernel kernel, MaterialModel model,
     refs[l] = &elements[l].ref;
     constants[l] = &elements[l].constants;
   }
-  Hex8Batch batch;
-  pack_hex8_batch(refs, constants, count, batch);
-  alignas(32) double x[3][8][4], v[3][8][4];
-  for (int l = 0; l < 4; ++l) {
-    const TestElement& t = elements[std::min(l, count - 1)];
-    for (int c = 0; c < 3; ++c)
-      for (int a = 0; a < 8; ++a) {
-        x[c][a][l] = t.x[c][a];
-        v[c][a][l] = t.v[c][a];
-      }
+  // The elements' nodes, structure-of-arrays as the model holds them: element l has
+  // nodes 8 l .. 8 l + 7.
+  std::vector<double> x[3], v[3];
+  Index node_ids[4][8];
+  const Index* nodes[4];
+  for (int c = 0; c < 3; ++c) {
+    x[c].resize(8 * count);
+    v[c].resize(8 * count);
   }
+  for (int l = 0; l < count; ++l) {
+    for (int a = 0; a < 8; ++a) {
+      node_ids[l][a] = 8 * l + a;
+      for (int c = 0; c < 3; ++c) {
+        x[c][8 * l + a] = elements[l].x[c][a];
+        v[c][8 * l + a] = elements[l].v[c][a];
+      }
+    }
+    nodes[l] = node_ids[l];
+  }
+  Hex8Batch batch;
+  pack_hex8_batch(refs, constants, nodes, count, batch);
+  const Hex8BatchNodes nodal{{x[0].data(), x[1].data(), x[2].data()}, {v[0].data(), v[1].data(), v[2].data()}};
   Hex8BatchResult batched;
-  kernel(batch, x, v, batched);
+  kernel(batch, nodal, batched);
   for (int l = 0; l < count; ++l) {
     const TestElement& t = elements[l];
     SolidElementResult want;
