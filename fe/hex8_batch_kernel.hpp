@@ -56,11 +56,12 @@ COSIM_LANE_INLINE Lane lane_sqrt(Lane a) {
 // scalar call for those lanes only).
 COSIM_LANE_INLINE Lane lane_inverse_two_thirds_power(Lane J) {
   const Lane e = J - 1.0;
-  const Lane c = 1.0 / (J * J);
+  const Lane J2 = J * J;
   Lane y = 1.0 - e * (2.0 / 3.0) + e * e * (5.0 / 9.0);
   for (int it = 0; it < 2; ++it) {
-    const Lane y3 = y * y * y;
-    y *= (y3 + 2.0 * c) / (2.0 * y3 + c);
+    // Halley's step (y^3 + 2 c) / (2 y^3 + c), c = 1 / J^2, with both terms times J^2.
+    const Lane y3J2 = y * y * y * J2;
+    y *= (y3J2 + 2.0) / (2.0 * y3J2 + 1.0);
   }
   for (int l = 0; l < 4; ++l)
     if (!(std::fabs(e[l]) < 0.2)) y[l] = std::cbrt(1.0 / (J[l] * J[l]));
@@ -73,7 +74,8 @@ COSIM_LANE_INLINE Lane lane_stable_step(const Hex8Batch& b, Lane Le, Lane trD) {
   const Lane c = load(b.wave_speed);
   const Lane q_raw = load(b.bulk_linear) * c + load(b.bulk_quadratic) * Le * select(trD < 0.0, -trD, trD);
   const Lane q = select(trD >= 0.0, broadcast(0.0), q_raw);
-  const Lane dt = select(q == 0.0, Le / c, Le / (q + lane_sqrt(q * q + c * c)));
+  // Q = 0: Le / c exactly, as the scalar code (one division for both cases).
+  const Lane dt = Le / select(q == 0.0, c, q + lane_sqrt(q * q + c * c));
   if (b.has_beta == 0.0) return dt;
   const Lane xi = load(b.beta) / dt;
   return dt * (lane_sqrt(1.0 + xi * xi) - xi);
@@ -93,7 +95,7 @@ COSIM_LANE_INLINE Lane lane_assumed_strain_gradient(const Hex8Batch& b, const La
   for (int i = 0; i < 3; ++i)
     for (int r = 0; r < 4; ++r) g[i][r] = broadcast(0.0);
   const Lane volume = load(b.volume);
-  const Lane c = volume / 3.0;
+  const Lane c = volume * (1.0 / 3.0);
   const Lane plane = load(b.hourglass_plane), poisson = load(b.hourglass_poisson);
   const Lane c_two_mu = c * load(b.hourglass_two_mu);
   const Lane inv_a[3] = {load(b.inverse_half_length[0]), load(b.inverse_half_length[1]),
@@ -232,7 +234,7 @@ void hex8_batch_force(const Hex8Batch& b, const Hex8BatchNodes& nodes, Hex8Batch
     const Lane j23 = lane_inverse_two_thirds_power(J);
     const Lane i1_bar = j23 * (B[0][0] + B[1][1] + B[2][2]);
     const Lane mu_j23 = mu * j23;
-    const Lane diagonal = -mu * i1_bar / 3.0 + kappa * J * (J - 1.0);
+    const Lane diagonal = mu * i1_bar * (-1.0 / 3.0) + kappa * J * (J - 1.0);
     for (int i = 0; i < 3; ++i)
       for (int j = i; j < 3; ++j) {
         tau[i][j] = mu_j23 * B[i][j];
@@ -246,7 +248,7 @@ void hex8_batch_force(const Hex8Batch& b, const Hex8BatchNodes& nodes, Hex8Batch
   // Stress measures of the elastic stress (finish_stress_measures).
   {
     const Lane inv_J_measure = LinearElastic ? broadcast(1.0) : inv_J;
-    const Lane p = (tau[0][0] + tau[1][1] + tau[2][2]) * inv_J_measure / 3.0;
+    const Lane p = (tau[0][0] + tau[1][1] + tau[2][2]) * inv_J_measure * (1.0 / 3.0);
     Lane s2 = broadcast(0.0);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
@@ -318,37 +320,28 @@ void hex8_batch_force(const Hex8Batch& b, const Hex8BatchNodes& nodes, Hex8Batch
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) P[i][j] *= volume;
 
-  // f_a = V0 P b_a.
-  Lane f[3][8];
-  for (int a = 0; a < 8; ++a) {
-    const Lane g0 = load(b.grad[a][0]), g1 = load(b.grad[a][1]), g2 = load(b.grad[a][2]);
-    for (int i = 0; i < 3; ++i) f[i][a] = P[i][0] * g0 + P[i][1] * g1 + P[i][2] * g2;
-  }
-
-  Lane hourglass_energy, hourglass_power, qdot2 = broadcast(0.0);
+  // Both hourglass forms give forces of the form f_a = -M b_a + H gamma_a (3x3 M,
+  // 3x4 H), so the whole nodal force is one pass f_a = (V0 P - M) b_a + H gamma_a.
+  Lane H[3][4], hourglass_energy, hourglass_power, qdot2 = broadcast(0.0);
   const Lane damping = load(b.hourglass_damping), beta = load(b.beta);
   if constexpr (!AssumedStrain) {
     // FB: force gamma_a (k q + d' qdot), d' = d + beta k.
     const Lane k_hg = load(b.hourglass_stiffness);
     const Lane d_total = damping + beta * k_hg;
     Lane stored = broadcast(0.0);
-    for (int i = 0; i < 3; ++i) {
-      Lane r[4];
+    for (int i = 0; i < 3; ++i)
       for (int m = 0; m < 4; ++m) {
         stored += q[i][m] * q[i][m];
         qdot2 += qd[i][m] * qd[i][m];
-        r[m] = k_hg * q[i][m] + d_total * qd[i][m];
+        H[i][m] = k_hg * q[i][m] + d_total * qd[i][m];
       }
-      for (int a = 0; a < 8; ++a)
-        f[i][a] += load(b.gamma[a][0]) * r[0] + load(b.gamma[a][1]) * r[1] + load(b.gamma[a][2]) * r[2] +
-                   load(b.gamma[a][3]) * r[3];
-    }
     hourglass_energy = 0.5 * k_hg * stored;
     hourglass_power = damping * qdot2;
     viscous_power += beta * k_hg * qdot2;
   } else {
     // Assumed strain: p_r = F^-1 q_r, Q = A^T p / 8, U(Q); f_a = sum_r h_r (gamma^r_a -
-    // b_a . p_r) with h_r = F^-T A dU/dQ_r / 8; beta: the same map of dU/dQ at Qdot.
+    // b_a . p_r) with h_r = F^-T A dU/dQ_r / 8 = K dU/dQ_r: H = [h_r], M = sum_r h_r p_r^T.
+    // beta: K of dU/dQ at Qdot, times beta, on gamma_a only; FB's viscous d qdot as is.
     Lane axis[3][3];
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) axis[i][j] = load(b.axes[i][j]);
@@ -359,46 +352,32 @@ void hex8_batch_force(const Hex8Batch& b, const Hex8BatchNodes& nodes, Hex8Batch
         Q[i][r] = 0.125 * (axis[i][0] * p[r][0] + axis[i][1] * p[r][1] + axis[i][2] * p[r][2]);
     }
     hourglass_energy = lane_assumed_strain_gradient(b, Q, g);
-    Lane gd[3][4];
+    Lane K[3][3];  // K = F^-T A / 8
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k)
+        K[i][k] = 0.125 * (Finv[0][i] * axis[k][0] + Finv[1][i] * axis[k][1] + Finv[2][i] * axis[k][2]);
+    for (int i = 0; i < 3; ++i)
+      for (int r = 0; r < 4; ++r) H[i][r] = K[i][0] * g[0][r] + K[i][1] * g[1][r] + K[i][2] * g[2][r];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        P[i][j] -= H[i][0] * p[0][j] + H[i][1] * p[1][j] + H[i][2] * p[2][j] + H[i][3] * p[3][j];
     Lane beta_power = broadcast(0.0);
     if (has_beta) {
-      Lane Qd[3][4];
+      Lane Qd[3][4], gd[3][4];
       for (int r = 0; r < 4; ++r) {
         Lane pr[3];
         for (int i = 0; i < 3; ++i) pr[i] = Finv[i][0] * qd[0][r] + Finv[i][1] * qd[1][r] + Finv[i][2] * qd[2][r];
         for (int i = 0; i < 3; ++i) Qd[i][r] = 0.125 * (axis[i][0] * pr[0] + axis[i][1] * pr[1] + axis[i][2] * pr[2]);
       }
       beta_power = 2.0 * beta * lane_assumed_strain_gradient(b, Qd, gd);
-    }
-    for (int r = 0; r < 4; ++r) {
-      Lane dUdp[3], h[3];
-      for (int j = 0; j < 3; ++j)
-        dUdp[j] = 0.125 * g[0][r] * axis[0][j] + 0.125 * g[1][r] * axis[1][j] + 0.125 * g[2][r] * axis[2][j];
-      for (int i = 0; i < 3; ++i) h[i] = Finv[0][i] * dUdp[0] + Finv[1][i] * dUdp[1] + Finv[2][i] * dUdp[2];
-      for (int a = 0; a < 8; ++a) {
-        const Lane gamma = load(b.gamma[a][r]);
-        const Lane w =
-            gamma - (load(b.grad[a][0]) * p[r][0] + load(b.grad[a][1]) * p[r][1] + load(b.grad[a][2]) * p[r][2]);
-        for (int i = 0; i < 3; ++i) f[i][a] += h[i] * w;
-      }
-      if (has_beta) {
-        Lane dDdp[3], hd[3];
-        for (int j = 0; j < 3; ++j)
-          dDdp[j] = 0.125 * beta * gd[0][r] * axis[0][j] + 0.125 * beta * gd[1][r] * axis[1][j] +
-                    0.125 * beta * gd[2][r] * axis[2][j];
-        for (int i = 0; i < 3; ++i) hd[i] = Finv[0][i] * dDdp[0] + Finv[1][i] * dDdp[1] + Finv[2][i] * dDdp[2];
-        for (int a = 0; a < 8; ++a) {
-          const Lane gamma = load(b.gamma[a][r]);
-          for (int i = 0; i < 3; ++i) f[i][a] += hd[i] * gamma;
-        }
-      }
+      for (int i = 0; i < 3; ++i)
+        for (int r = 0; r < 4; ++r) H[i][r] += beta * (K[i][0] * gd[0][r] + K[i][1] * gd[1][r] + K[i][2] * gd[2][r]);
     }
     if (b.has_hourglass_damping != 0.0)
       for (int i = 0; i < 3; ++i)
         for (int m = 0; m < 4; ++m) {
           qdot2 += qd[i][m] * qd[i][m];
-          const Lane dq = damping * qd[i][m];
-          for (int a = 0; a < 8; ++a) f[i][a] += load(b.gamma[a][m]) * dq;
+          H[i][m] += damping * qd[i][m];
         }
     hourglass_power = damping * qdot2;
     viscous_power += beta_power;
@@ -406,8 +385,15 @@ void hex8_batch_force(const Hex8Batch& b, const Hex8BatchNodes& nodes, Hex8Batch
   store(out.hourglass_energy, hourglass_energy);
   store(out.hourglass_power, hourglass_power);
   store(out.viscous_power, viscous_power);
-  for (int i = 0; i < 3; ++i)
-    for (int a = 0; a < 8; ++a) store(out.force[i][a], f[i][a]);
+
+  // f_a = (V0 P - M) b_a + H gamma_a.
+  for (int a = 0; a < 8; ++a) {
+    const Lane g0 = load(b.grad[a][0]), g1 = load(b.grad[a][1]), g2 = load(b.grad[a][2]);
+    const Lane h0 = load(b.gamma[a][0]), h1 = load(b.gamma[a][1]), h2 = load(b.gamma[a][2]), h3 = load(b.gamma[a][3]);
+    for (int i = 0; i < 3; ++i)
+      store(out.force[i][a],
+            P[i][0] * g0 + P[i][1] * g1 + P[i][2] * g2 + H[i][0] * h0 + H[i][1] * h1 + H[i][2] * h2 + H[i][3] * h3);
+  }
 }
 
 #undef COSIM_LANE_INLINE
