@@ -391,8 +391,8 @@ void hex8_batch_force(const Hex8Batch& b, const Hex8BatchNodes& nodes, Hex8Batch
     const Lane g0 = load(b.grad[a][0]), g1 = load(b.grad[a][1]), g2 = load(b.grad[a][2]);
     const Lane h0 = load(b.gamma[a][0]), h1 = load(b.gamma[a][1]), h2 = load(b.gamma[a][2]), h3 = load(b.gamma[a][3]);
     for (int i = 0; i < 3; ++i)
-      store(out.force[i][a],
-            P[i][0] * g0 + P[i][1] * g1 + P[i][2] * g2 + H[i][0] * h0 + H[i][1] * h1 + H[i][2] * h2 + H[i][3] * h3);
+      store(out.force[i][a],  // two independent chains, then their sum: shorter latency
+            (P[i][0] * g0 + P[i][1] * g1 + P[i][2] * g2) + (H[i][0] * h0 + H[i][1] * h1 + H[i][2] * h2 + H[i][3] * h3));
   }
 }
 
