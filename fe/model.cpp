@@ -466,8 +466,7 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
     }
   } else {
     // Corner offset of this block's first element.
-    std::size_t corner0 = 0;
-    for (std::size_t i = 0; i < b; ++i) corner0 += mesh_.blocks[i].connectivity.size();
+    const std::size_t corner0 = first_corner_of_block(b);
     std::vector<double>& scalars = element_scalars_;
     scalars.resize(static_cast<std::size_t>(ne) * 4);
 #pragma omp parallel for schedule(static) num_threads(options_.threads) reduction(min : min_step, failed)
@@ -506,6 +505,12 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
   if (failed != std::numeric_limits<Index>::max())
     throw InvertedElementError(block.first_element + failed, step_count_, time_, failed_jacobian, options_.name);
   element_min_step_ = std::min(element_min_step_, min_step);
+}
+
+std::size_t Model::first_corner_of_block(std::size_t b) const {
+  std::size_t corner = 0;
+  for (std::size_t i = 0; i < b; ++i) corner += mesh_.blocks[i].connectivity.size();
+  return corner;
 }
 
 void Model::compute_internal_forces() {

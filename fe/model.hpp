@@ -356,6 +356,8 @@ class Model {
   void reset_energy_report();
   template <int NodesPerElement, typename Kernel>
   void element_loop(BlockData& block, const Kernel& kernel);
+  // Index of block b's first element corner in the threaded loops' per-corner forces.
+  std::size_t first_corner_of_block(std::size_t b) const;
   // element_loop for a block on the batched hex8 kernel: the same outputs, sums in
   // the same (element) order.
   void batched_hex_loop(BlockData& block);

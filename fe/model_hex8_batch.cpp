@@ -56,8 +56,7 @@ void Model::batched_hex_loop(BlockData& block) {
   } else {
     // Threads split at batch boundaries; per-corner forces and per-element scalars as
     // in element_loop, summed afterwards in element order (bitwise the serial result).
-    std::size_t corner0 = 0;
-    for (std::size_t i = 0; i < b; ++i) corner0 += mesh_.blocks[i].connectivity.size();
+    const std::size_t corner0 = first_corner_of_block(b);
     std::vector<double>& scalars = element_scalars_;
     scalars.resize(static_cast<std::size_t>(ne) * 4);
 #pragma omp parallel for schedule(static) num_threads(options_.threads) reduction(min : min_step, failed)

@@ -41,6 +41,28 @@ Model finger_model(int threads) {
   return model;
 }
 
+// The element constants of the kernel benchmarks: the default rubber, FB springs
+// (k = 10 N/m) or the assumed-strain form, no damping.
+SolidElementConstants kernel_constants(const MaterialParameters& m, bool fb) {
+  const double nu = m.poisson_ratio;
+  return {m.shear_modulus(),
+          m.lame_lambda(),
+          m.bulk_modulus(),
+          dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio),
+          m.density,
+          0.0,
+          BulkViscosity{},
+          fb ? 10.0 : 0.0,
+          0.0,
+          fb ? HourglassForm::FlanaganBelytschko : HourglassForm::AssumedStrain,
+          m.youngs_modulus,
+          m.youngs_modulus / (1.0 - nu * nu),
+          nu,
+          2.0 * m.shear_modulus(),
+          0.0,
+          0.0};
+}
+
 }  // namespace
 
 // The kernel alone on gathered element data (no mesh access): upper bound of speed.
@@ -69,21 +91,7 @@ static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
   MaterialParameters m;
   // state.range(0): 0 = FB springs (k = 10 N/m), 1 = the assumed-strain form (default).
   const bool fb = state.range(0) == 0;
-  const double nu = m.poisson_ratio;
-  SolidElementConstants k{m.shear_modulus(),
-                          m.lame_lambda(),
-                          m.bulk_modulus(),
-                          dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio),
-                          m.density,
-                          0.0,
-                          BulkViscosity{},
-                          fb ? 10.0 : 0.0,
-                          0.0,
-                          fb ? HourglassForm::FlanaganBelytschko : HourglassForm::AssumedStrain,
-                          m.youngs_modulus,
-                          m.youngs_modulus / (1.0 - nu * nu),
-                          nu,
-                          2.0 * m.shear_modulus()};
+  const SolidElementConstants k = kernel_constants(m, fb);
   std::vector<SolidElementResult> results(ne);  // every output kept: nothing is dead code
   for (auto _ : state) {
     for (Index e = 0; e < ne; ++e)
@@ -106,23 +114,7 @@ static void BM_Hex8NeoHookeanBatchKernel(benchmark::State& state) {
   const Index ne = block.num_elements();
   const bool fb = state.range(0) == 0;
   MaterialParameters m;
-  const double nu = m.poisson_ratio;
-  const SolidElementConstants k{m.shear_modulus(),
-                                m.lame_lambda(),
-                                m.bulk_modulus(),
-                                dilatational_wave_speed(m.youngs_modulus, m.density, m.poisson_ratio),
-                                m.density,
-                                0.0,
-                                BulkViscosity{},
-                                fb ? 10.0 : 0.0,
-                                0.0,
-                                fb ? HourglassForm::FlanaganBelytschko : HourglassForm::AssumedStrain,
-                                m.youngs_modulus,
-                                m.youngs_modulus / (1.0 - nu * nu),
-                                nu,
-                                2.0 * m.shear_modulus(),
-                                0.0,
-                                0.0};
+  const SolidElementConstants k = kernel_constants(m, fb);
   const Index num_batches = (ne + kHex8BatchLanes - 1) / kHex8BatchLanes;
   std::vector<Hex8Batch> batches(num_batches);
   // Each element its own eight nodes (8 e .. 8 e + 7), structure-of-arrays, with the
