@@ -280,6 +280,7 @@ void check_options(const DiagnoseOptions& o) {
   need(o.screen_step > 0.0 && o.screen_step < 1.0, "screen_step", "must lie in (0, 1)");
   need(o.collinear_cosine > 0.0 && o.collinear_cosine <= 1.0, "collinear_cosine", "must lie in (0, 1]");
   need(o.model_form_factor > 0.0, "model_form_factor", "must be > 0");
+  need(o.model_form_noise_cap > 0.0, "model_form_noise_cap", "must be > 0");
   need(o.explained_shrinkage >= 0.0 && o.explained_shrinkage <= 1.0, "explained_shrinkage", "must lie in [0, 1]");
 }
 
@@ -328,6 +329,11 @@ Inputs read_inputs(const DiagnoseOptions& o) {
 
 void check_diagnose_inputs(const DiagnoseOptions& options) { read_inputs(options); }
 
+double model_form_error(double calibration_rms, double calibration_noise, double noise_cap) {
+  if (!(std::isfinite(calibration_noise) && calibration_noise > 0.0)) return calibration_rms;
+  return std::min(calibration_rms, noise_cap * calibration_noise);
+}
+
 Json diagnose(const DiagnoseOptions& o) {
   const auto wall_start = std::chrono::steady_clock::now();
   auto log = [&](const std::string& line) {
@@ -349,7 +355,7 @@ Json diagnose(const DiagnoseOptions& o) {
     for (std::size_t i = 0; i < lib.calibrate.size(); ++i) s.push_back(lib.calibrate[i].override_for(values[i]));
     return s;
   };
-  double calibration_rms = std::nan("");
+  double calibration_rms = std::nan(""), calibration_noise = std::nan("");
   if (!file.calibrate.empty() && !lib.calibrate.empty()) {
     log("calibrating " + std::to_string(lib.calibrate.size()) + " parameters on " +
         std::to_string(file.calibrate.size()) + " records");
@@ -373,6 +379,18 @@ Json diagnose(const DiagnoseOptions& o) {
     const Outcome c = runner.run_one({calibration_set(calibrated), {"calibrate"}});
     if (!c.ok) throw StudyError("calibration: the calibrated baseline's run failed: " + c.failure);
     calibration_rms = std::sqrt(rss_of(c, "calibrate") / static_cast<double>(samples_of(c, "calibrate")));
+    // The calibration records' own noise (the gap's estimate), averaged over them.
+    if (const Json* records = c.report ? c.report->find("records") : nullptr; records && records->items()) {
+      double sum = 0.0;
+      int count = 0;
+      for (const Json& rec : *records->items())
+        if (const Json* gap = rec.find("gap"))
+          if (const auto noise = gap->find("noise_m")->number()) {
+            sum += *noise;
+            ++count;
+          }
+      if (count > 0) calibration_noise = sum / count;
+    }
     log("  calibrated in " + std::to_string(runner.runs() - before) + " runs: rms " +
         format_number(calibration_rms * 1e3, 4) + " mm");
   }
@@ -662,6 +680,11 @@ Json diagnose(const DiagnoseOptions& o) {
   }
 
   // ---- 6. decide ------------------------------------------------------------------------------
+  // The model-form error the calibrated baseline already has: its RMS residual on the
+  // calibration records, but at most `model_form_noise_cap` times their noise. A cause
+  // present in every record (a fixture's resonance, a drifting sensor) leaves the
+  // calibration records unfitted too, and must not hide under their residual.
+  const double model_form_rms = model_form_error(calibration_rms, calibration_noise, o.model_form_noise_cap);
   const Json* base_records = baseline.report ? baseline.report->find("records") : nullptr;
   bool all_within = true;
   Json where = Json::object();
@@ -672,7 +695,7 @@ Json diagnose(const DiagnoseOptions& o) {
     const Json* gap = rec.find("gap");
     const double rms = rec.find("rms_m")->number().value_or(0.0);
     const bool within = gap->find("within_noise")->scalar_text() == "true" ||
-                        (std::isfinite(calibration_rms) && rms <= o.model_form_factor * calibration_rms);
+                        (std::isfinite(model_form_rms) && rms <= o.model_form_factor * model_form_rms);
     all_within = all_within && within;
     if (!where_set) {
       const Json* largest = gap->find("largest");
@@ -766,6 +789,8 @@ Json diagnose(const DiagnoseOptions& o) {
       .set("pair", pair_json)
       .set("calibrated", calibrated_values)
       .set("calibration_rms_m", calibration_rms)
+      .set("calibration_noise_m", std::isfinite(calibration_noise) ? Json(calibration_noise) : Json())
+      .set("model_form_rms_m", std::isfinite(model_form_rms) ? Json(model_form_rms) : Json())
       .set("calibrated_set", Json::array_of(calibrated_set))
       .set("corrected_set", Json::array_of(best ? best->set : calibrated_set))
       .set("gap_before", before)

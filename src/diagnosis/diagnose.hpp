@@ -42,7 +42,8 @@
 //     1 - rms_after / rms_before on the diagnosed and (run for each fitted effect) on
 //     the held-out records.
 //  6. Decide: `no_gap` when every diagnosed record's baseline gap is within its noise
-//     or within `model_form_factor` times the calibration's own RMS residual (the
+//     or within `model_form_factor` times the calibration's own RMS residual, capped
+//     at `model_form_noise_cap` times the calibration records' noise (the
 //     model-form error the calibrated baseline already has); `explained` when the best
 //     fitted effect shrinks the held-out gap (the diagnosed one without held-out
 //     records) by at least `explained_shrinkage`; else `unexplained`, with what the
@@ -69,6 +70,9 @@ struct DiagnoseOptions {
   int fit_runs = 20;       // candidates per fitted effect
   int fit_pair_runs = 20;  // candidates of the pair fit of the two best (0: no pair fit)
   double model_form_factor = 1.5;
+  // The calibration's RMS residual counts as model-form error up to this many times
+  // the calibration records' noise (a cause in every record must not hide under it).
+  double model_form_noise_cap = 3.0;
   double explained_shrinkage = 0.5;
   std::string binary;  // the cosim binary ("" = this executable)
   const std::atomic<int>* stop = nullptr;
@@ -82,6 +86,10 @@ Json diagnose(const DiagnoseOptions& options);
 // Reads and checks every input diagnose() would (records file, effect library, map,
 // CSVs, every record's scene, every effect's overrides at both ends of its range)
 // without running anything: call it before making the output directory.
+// The model-form error the decision allows: the calibrated baseline's RMS residual on
+// its calibration records, at most `noise_cap` times their noise (NaN noise: no cap).
+double model_form_error(double calibration_rms, double calibration_noise, double noise_cap);
+
 void check_diagnose_inputs(const DiagnoseOptions& options);
 
 }  // namespace cosim::app::diagnosis

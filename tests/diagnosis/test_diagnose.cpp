@@ -161,4 +161,17 @@ TEST(EffectLibrary, ReadsEffectsAndRefusesBadOnes) {
 }
 
 }  // namespace
+TEST(Diagnose, ACauseInEveryRecordDoesNotHideUnderTheCalibrationsResidual) {
+  // A clean calibration (residual 2 x its 3 um noise) is the model-form error as it is.
+  EXPECT_DOUBLE_EQ(model_form_error(6e-6, 3e-6, 3.0), 6e-6);
+  // A 22 Hz fixture resonance in every record leaves the calibration 48 um off at 2.7 um
+  // noise: the allowance stops at 3 x the noise, so a 45 um diagnosed gap is a gap
+  // (1.5 x 8.1 um), where the uncapped 1.5 x 48 um called it none.
+  const double tolerance = 1.5 * model_form_error(48e-6, 2.7e-6, 3.0);
+  EXPECT_NEAR(tolerance, 1.5 * 8.1e-6, 1e-12);
+  EXPECT_GT(45e-6, tolerance);
+  // Without a noise estimate the residual stands.
+  EXPECT_DOUBLE_EQ(model_form_error(48e-6, std::nan(""), 3.0), 48e-6);
+}
+
 }  // namespace cosim::app::diagnosis
