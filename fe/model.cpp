@@ -489,13 +489,7 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
       min_step = std::min(min_step, r.stable_step);
     }
     if (failed == std::numeric_limits<Index>::max()) {
-      for (Index e = 0; e < ne; ++e) {  // serial, element order: same sums as threads == 1
-        const double* s = scalars.data() + static_cast<std::size_t>(e) * 4;
-        elastic_energy_ += s[0];
-        hourglass_stored_ += s[1];
-        viscous_power_ += s[2];
-        hourglass_power_ += s[3];
-      }
+      add_element_scalars(ne);
     } else {
       SolidElementResult r;
       evaluate(failed, r);
@@ -505,6 +499,16 @@ void Model::element_loop(BlockData& block, const Kernel& kernel) {
   if (failed != std::numeric_limits<Index>::max())
     throw InvertedElementError(block.first_element + failed, step_count_, time_, failed_jacobian, options_.name);
   element_min_step_ = std::min(element_min_step_, min_step);
+}
+
+void Model::add_element_scalars(Index ne) {
+  for (Index e = 0; e < ne; ++e) {  // serial, element order: same sums as threads == 1
+    const double* s = element_scalars_.data() + static_cast<std::size_t>(e) * 4;
+    elastic_energy_ += s[0];
+    hourglass_stored_ += s[1];
+    viscous_power_ += s[2];
+    hourglass_power_ += s[3];
+  }
 }
 
 std::size_t Model::first_corner_of_block(std::size_t b) const {

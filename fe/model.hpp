@@ -358,6 +358,9 @@ class Model {
   void element_loop(BlockData& block, const Kernel& kernel);
   // Index of block b's first element corner in the threaded loops' per-corner forces.
   std::size_t first_corner_of_block(std::size_t b) const;
+  // Adds the threaded loops' per-element energies and powers (element_scalars_, four
+  // per element) of a block's first `ne` elements, in element order.
+  void add_element_scalars(Index ne);
   // element_loop for a block on the batched hex8 kernel: the same outputs, sums in
   // the same (element) order.
   void batched_hex_loop(BlockData& block);

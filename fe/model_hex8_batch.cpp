@@ -83,13 +83,7 @@ void Model::batched_hex_loop(BlockData& block) {
       }
     }
     if (failed == std::numeric_limits<Index>::max()) {
-      for (Index e = 0; e < ne; ++e) {  // serial, element order: same sums as threads == 1
-        const double* s = scalars.data() + static_cast<std::size_t>(e) * 4;
-        elastic_energy_ += s[0];
-        hourglass_stored_ += s[1];
-        viscous_power_ += s[2];
-        hourglass_power_ += s[3];
-      }
+      add_element_scalars(ne);
     } else {
       Hex8BatchResult r;
       evaluate(failed / lanes, r);
