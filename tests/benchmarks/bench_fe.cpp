@@ -63,15 +63,19 @@ SolidElementConstants kernel_constants(const MaterialParameters& m, bool fb) {
           0.0};
 }
 
-}  // namespace
-
-// The kernel alone on gathered element data (no mesh access): upper bound of speed.
-static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
+// The SM-A finger's elements, each jittered into a distorted, moving state: their
+// reference data and, per element, component-major positions and velocities (as the
+// scalar kernel takes them). Every kernel benchmark draws the same states.
+struct JitteredElements {
+  std::vector<Hex8Reference> refs;
+  std::vector<std::array<double, 24>> x, v;
+};
+JitteredElements jittered_finger_elements() {
   const Mesh mesh = sm_a_finger();
   const ElementBlock& block = mesh.blocks[0];
   const Index ne = block.num_elements();
-  std::vector<Hex8Reference> refs(ne);
-  std::vector<std::array<double, 24>> xs(ne), vs(ne);
+  JitteredElements out{std::vector<Hex8Reference>(ne), std::vector<std::array<double, 24>>(ne),
+                       std::vector<std::array<double, 24>>(ne)};
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> jitter(-1e-4, 1e-4);
   for (Index e = 0; e < ne; ++e) {
@@ -82,12 +86,23 @@ static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
       X[a][1] = mesh.y[n];
       X[a][2] = mesh.z[n];
       for (int c = 0; c < 3; ++c) {
-        xs[e][c * 8 + a] = X[a][c] + jitter(rng);  // component-major, as the kernel takes
-        vs[e][c * 8 + a] = 1e3 * jitter(rng);
+        out.x[e][c * 8 + a] = X[a][c] + jitter(rng);
+        out.v[e][c * 8 + a] = 1e3 * jitter(rng);
       }
     }
-    refs[e] = make_hex8_reference(X);
+    out.refs[e] = make_hex8_reference(X);
   }
+  return out;
+}
+
+}  // namespace
+
+// The kernel alone on gathered element data (no mesh access): upper bound of speed.
+static void BM_Hex8NeoHookeanKernel(benchmark::State& state) {
+  const JitteredElements elements = jittered_finger_elements();
+  const std::vector<Hex8Reference>& refs = elements.refs;
+  const std::vector<std::array<double, 24>>&xs = elements.x, &vs = elements.v;
+  const Index ne = static_cast<Index>(refs.size());
   MaterialParameters m;
   // state.range(0): 0 = FB springs (k = 10 N/m), 1 = the assumed-strain form (default).
   const bool fb = state.range(0) == 0;
@@ -109,9 +124,9 @@ BENCHMARK(BM_Hex8NeoHookeanKernel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond
 // the data already in its lane-major layout (the model gathers x[c][a][lane] per
 // step): the upper bound of the batched path. Same Arg as above.
 static void BM_Hex8NeoHookeanBatchKernel(benchmark::State& state) {
-  const Mesh mesh = sm_a_finger();
-  const ElementBlock& block = mesh.blocks[0];
-  const Index ne = block.num_elements();
+  const JitteredElements elements = jittered_finger_elements();
+  const std::vector<Hex8Reference>& refs = elements.refs;
+  const Index ne = static_cast<Index>(refs.size());
   const bool fb = state.range(0) == 0;
   MaterialParameters m;
   const SolidElementConstants k = kernel_constants(m, fb);
@@ -125,24 +140,14 @@ static void BM_Hex8NeoHookeanBatchKernel(benchmark::State& state) {
     x[c].resize(8 * ne);
     v[c].resize(8 * ne);
   }
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<double> jitter(-1e-4, 1e-4);
-  std::vector<Hex8Reference> refs(ne);
-  for (Index e = 0; e < ne; ++e) {
-    double X[8][3];
+  for (Index e = 0; e < ne; ++e)
     for (int a = 0; a < 8; ++a) {
-      const Index n = block.element_nodes(e)[a];
-      X[a][0] = mesh.x[n];
-      X[a][1] = mesh.y[n];
-      X[a][2] = mesh.z[n];
       own_nodes[e][a] = 8 * e + a;
       for (int c = 0; c < 3; ++c) {
-        x[c][8 * e + a] = X[a][c] + jitter(rng);
-        v[c][8 * e + a] = 1e3 * jitter(rng);
+        x[c][8 * e + a] = elements.x[e][c * 8 + a];
+        v[c][8 * e + a] = elements.v[e][c * 8 + a];
       }
     }
-    refs[e] = make_hex8_reference(X);
-  }
   for (Index b = 0; b < num_batches; ++b) {
     const int count = static_cast<int>(std::min<Index>(kHex8BatchLanes, ne - b * kHex8BatchLanes));
     const Hex8Reference* r[kHex8BatchLanes];
