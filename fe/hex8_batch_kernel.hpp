@@ -88,6 +88,25 @@ COSIM_LANE_INLINE Lane lane_bulk_viscosity_pressure(const Hex8Batch& b, Lane Le,
   return select(trD < 0.0, q, broadcast(0.0));
 }
 
+// viscous_cauchy_stress (fe/solid_elements.hpp) lane-wise, sigma_v = beta (lambda trD I
+// + 2 mu D) - q I, times `scale` (1: the small-strain stress; J: its Kirchhoff
+// measure): out = tau + scale sigma_v. Returns the power density scale sigma_v : D.
+COSIM_LANE_INLINE Lane lane_add_viscous_stress(const Hex8Batch& b, const Lane D[3][3], Lane trD, Lane Le, Lane mu,
+                                               Lane scale, const Lane tau[3][3], Lane out[3][3]) {
+  const Lane beta = load(b.beta), lambda = load(b.lame_lambda);
+  const Lane qv = lane_bulk_viscosity_pressure(b, Le, trD);
+  Lane power = broadcast(0.0);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Lane sv = beta * (2.0 * mu * D[i][j] + (i == j ? lambda * trD : broadcast(0.0)));
+      if (i == j) sv -= qv;
+      const Lane tv = scale * sv;
+      power += tv * D[i][j];
+      out[i][j] = tau[i][j] + tv;
+    }
+  return power;
+}
+
 // assumed_strain_hourglass_gradient (fe/solid_elements.hpp) lane-wise, with the
 // reciprocal half-lengths and the trilinear coefficients packed in the batch.
 COSIM_LANE_INLINE Lane lane_assumed_strain_gradient(const Hex8Batch& b, const Lane Q[3][4], Lane g[3][4]) {
@@ -267,17 +286,7 @@ void hex8_batch_force(const Hex8Batch& b, const Hex8BatchNodes& nodes, Hex8Batch
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) D[i][j] = 0.5 * (Fd[i][j] + Fd[j][i]);
     trD = D[0][0] + D[1][1] + D[2][2];
-    const Lane beta = load(b.beta), lambda = load(b.lame_lambda);
-    const Lane qv = lane_bulk_viscosity_pressure(b, Le, trD);
-    Lane power = broadcast(0.0);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        Lane sv = beta * (2.0 * mu * D[i][j] + (i == j ? lambda * trD : broadcast(0.0)));
-        if (i == j) sv -= qv;
-        power += sv * D[i][j];
-        P[i][j] = tau[i][j] + sv;
-      }
-    viscous_power = volume * power;
+    viscous_power = volume * lane_add_viscous_stress(b, D, trD, Le, mu, broadcast(1.0), tau, P);
   } else {
     Lane T[3][3];
     if (has_beta) {
@@ -288,18 +297,7 @@ void hex8_batch_force(const Hex8Batch& b, const Hex8BatchNodes& nodes, Hex8Batch
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) D[i][j] = 0.5 * (L[i][j] + L[j][i]);
       trD = D[0][0] + D[1][1] + D[2][2];
-      const Lane beta = load(b.beta), lambda = load(b.lame_lambda);
-      const Lane qv = lane_bulk_viscosity_pressure(b, Le, trD);
-      Lane power = broadcast(0.0);
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-          Lane sv = beta * (2.0 * mu * D[i][j] + (i == j ? lambda * trD : broadcast(0.0)));
-          if (i == j) sv -= qv;
-          const Lane tv = J * sv;
-          power += tv * D[i][j];
-          T[i][j] = tau[i][j] + tv;
-        }
-      viscous_power = volume * power;
+      viscous_power = volume * lane_add_viscous_stress(b, D, trD, Le, mu, J, tau, T);
     } else {
       // Only the bulk viscosity pressure can act: trD = Fdot : F^-T.
       trD = broadcast(0.0);
